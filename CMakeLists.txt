@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.20)
+project(smclab VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SMCLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SMCLAB_BUILD_BENCH "Build the Google Benchmark timings" ON)
+
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(NLopt REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+add_compile_definitions(SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+include(cmake/SmclabModule.cmake)
+
+# Modules depend one way: core -> plant -> control -> sim -> metrics -> (tune -> exp) -> cli.
+# tests/layering_test.cmake refuses an include that points backwards.
+smclab_module(core
+  SOURCES src/core/config.cpp src/core/error.cpp src/core/switching.cpp src/core/csv.cpp
+          src/core/atomic_file.cpp
+  DEPS Eigen3::Eigen Boost::program_options)
+smclab_module(plant
+  SOURCES src/plant/arm_params.cpp src/plant/two_link_arm.cpp src/plant/mass_profile.cpp
+          src/plant/disturbance.cpp src/plant/reference.cpp src/plant/plant_config.cpp
+  DEPS smclab_core)
+smclab_module(control
+  SOURCES src/control/rbf_network.cpp src/control/surface.cpp src/control/controller.cpp
+          src/control/nn_smc_controller.cpp src/control/baselines.cpp src/control/presets.cpp
+  DEPS smclab_plant)
+smclab_module(sim
+  SOURCES src/sim/cvode_handles.cpp src/sim/closed_loop.cpp src/sim/simulate.cpp
+          src/sim/sim_config.cpp src/sim/trajectory.cpp
+  DEPS smclab_control SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+smclab_module(metrics
+  SOURCES src/metrics/metrics.cpp
+  DEPS smclab_sim)
+
+smclab_module(exp
+  SOURCES src/exp/run.cpp
+  DEPS smclab_metrics nlohmann_json::nlohmann_json)
+
+# The library users link: every module.
+add_library(smclab INTERFACE)
+target_link_libraries(smclab INTERFACE smclab_exp)
+
+add_executable(smclab_cli src/cli/main.cpp)
+set_target_properties(smclab_cli PROPERTIES OUTPUT_NAME smclab)
+target_link_libraries(smclab_cli PRIVATE smclab)
+
+if(SMCLAB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SMCLAB_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,69 @@
+#pragma once
+
+#include <span>
+#include <string>
+
+#include "smclab/core/switching.hpp"
+#include "smclab/core/types.hpp"
+#include "smclab/plant/arm_params.hpp"
+#include "smclab/plant/reference.hpp"
+
+namespace smclab::control {
+
+/// What a controller may read at one instant. The true masses and friction are there for the
+/// oracle baselines only (computed torque, PD + gravity); learning controllers ignore them.
+struct ControlInput {
+  double t{0.0};
+  Vec2 q{Vec2::Zero()};
+  Vec2 qdot{Vec2::Zero()};
+  plant::RefSample ref;
+  plant::Masses masses;            ///< True m(t) (oracles only).
+  Vec2 friction{Vec2::Zero()};     ///< True F(q̇) the plant applies now (oracles only).
+  /// sgn(s_i) held as a mode by the simulator, used when the robust switch is kSign.
+  Vec2 robust_sign{Vec2::Ones()};
+};
+
+struct ControlOutput {
+  Vec2 tau{Vec2::Zero()};  ///< Joint torques [N·m].
+  Vec2 s{Vec2::Zero()};    ///< Sliding variable (or the baseline's error surface) [rad/s].
+};
+
+/// A feedback law τ = κ(t, q, q̇, x) with internal states x (the adaptive weights), ẋ = ψ(...).
+/// Immutable after construction and free of hidden state: x is part of the ODE state, which the
+/// simulator owns; the controller reads x and writes ẋ. Public non-virtual Calc() checks sizes and
+/// calls the private DoCalc() (Drake's pattern). Thread-safe: many runs may share one controller.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
+
+  const std::string& name() const { return name_; }
+  /// Number of internal states x (2n for an RBF network with n neurons).
+  int num_states() const { return num_states_; }
+  /// Switching function of the robust term; kSign asks the simulator to hold sgn(s) as a mode.
+  core::SwitchKind robust_switch() const { return robust_switch_; }
+
+  /// τ and s at the input; ẋ into xdot. Throws std::invalid_argument on size mismatch.
+  void Calc(const ControlInput& in, std::span<const double> x, std::span<double> xdot,
+            ControlOutput* out) const;
+  /// The sliding variable alone (for switching events and metrics).
+  Vec2 CalcSurface(const ControlInput& in) const { return DoCalcSurface(in); }
+  /// x(0).
+  void SetInitialStates(std::span<double> x) const;
+
+ protected:
+  Controller(std::string name, int num_states, core::SwitchKind robust_switch);
+
+ private:
+  virtual void DoCalc(const ControlInput& in, std::span<const double> x, std::span<double> xdot,
+                      ControlOutput* out) const = 0;
+  virtual Vec2 DoCalcSurface(const ControlInput& in) const = 0;
+  virtual void DoSetInitialStates(std::span<double> x) const;
+
+  std::string name_;
+  int num_states_;
+  core::SwitchKind robust_switch_;
+};
+
+}  // namespace smclab::control

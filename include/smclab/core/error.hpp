@@ -1,0 +1,29 @@
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace smclab::core {
+
+/// A bad input: a configuration key, its value and what is allowed. The message is one line,
+/// "key 'controller.phi' = '1.5': must be in (0, 1) for the terminal surface", ready to print.
+class ConfigError : public std::invalid_argument {
+ public:
+  ConfigError(std::string key, std::string value, std::string allowed);
+  const std::string& key() const { return key_; }
+  const std::string& value() const { return value_; }
+  const std::string& allowed() const { return allowed_; }
+
+ private:
+  std::string key_;
+  std::string value_;
+  std::string allowed_;
+};
+
+/// A bad input that is not a key (an unreadable file, a malformed table): one line of text.
+class InputError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+}  // namespace smclab::core

@@ -1,0 +1,47 @@
+#pragma once
+
+#include <array>
+
+#include "smclab/core/config.hpp"
+#include "smclab/sim/trajectory.hpp"
+
+namespace smclab::metrics {
+
+/// Where and how the metrics look (DESIGN §4). Every number is reported with these.
+struct MetricsOptions {
+  double window_start{2.0};  ///< The "after transient" window is [window_start, T] [s].
+  double settle_tol{0.01};   ///< Settling: |e_i| stays below this [rad].
+  double hf_cutoff{5.0};     ///< High-frequency energy ratio: share of τ's energy above [Hz].
+};
+
+/// Per-joint metrics over the output grid t_k, k = 1..N.
+struct JointMetrics {
+  double rms{0};               ///< sqrt((1/N) Σ e_k²), k = 1..N: the paper's RMS.
+  double rms_window{0};        ///< RMS over the window [window_start, T].
+  double max_abs_e{0};         ///< max |e_k| over the run [rad].
+  double max_abs_e_window{0};  ///< max |e_k| over the window [rad].
+  double settling_time{0};     ///< First t after which |e| < settle_tol for good; NaN if never.
+  double peak_tau{0};          ///< max |τ_k| over the run [N·m].
+  double tv_per_s{0};          ///< Chattering: Σ|τ_{k+1} − τ_k| / window length, [N·m/s].
+  double hf_ratio{0};          ///< Chattering: energy of (τ − mean τ) above hf_cutoff / total.
+  double switch_rate{0};       ///< Sign changes of s per second on the grid, in the window [1/s].
+};
+
+struct Metrics {
+  std::array<JointMetrics, 2> joint;
+  double effort{0};          ///< ∫ τᵀτ dt over the run (trapezoid) [N²·m²·s].
+  double duration{0};        ///< T covered by the trajectory [s].
+  double window_start{0};    ///< Effective window start [s].
+  double window_length{0};   ///< [s]
+  double dt{0};              ///< Grid spacing [s]; switch_rate can't see above 1/(2 dt).
+  MetricsOptions options;
+};
+
+/// Metrics of a trajectory with at least two grid points (throws std::invalid_argument
+/// otherwise). A window that starts past the end is clamped to the last two points.
+Metrics ComputeMetrics(const sim::Trajectory& traj, const MetricsOptions& options);
+
+void RegisterMetricsParams(core::ParamRegistry* registry);
+MetricsOptions MetricsOptionsFromConfig(const core::Config& config);
+
+}  // namespace smclab::metrics

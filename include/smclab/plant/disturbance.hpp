@@ -1,0 +1,51 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "smclab/core/types.hpp"
+
+namespace smclab::plant {
+
+/// How the bounded random torque τ_d between samples is shaped. The paper gives only the bound
+/// |τ_d,i| <= 1 (Table 2); the shape and the rate are our assumption (DESIGN §1).
+enum class DisturbanceKind {
+  kOff,     ///< τ_d ≡ 0.
+  kHeld,    ///< Zero-order hold: sample k on [k/rate, (k+1)/rate) (Simulink's Random Number).
+  kLinear,  ///< Piecewise linear between samples k and k+1.
+};
+
+struct DisturbanceParams {
+  DisturbanceKind kind{DisturbanceKind::kHeld};
+  double bound{1.0};       ///< |τ_d,i| <= bound [N·m], Table 2.
+  double rate{10.0};       ///< Samples per second [Hz]; 10 Hz is Simulink's 0.1 s default.
+  std::uint64_t seed{1};   ///< Seed of the counter-based generator.
+  void Validate() const;   ///< Throws core::ConfigError naming the key.
+};
+
+DisturbanceKind ParseDisturbanceKind(const std::string& key, const std::string& value);
+const char* ToString(DisturbanceKind kind);
+
+/// Seeded bounded uniform noise, sample k per joint i uniform in [−bound, bound]. Immutable; a
+/// value is a pure function of (seed, k, t), so runs are reproducible bit for bit. The sample
+/// instants k/rate (k >= 1) are breakpoints: the simulator stops there and integrates each
+/// interval with its own index k.
+class Disturbance {
+ public:
+  explicit Disturbance(const DisturbanceParams& params);
+  const DisturbanceParams& params() const { return params_; }
+  bool has_breakpoints() const { return params_.kind != DisturbanceKind::kOff; }
+  /// Time of breakpoint k (k >= 1): k/rate.
+  double BreakTime(long k) const { return static_cast<double>(k) / params_.rate; }
+  /// Sample k, each component in [−bound, bound].
+  Vec2 Sample(long k) const;
+  /// τ_d at time t on interval k (t in [k/rate, (k+1)/rate], extrapolated slightly outside).
+  Vec2 At(double t, long k) const;
+  /// Interval that holds t (right-continuous), for callers that have no segment index.
+  long IntervalAt(double t) const;
+
+ private:
+  DisturbanceParams params_;
+};
+
+}  // namespace smclab::plant

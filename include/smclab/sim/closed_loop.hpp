@@ -1,0 +1,74 @@
+#pragma once
+
+#include <array>
+
+#include "smclab/control/controller.hpp"
+#include "smclab/plant/scenario.hpp"
+
+namespace smclab::sim {
+
+/// Switches that can be held as a mode: sgn(s_1), sgn(s_2) of the robust term and sgn(q̇_1),
+/// sgn(q̇_2) of Coulomb friction.
+enum Channel : int { kRobust1 = 0, kRobust2 = 1, kCoulomb1 = 2, kCoulomb2 = 3, kNumChannels = 4 };
+
+/// Discrete state, constant over one integration segment: the disturbance interval, the mass
+/// profile piece, the held signs and, in sampled-data mode, the held torque. The right-hand side
+/// reads it and never derives it from t, so a jump at a breakpoint can't leak into the segment
+/// before it (CVODE evaluates the RHS at the segment's end point too).
+struct SegmentState {
+  long noise_k{0};
+  int mass_piece{0};
+  /// Held sgn values: ±1; a Coulomb switch is 0 while its joint sticks (q̇_i ≡ 0).
+  std::array<double, kNumChannels> mode{1.0, 1.0, 1.0, 1.0};
+  std::array<bool, kNumChannels> locked{};                     ///< Within a minimum dwell.
+  Vec2 tau_held{Vec2::Zero()};                                 ///< Sampled-data torque.
+};
+
+/// One instant of the closed loop, as recorded on the output grid.
+struct LoopSample {
+  control::ControlOutput control;
+  plant::RefSample ref;
+  plant::Masses masses;
+  Vec2 tau_d{Vec2::Zero()};
+};
+
+/// The closed-loop ODE z = [q, q̇, x], x = controller states (vec Ŵ), DESIGN §3:
+///   q̈ = M⁻¹(τ − V_m q̇ − G − F − τ_d),  ẋ = controller's law,
+/// τ from the controller (continuous mode) or held (sampled mode). Immutable; per-segment data
+/// comes in a SegmentState. Allocation-free.
+class ClosedLoop {
+ public:
+  ClosedLoop(const plant::Scenario& scenario, const control::Controller& controller,
+             bool sampled);
+
+  int num_states() const { return 4 + controller_->num_states(); }
+  const plant::Scenario& scenario() const { return *scenario_; }
+  const control::Controller& controller() const { return *controller_; }
+  bool sampled() const { return sampled_; }
+
+  /// Is switch c an exact sign held as a mode (and so needs a root function)?
+  bool IsHeld(int c) const { return held_[c]; }
+
+  void SetInitialState(double* z) const;
+  /// The controller's view of the state (true masses and friction included for oracles).
+  control::ControlInput MakeInput(double t, const double* z, const SegmentState& seg) const;
+  /// ż. Returns false when ż is not finite.
+  bool CalcRhs(double t, const double* z, const SegmentState& seg, double* zdot) const;
+  /// The value whose sign switch c takes: s_i or q̇_i.
+  double SwitchValue(int c, double t, const double* z) const;
+  /// Coulomb torque that holds joint i still, with the joints stuck as seg says (joint i
+  /// counted as stuck whatever seg says). The joint sticks while its magnitude is <= F_c.
+  double StickTorque(int joint, double t, const double* z, const SegmentState& seg) const;
+  double coulomb_limit() const { return scenario_->arm.params().Fc; }
+  /// Controller output and what goes with it, at one instant (recording, sampling).
+  LoopSample CalcSample(double t, const double* z, const SegmentState& seg,
+                        double* xdot_out) const;
+
+ private:
+  const plant::Scenario* scenario_;
+  const control::Controller* controller_;
+  bool sampled_;
+  std::array<bool, kNumChannels> held_{};
+};
+
+}  // namespace smclab::sim

@@ -1,0 +1,50 @@
+#pragma once
+
+#include <string>
+
+#include "smclab/core/config.hpp"
+
+namespace smclab::sim {
+
+/// CVODE settings (SUNDIALS 6). BDF is solved with Newton and a dense direct linear solver with a
+/// difference-quotient Jacobian; Adams with fixed-point iteration (non-stiff).
+struct CvodeOptions {
+  enum class Method { kBdf, kAdams };
+  Method method{Method::kBdf};
+  double rtol{1e-6};     ///< Relative tolerance.
+  double atol{1e-8};     ///< Absolute tolerance, every state.
+  double max_step{0.0};  ///< Largest step [s]; 0 = no limit.
+  long max_steps{5000};  ///< Largest number of steps between two outputs (CVODE's mxstep).
+  int max_order{0};      ///< 0 = CVODE's default (5 for BDF, 12 for Adams).
+  /// False with the reason (field, value, allowed) when a value is out of range.
+  bool IsValid(std::string* why) const;
+};
+
+/// Guards for exact signs held as modes (DESIGN §3): a hysteresis band on every switch and a
+/// minimum dwell, so that ideal sliding cannot stall the run, and an event budget.
+struct SwitchGuard {
+  double hysteresis{1e-3};  ///< Mode +1 flips when the switched value falls below −δ [rad/s].
+  double dwell{0.0};        ///< Minimum time between two flips of one switch [s].
+  long max_events{200000};  ///< Run fails ("Zeno or chattering budget") past this many events.
+};
+
+struct SimOptions {
+  enum class Mode { kContinuous, kSampled };
+  double t_final{20.0};  ///< T [s]; the paper's 20 s.
+  double dt_out{1e-3};   ///< Output grid spacing [s]; metrics use this grid only.
+  Mode mode{Mode::kContinuous};
+  double Ts{1e-3};       ///< Controller sample time for Mode::kSampled [s].
+  double blowup{1e6};    ///< A state entry beyond ±blowup ends the run as failed.
+  CvodeOptions cvode;
+  SwitchGuard guard;
+  bool IsValid(std::string* why) const;
+};
+
+void RegisterSimParams(core::ParamRegistry* registry);
+/// Throws ConfigError naming the key.
+SimOptions SimOptionsFromConfig(const core::Config& config);
+
+const char* ToString(CvodeOptions::Method method);
+const char* ToString(SimOptions::Mode mode);
+
+}  // namespace smclab::sim

@@ -1,0 +1,41 @@
+#pragma once
+
+#include <string>
+
+#include "smclab/control/controller.hpp"
+#include "smclab/plant/scenario.hpp"
+#include "smclab/sim/cvode_handles.hpp"
+#include "smclab/sim/options.hpp"
+#include "smclab/sim/trajectory.hpp"
+
+namespace smclab::sim {
+
+/// How a run ended. A failed run is a result, not an exception: the tuner scores it.
+struct IntegrationSummary {
+  bool ok{false};
+  /// "ok", "cvode-failure", "non-finite", "blow-up", "zeno", "event-budget".
+  std::string status;
+  int flag{0};           ///< CVODE's last return flag.
+  std::string message;   ///< Why it failed, with the time; empty when ok.
+  double t_end{0.0};     ///< Time reached [s].
+  SolverStats stats;
+};
+
+struct SimulationResult {
+  Trajectory trajectory;  ///< Up to t_end; complete when summary.ok.
+  IntegrationSummary summary;
+};
+
+/// Integrates the closed loop from t = 0 to options.t_final with CVODE, recording on the
+/// output grid. Discontinuities are never stepped across (DESIGN §3):
+///  - exact signs (robust term with controller switching "sign", Coulomb friction with
+///    plant.coulomb = sign) are held as modes; CVodeRootInit locates where the switched value
+///    leaves the hysteresis band, the mode flips and CVODE is re-initialised;
+///  - disturbance samples, mass-profile breakpoints, the end of a dwell and controller samples
+///    are stop times (CVodeSetStopTime) followed by a re-initialisation.
+/// Throws std::invalid_argument for invalid options (bad input); integration trouble is
+/// reported in the summary.
+SimulationResult Simulate(const plant::Scenario& scenario, const control::Controller& controller,
+                          const SimOptions& options);
+
+}  // namespace smclab::sim

@@ -1,0 +1,182 @@
+// smclab command-line interface: simulate, list. Exit codes: 0 success, 2 bad input (nothing
+// written), 3 the run failed (outputs written and marked failed), 1 internal error.
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "smclab/control/presets.hpp"
+#include "smclab/core/atomic_file.hpp"
+#include "smclab/core/error.hpp"
+#include "smclab/exp/run.hpp"
+
+namespace po = boost::program_options;
+using namespace smclab;
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitRunFailed = 3;
+
+const char* kUsage =
+    "smclab - sliding-mode control workbench for robot manipulators\n"
+    "\n"
+    "usage: smclab <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  simulate   run one closed-loop simulation, write timeseries.csv and metrics.json\n"
+    "  list       list the controller presets and their defaults\n"
+    "\n"
+    "  smclab <command> --help   options of a command\n"
+    "\n"
+    "exit codes: 0 ok, 2 bad input (nothing written), 3 run failed (outputs marked failed),\n"
+    "            1 internal error\n";
+
+void PrintKeys(std::ostream& os) {
+  os << "configuration keys (INI: [section] then name = value; --set section.name=value):\n";
+  std::string section;
+  for (const auto& spec : exp::AllParams().specs()) {
+    const std::string sec = spec.key.substr(0, spec.key.find('.'));
+    if (sec != section) {
+      os << "\n  [" << sec << "]\n";
+      section = sec;
+    }
+    os << "  " << spec.key << " = " << (spec.default_value.empty() ? "''" : spec.default_value)
+       << "  [" << spec.unit << "]\n      " << spec.help << "\n";
+  }
+  os << "\npresets set controller.* defaults first; see smclab list.\n";
+}
+
+int Simulate(int argc, char** argv) {
+  po::options_description opts("smclab simulate options");
+  std::string controller, out;
+  std::vector<std::string> configs, sets;
+  opts.add_options()("help,h", "show this help and every configuration key")(
+      "controller,c", po::value(&controller), "preset name (smclab list)")(
+      "config", po::value(&configs)->composing(),
+      "INI file; several merge in order, later wins")(
+      "set", po::value(&sets)->composing(), "key=value, applied after every --config")(
+      "out,o", po::value(&out), "output folder (created if missing)")(
+      "quiet,q", "print nothing on success");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "smclab simulate: error: " << e.what() << " (smclab simulate --help)\n";
+    return kExitBadInput;
+  }
+  if (vm.count("help")) {
+    std::cout << "usage: smclab simulate --controller NAME [--config FILE.ini ...] "
+                 "[--set key=value ...] --out DIR\n\n"
+              << opts << "\n";
+    PrintKeys(std::cout);
+    return kExitOk;
+  }
+  if (controller.empty()) {
+    std::cerr << "smclab simulate: error: --controller is required (one of the presets in "
+                 "smclab list)\n";
+    return kExitBadInput;
+  }
+  if (out.empty()) {
+    std::cerr << "smclab simulate: error: --out is required (an output folder)\n";
+    return kExitBadInput;
+  }
+  core::Config config(exp::AllParams());
+  exp::RunSetup setup;
+  try {
+    config = exp::ResolveConfig(controller, configs, sets);
+    setup = exp::BuildRun(config);
+    core::PrepareOutputDir(out);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "smclab simulate: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const exp::RunResult result = exp::Execute(setup);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  try {
+    core::WriteFileAtomic(out + "/timeseries.csv", result.sim.trajectory.ToCsv());
+    core::WriteFileAtomic(out + "/metrics.json", exp::MetricsJson(config, setup, result));
+  } catch (const std::exception& e) {
+    std::cerr << "smclab simulate: error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  const auto& sum = result.sim.summary;
+  if (!vm.count("quiet") || !sum.ok) {
+    std::printf("controller %s: %s (t_end = %.6g s, wall %.1f ms)\n",
+                setup.controller->name().c_str(), sum.status.c_str(), sum.t_end, wall * 1e3);
+    if (!sum.ok) std::printf("  reason: %s\n", sum.message.c_str());
+    if (result.has_metrics) {
+      const auto& m = result.metrics;
+      std::printf("  RMS e [rad]          link1 %.6g  link2 %.6g   (paper's RMS, whole run)\n",
+                  m.joint[0].rms, m.joint[1].rms);
+      std::printf("  RMS e, t >= %g s     link1 %.6g  link2 %.6g\n", m.window_start,
+                  m.joint[0].rms_window, m.joint[1].rms_window);
+      std::printf("  settling (|e|<%g)   link1 %.4g s  link2 %.4g s\n", m.options.settle_tol,
+                  m.joint[0].settling_time, m.joint[1].settling_time);
+      std::printf("  TV(tau)/s [N*m/s]    link1 %.6g  link2 %.6g   (t >= %g s)\n",
+                  m.joint[0].tv_per_s, m.joint[1].tv_per_s, m.window_start);
+      std::printf("  HF ratio (> %g Hz)   link1 %.4g  link2 %.4g\n", m.options.hf_cutoff,
+                  m.joint[0].hf_ratio, m.joint[1].hf_ratio);
+      std::printf("  peak |tau| [N*m]     link1 %.6g  link2 %.6g;  effort %.6g N^2 m^2 s\n",
+                  m.joint[0].peak_tau, m.joint[1].peak_tau, m.effort);
+    }
+    const auto& st = sum.stats;
+    std::printf("  solver %s/%s: %ld steps, %ld RHS (+%ld Jacobian DQ), %ld Jacobians, %ld "
+                "error-test and %ld Newton failures, %ld events, %ld restarts\n",
+                sim::ToString(setup.sim.cvode.method), sim::ToString(setup.sim.mode), st.steps,
+                st.rhs_evals, st.jac_rhs_evals, st.jac_evals, st.err_test_fails,
+                st.nonlin_conv_fails, st.events, st.restarts);
+    std::printf("  wrote %s/timeseries.csv, %s/metrics.json\n", out.c_str(), out.c_str());
+  }
+  return sum.ok ? kExitOk : kExitRunFailed;
+}
+
+int List(int argc, char** argv) {
+  if (argc > 1) {
+    const std::string a = argv[1];
+    if (a == "--help" || a == "-h") {
+      std::cout << "usage: smclab list\n  the controller presets and the controller.* values "
+                   "each sets\n";
+      return kExitOk;
+    }
+    std::cerr << "smclab list: error: unexpected argument '" << a << "' (takes none)\n";
+    return kExitBadInput;
+  }
+  for (const auto& p : control::Presets()) {
+    std::cout << p.name << "\n  " << p.description << "\n";
+    for (const auto& [k, v] : p.values) std::cout << "    " << k << " = " << v << "\n";
+  }
+  std::cout << "\nevery other key keeps its default (smclab simulate --help)\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    if (argc < 2) {
+      std::cerr << kUsage;
+      return kExitBadInput;
+    }
+    const std::string cmd = argv[1];
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+      std::cout << kUsage;
+      return kExitOk;
+    }
+    if (cmd == "simulate") return Simulate(argc - 1, argv + 1);
+    if (cmd == "list") return List(argc - 1, argv + 1);
+    std::cerr << "smclab: error: unknown command '" << cmd
+              << "' (one of simulate, list; smclab --help)\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "smclab: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}

@@ -1,0 +1,196 @@
+#include "smclab/core/config.hpp"
+
+#include <boost/program_options/parsers.hpp>
+#include <boost/program_options/options_description.hpp>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "smclab/core/error.hpp"
+
+namespace smclab::core {
+
+void ParamRegistry::Add(ParamSpec spec) {
+  if (index_.count(spec.key) != 0) throw std::logic_error("duplicate parameter " + spec.key);
+  index_.emplace(spec.key, specs_.size());
+  specs_.push_back(std::move(spec));
+}
+
+const ParamSpec* ParamRegistry::Find(std::string_view key) const {
+  auto it = index_.find(key);
+  return it == index_.end() ? nullptr : &specs_[it->second];
+}
+
+bool Range::Contains(double x) const {
+  const bool lo_ok = lo_open ? x > lo : x >= lo;
+  const bool hi_ok = hi_open ? x < hi : x <= hi;
+  return lo_ok && hi_ok;
+}
+
+namespace {
+std::string Num(double x) {
+  std::ostringstream os;
+  os << x;
+  return os.str();
+}
+std::string Trim(std::string_view s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string_view::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return std::string(s.substr(b, e - b + 1));
+}
+}  // namespace
+
+std::string Range::Describe() const {
+  const bool has_lo = lo > -1e308;
+  const bool has_hi = hi < 1e308;
+  if (has_lo && has_hi) {
+    return std::string("a number in ") + (lo_open ? "(" : "[") + Num(lo) + ", " + Num(hi) +
+           (hi_open ? ")" : "]");
+  }
+  if (has_lo) return std::string("a number ") + (lo_open ? "> " : ">= ") + Num(lo);
+  if (has_hi) return std::string("a number ") + (hi_open ? "< " : "<= ") + Num(hi);
+  return "a finite number";
+}
+
+std::optional<double> ParseDouble(std::string_view text) {
+  const std::string t = Trim(text);
+  if (t.empty()) return std::nullopt;
+  const char* first = t.data();
+  if (*first == '+') ++first;
+  double x = 0.0;
+  auto [ptr, ec] = std::from_chars(first, t.data() + t.size(), x);
+  if (ec != std::errc() || ptr != t.data() + t.size() || !std::isfinite(x)) return std::nullopt;
+  return x;
+}
+
+Config::Config(const ParamRegistry& registry) : registry_(&registry) {
+  for (const ParamSpec& spec : registry.specs()) {
+    values_[spec.key] = spec.default_value;
+    origins_[spec.key] = "default";
+  }
+}
+
+void Config::Set(const std::string& key, const std::string& value, const std::string& origin) {
+  if (registry_->Find(key) == nullptr) {
+    throw ConfigError(key, value, "unknown key (smclab simulate --help lists every key)");
+  }
+  values_[key] = Trim(value);
+  origins_[key] = origin;
+}
+
+void Config::MergeIniFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("config file '" + path + "': cannot be opened for reading");
+  namespace po = boost::program_options;
+  po::options_description none;
+  po::parsed_options parsed(&none);
+  try {
+    parsed = po::parse_config_file(in, none, /*allow_unregistered=*/true);
+  } catch (const po::error& e) {
+    throw InputError("config file '" + path + "': " + e.what());
+  }
+  std::set<std::string> seen;
+  for (const auto& opt : parsed.options) {
+    const std::string& key = opt.string_key;
+    const std::string value = opt.value.empty() ? std::string() : opt.value.front();
+    if (!seen.insert(key).second) {
+      throw ConfigError(key, value, "given twice in config file '" + path + "'");
+    }
+    if (registry_->Find(key) == nullptr) {
+      throw ConfigError(key, value,
+                        "unknown key in config file '" + path +
+                            "' (smclab simulate --help lists every key)");
+    }
+    Set(key, value, path);
+  }
+}
+
+void Config::MergeAssignment(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError("--set", assignment, "must be key=value, e.g. --set solver.rtol=1e-8");
+  }
+  Set(Trim(assignment.substr(0, eq)), assignment.substr(eq + 1), "--set");
+}
+
+const std::string& Config::GetString(const std::string& key) const {
+  auto it = values_.find(key);
+  if (it == values_.end()) throw std::logic_error("unregistered key read: " + key);
+  return it->second;
+}
+
+const std::string& Config::Origin(const std::string& key) const {
+  auto it = origins_.find(key);
+  if (it == origins_.end()) throw std::logic_error("unregistered key read: " + key);
+  return it->second;
+}
+
+double Config::GetDouble(const std::string& key, const Range& range) const {
+  const std::string& v = GetString(key);
+  const auto x = ParseDouble(v);
+  if (!x) throw ConfigError(key, v, "must be " + range.Describe());
+  if (!range.Contains(*x)) throw ConfigError(key, v, "must be " + range.Describe());
+  return *x;
+}
+
+int Config::GetInt(const std::string& key, int lo, int hi) const {
+  const std::string& v = GetString(key);
+  const std::string t = Trim(v);
+  int x = 0;
+  auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
+  if (t.empty() || ec != std::errc() || ptr != t.data() + t.size() || x < lo || x > hi) {
+    throw ConfigError(key, v,
+                      "must be an integer in [" + std::to_string(lo) + ", " +
+                          std::to_string(hi) + "]");
+  }
+  return x;
+}
+
+bool Config::GetBool(const std::string& key) const {
+  const std::string& v = GetString(key);
+  if (v == "true" || v == "1" || v == "yes" || v == "on") return true;
+  if (v == "false" || v == "0" || v == "no" || v == "off") return false;
+  throw ConfigError(key, v, "must be true or false");
+}
+
+std::vector<double> Config::GetList(const std::string& key, const Range& range) const {
+  const std::string& v = GetString(key);
+  std::vector<double> out;
+  if (Trim(v).empty()) return out;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = v.find(',', start);
+    const std::string item = v.substr(start, comma == std::string::npos ? std::string::npos
+                                                                         : comma - start);
+    const auto x = ParseDouble(item);
+    if (!x || !range.Contains(*x)) {
+      throw ConfigError(key, v, "must be a comma-separated list of " + range.Describe() + "s");
+    }
+    out.push_back(*x);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+Vec2 Config::GetVec2(const std::string& key, const Range& range) const {
+  const std::string& v = GetString(key);
+  std::vector<double> xs;
+  try {
+    xs = GetList(key, range);
+  } catch (const ConfigError&) {
+    throw ConfigError(key, v, "must be one value or two comma-separated values, each " +
+                                  range.Describe());
+  }
+  if (xs.size() == 1) return Vec2(xs[0], xs[0]);
+  if (xs.size() == 2) return Vec2(xs[0], xs[1]);
+  throw ConfigError(key, v,
+                    "must be one value (both joints) or two comma-separated values, each " +
+                        range.Describe());
+}
+
+}  // namespace smclab::core

@@ -1,0 +1,80 @@
+#include "smclab/core/csv.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "smclab/core/config.hpp"
+#include "smclab/core/error.hpp"
+
+namespace smclab::core {
+
+namespace {
+std::vector<std::string> SplitComma(const std::string& line) {
+  std::vector<std::string> out;
+  std::string item;
+  std::istringstream is(line);
+  while (std::getline(is, item, ',')) out.push_back(item);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+std::string Strip(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+std::string Join(const std::vector<std::string>& v) {
+  std::string out;
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? "," : "") + v[i];
+  return out;
+}
+}  // namespace
+
+NumericTable ReadNumericCsv(const std::string& path,
+                            const std::vector<std::string>& expected_header) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("table '" + path + "': cannot be opened for reading");
+  NumericTable table;
+  std::string line;
+  int line_no = 0;
+  bool have_header = false;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string stripped = Strip(line);
+    if (stripped.empty() || stripped[0] == '#') continue;
+    if (line.find('\0') != std::string::npos) {
+      throw InputError("table '" + path + "' line " + std::to_string(line_no) +
+                       ": binary data, expected text");
+    }
+    std::vector<std::string> cells = SplitComma(stripped);
+    for (auto& c : cells) c = Strip(c);
+    if (!have_header) {
+      if (cells != expected_header) {
+        throw InputError("table '" + path + "' line " + std::to_string(line_no) +
+                         ": header must be '" + Join(expected_header) + "', got '" + stripped +
+                         "'");
+      }
+      table.header = cells;
+      have_header = true;
+      continue;
+    }
+    if (cells.size() != expected_header.size()) {
+      throw InputError("table '" + path + "' line " + std::to_string(line_no) + ": expected " +
+                       std::to_string(expected_header.size()) + " values, got " +
+                       std::to_string(cells.size()));
+    }
+    std::vector<double> row;
+    for (const auto& c : cells) {
+      const auto x = ParseDouble(c);
+      if (!x) {
+        throw InputError("table '" + path + "' line " + std::to_string(line_no) + ": '" + c +
+                         "' is not a finite number");
+      }
+      row.push_back(*x);
+    }
+    table.rows.push_back(std::move(row));
+  }
+  if (!have_header) throw InputError("table '" + path + "': empty, expected a header line");
+  return table;
+}
+
+}  // namespace smclab::core

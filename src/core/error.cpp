@@ -1,0 +1,13 @@
+#include "smclab/core/error.hpp"
+
+#include <utility>
+
+namespace smclab::core {
+
+ConfigError::ConfigError(std::string key, std::string value, std::string allowed)
+    : std::invalid_argument("key '" + key + "' = '" + value + "': " + allowed),
+      key_(std::move(key)),
+      value_(std::move(value)),
+      allowed_(std::move(allowed)) {}
+
+}  // namespace smclab::core

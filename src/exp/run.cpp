@@ -1,0 +1,121 @@
+#include "smclab/exp/run.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "smclab/control/presets.hpp"
+#include "smclab/core/switching.hpp"
+
+namespace smclab::exp {
+
+const core::ParamRegistry& AllParams() {
+  static const core::ParamRegistry registry = [] {
+    core::ParamRegistry r;
+    plant::RegisterPlantParams(&r);
+    control::RegisterControlParams(&r);
+    sim::RegisterSimParams(&r);
+    metrics::RegisterMetricsParams(&r);
+    return r;
+  }();
+  return registry;
+}
+
+core::Config ResolveConfig(const std::string& preset, const std::vector<std::string>& files,
+                           const std::vector<std::string>& assignments) {
+  core::Config config(AllParams());
+  control::ApplyPreset(control::FindPreset(preset), &config);
+  for (const auto& f : files) config.MergeIniFile(f);
+  for (const auto& a : assignments) config.MergeAssignment(a);
+  return config;
+}
+
+RunSetup BuildRun(const core::Config& config) {
+  RunSetup setup{plant::ScenarioFromConfig(config), nullptr, sim::SimOptionsFromConfig(config),
+                 metrics::MetricsOptionsFromConfig(config)};
+  setup.controller = control::ControllerFromConfig(config, setup.scenario);
+  return setup;
+}
+
+RunResult Execute(const RunSetup& setup) {
+  RunResult r;
+  r.sim = sim::Simulate(setup.scenario, *setup.controller, setup.sim);
+  if (r.sim.trajectory.size() >= 2) {
+    r.metrics = metrics::ComputeMetrics(r.sim.trajectory, setup.metrics);
+    r.has_metrics = true;
+  }
+  return r;
+}
+
+namespace {
+nlohmann::ordered_json Num(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+}
+}  // namespace
+
+std::string MetricsJson(const core::Config& config, const RunSetup& setup,
+                        const RunResult& result) {
+  using nlohmann::ordered_json;
+  const sim::IntegrationSummary& s = result.sim.summary;
+  ordered_json j;
+  j["smclab"] = "simulate";
+  j["status"] = s.status;
+  j["ok"] = s.ok;
+  j["message"] = s.message;
+  j["t_end"] = s.t_end;
+  j["complete"] = s.ok;
+  j["controller"] = setup.controller->name();
+  j["seed"] = config.GetString("noise.seed");
+  if (result.has_metrics) {
+    const metrics::Metrics& m = result.metrics;
+    ordered_json mj;
+    mj["window"] = {{"start", m.window_start}, {"end", m.window_start + m.window_length},
+                    {"length", m.window_length}};
+    mj["hf_cutoff_hz"] = m.options.hf_cutoff;
+    mj["settle_tol_rad"] = m.options.settle_tol;
+    mj["grid_dt"] = m.dt;
+    mj["duration"] = m.duration;
+    mj["effort"] = m.effort;
+    for (int i = 0; i < 2; ++i) {
+      const metrics::JointMetrics& jm = m.joint[i];
+      ordered_json q;
+      q["rms"] = jm.rms;
+      q["rms_window"] = jm.rms_window;
+      q["max_abs_e"] = jm.max_abs_e;
+      q["max_abs_e_window"] = jm.max_abs_e_window;
+      q["settling_time"] = Num(jm.settling_time);
+      q["peak_tau"] = jm.peak_tau;
+      q["tv_per_s"] = jm.tv_per_s;
+      q["hf_ratio"] = jm.hf_ratio;
+      q["switch_rate"] = jm.switch_rate;
+      mj["joint" + std::to_string(i + 1)] = q;
+    }
+    j["metrics"] = mj;
+  } else {
+    j["metrics"] = nullptr;
+  }
+  const sim::SolverStats& st = s.stats;
+  j["solver"] = {{"method", sim::ToString(setup.sim.cvode.method)},
+                 {"mode", sim::ToString(setup.sim.mode)},
+                 {"steps", st.steps},
+                 {"rhs_evals", st.rhs_evals},
+                 {"jac_rhs_evals", st.jac_rhs_evals},
+                 {"jac_evals", st.jac_evals},
+                 {"lin_setups", st.lin_setups},
+                 {"err_test_fails", st.err_test_fails},
+                 {"nonlin_iters", st.nonlin_iters},
+                 {"nonlin_conv_fails", st.nonlin_conv_fails},
+                 {"root_evals", st.root_evals},
+                 {"restarts", st.restarts},
+                 {"events", st.events},
+                 {"events_robust", st.events_robust},
+                 {"events_coulomb", st.events_coulomb},
+                 {"last_flag", s.flag}};
+  ordered_json cfg = ordered_json::object();
+  for (const auto& [k, v] : config.values()) {
+    cfg[k] = {{"value", v}, {"origin", config.Origin(k)}};
+  }
+  j["config"] = cfg;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace smclab::exp

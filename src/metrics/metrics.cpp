@@ -1,0 +1,116 @@
+#include "smclab/metrics/metrics.hpp"
+
+#include <unsupported/Eigen/FFT>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+namespace smclab::metrics {
+
+namespace {
+
+double HighFrequencyRatio(const std::vector<double>& x, double dt, double cutoff) {
+  const std::size_t n = x.size();
+  if (n < 4) return 0.0;
+  double mean = 0.0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(n);
+  std::vector<double> centred(n);
+  for (std::size_t k = 0; k < n; ++k) centred[k] = x[k] - mean;
+  Eigen::FFT<double> fft;
+  std::vector<std::complex<double>> spec;
+  fft.fwd(spec, centred);
+  double total = 0.0, high = 0.0;
+  for (std::size_t k = 1; k <= n / 2; ++k) {
+    const double f = static_cast<double>(k) / (static_cast<double>(n) * dt);
+    const double e = std::norm(spec[k]);
+    total += e;
+    if (f > cutoff) high += e;
+  }
+  return total > 0.0 ? high / total : 0.0;
+}
+
+}  // namespace
+
+Metrics ComputeMetrics(const sim::Trajectory& traj, const MetricsOptions& opt) {
+  const std::size_t n = traj.size();
+  if (n < 2) throw std::invalid_argument("metrics need at least two grid points");
+  Metrics m;
+  m.options = opt;
+  m.duration = traj.t.back() - traj.t.front();
+  m.dt = traj.t[1] - traj.t[0];
+  std::size_t w0 = 0;
+  while (w0 < n && traj.t[w0] < opt.window_start - 1e-12) ++w0;
+  if (w0 + 2 > n) w0 = n - 2;
+  m.window_start = traj.t[w0];
+  m.window_length = traj.t.back() - traj.t[w0];
+
+  for (int i = 0; i < 2; ++i) {
+    JointMetrics& jm = m.joint[i];
+    double sum = 0.0, sum_w = 0.0;
+    std::size_t last_out = n;  // last k with |e| >= settle_tol
+    for (std::size_t k = 0; k < n; ++k) {
+      const double e = traj.e(k)[i];
+      const double ae = std::abs(e);
+      if (k >= 1) sum += e * e;
+      if (k >= w0 && k >= 1) sum_w += e * e;
+      jm.max_abs_e = std::max(jm.max_abs_e, ae);
+      if (k >= w0) jm.max_abs_e_window = std::max(jm.max_abs_e_window, ae);
+      if (ae >= opt.settle_tol) last_out = k;
+      jm.peak_tau = std::max(jm.peak_tau, std::abs(traj.tau[k][i]));
+    }
+    jm.rms = std::sqrt(sum / static_cast<double>(n - 1));
+    jm.rms_window = std::sqrt(sum_w / static_cast<double>(n - std::max<std::size_t>(w0, 1)));
+    if (last_out == n) {
+      jm.settling_time = traj.t.front();
+    } else if (last_out + 1 < n) {
+      jm.settling_time = traj.t[last_out + 1];
+    } else {
+      jm.settling_time = std::numeric_limits<double>::quiet_NaN();
+    }
+
+    double tv = 0.0;
+    long flips = 0;
+    double last_sign = 0.0;
+    std::vector<double> tau_w;
+    tau_w.reserve(n - w0);
+    for (std::size_t k = w0; k < n; ++k) {
+      tau_w.push_back(traj.tau[k][i]);
+      if (k > w0) tv += std::abs(traj.tau[k][i] - traj.tau[k - 1][i]);
+      const double s = traj.s[k][i];
+      const double sg = (s > 0.0) - (s < 0.0);
+      if (sg != 0.0) {
+        if (last_sign != 0.0 && sg != last_sign) ++flips;
+        last_sign = sg;
+      }
+    }
+    jm.tv_per_s = m.window_length > 0 ? tv / m.window_length : 0.0;
+    jm.switch_rate = m.window_length > 0 ? static_cast<double>(flips) / m.window_length : 0.0;
+    jm.hf_ratio = HighFrequencyRatio(tau_w, m.dt, opt.hf_cutoff);
+  }
+
+  for (std::size_t k = 1; k < n; ++k) {
+    const double dt = traj.t[k] - traj.t[k - 1];
+    m.effort += 0.5 * dt * (traj.tau[k].squaredNorm() + traj.tau[k - 1].squaredNorm());
+  }
+  return m;
+}
+
+void RegisterMetricsParams(core::ParamRegistry* r) {
+  r->Add({"metrics.window_start", "2", "s",
+          "start of the after-transient window for rms_window and the chattering metrics"});
+  r->Add({"metrics.settle_tol", "0.01", "rad", "settling: |e_i| stays below this"});
+  r->Add({"metrics.hf_cutoff", "5", "Hz", "cut-off of the high-frequency energy ratio of tau"});
+}
+
+MetricsOptions MetricsOptionsFromConfig(const core::Config& c) {
+  MetricsOptions o;
+  o.window_start = c.GetDouble("metrics.window_start", core::Range::NonNegative());
+  o.settle_tol = c.GetDouble("metrics.settle_tol", core::Range::Positive());
+  o.hf_cutoff = c.GetDouble("metrics.hf_cutoff", core::Range::Positive());
+  return o;
+}
+
+}  // namespace smclab::metrics

@@ -1,0 +1,67 @@
+#include "smclab/plant/disturbance.hpp"
+
+#include <cmath>
+
+#include "smclab/core/error.hpp"
+#include "smclab/core/random.hpp"
+
+namespace smclab::plant {
+
+DisturbanceKind ParseDisturbanceKind(const std::string& key, const std::string& value) {
+  if (value == "off") return DisturbanceKind::kOff;
+  if (value == "held") return DisturbanceKind::kHeld;
+  if (value == "linear") return DisturbanceKind::kLinear;
+  throw core::ConfigError(key, value, "must be one of off, held, linear");
+}
+
+const char* ToString(DisturbanceKind kind) {
+  switch (kind) {
+    case DisturbanceKind::kOff: return "off";
+    case DisturbanceKind::kHeld: return "held";
+    case DisturbanceKind::kLinear: return "linear";
+  }
+  return "?";
+}
+
+void DisturbanceParams::Validate() const {
+  if (!(bound >= 0.0) || !std::isfinite(bound)) {
+    throw core::ConfigError("noise.bound", std::to_string(bound), "must be a finite number >= 0");
+  }
+  if (!(rate > 0.0) || !(rate <= 1e6)) {
+    throw core::ConfigError("noise.rate", std::to_string(rate), "must be a number in (0, 1e6]");
+  }
+}
+
+Disturbance::Disturbance(const DisturbanceParams& params) : params_(params) {
+  params_.Validate();
+}
+
+Vec2 Disturbance::Sample(long k) const {
+  const auto kk = static_cast<std::uint64_t>(k);
+  const double u1 = core::UniformAt(params_.seed, 1, kk);
+  const double u2 = core::UniformAt(params_.seed, 2, kk);
+  return params_.bound * Vec2(2.0 * u1 - 1.0, 2.0 * u2 - 1.0);
+}
+
+Vec2 Disturbance::At(double t, long k) const {
+  switch (params_.kind) {
+    case DisturbanceKind::kOff: return Vec2::Zero();
+    case DisturbanceKind::kHeld: return Sample(k);
+    case DisturbanceKind::kLinear: {
+      const double w = (t - BreakTime(k)) * params_.rate;
+      const Vec2 a = Sample(k);
+      return a + w * (Sample(k + 1) - a);
+    }
+  }
+  return Vec2::Zero();
+}
+
+long Disturbance::IntervalAt(double t) const {
+  long k = static_cast<long>(std::floor(t * params_.rate));
+  // floor(t·rate) can be off by one next to a breakpoint; settle it against BreakTime itself.
+  while (k > 0 && BreakTime(k) > t) --k;
+  while (BreakTime(k + 1) <= t) ++k;
+  return k < 0 ? 0 : k;
+}
+
+}  // namespace smclab::plant

@@ -1,0 +1,140 @@
+#include "smclab/plant/mass_profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "smclab/core/csv.hpp"
+#include "smclab/core/error.hpp"
+
+namespace smclab::plant {
+
+int MassProfile::PieceAt(double t) const {
+  const auto it = std::upper_bound(breakpoints_.begin(), breakpoints_.end(), t);
+  return piece_offset_ + static_cast<int>(it - breakpoints_.begin());
+}
+
+ConstantMassProfile::ConstantMassProfile(const Masses& m) : m_(m) {}
+Masses ConstantMassProfile::At(double, int) const { return m_; }
+double ConstantMassProfile::MinMass() const { return std::min(m_.m1, m_.m2); }
+std::string ConstantMassProfile::Describe() const {
+  std::ostringstream os;
+  os << "constant m1=" << m_.m1 << " kg, m2=" << m_.m2 << " kg";
+  return os.str();
+}
+
+SinusoidalMassProfile::SinusoidalMassProfile(const Masses& mean, double amp1, double amp2,
+                                             double freq_hz)
+    : mean_(mean), amp1_(amp1), amp2_(amp2), freq_hz_(freq_hz) {}
+Masses SinusoidalMassProfile::At(double t, int) const {
+  const double s = std::sin(2.0 * std::numbers::pi * freq_hz_ * t);
+  return {mean_.m1 + amp1_ * s, mean_.m2 + amp2_ * s};
+}
+double SinusoidalMassProfile::MinMass() const {
+  return std::min(mean_.m1 - std::abs(amp1_), mean_.m2 - std::abs(amp2_));
+}
+std::string SinusoidalMassProfile::Describe() const {
+  std::ostringstream os;
+  os << "sinusoidal m1=" << mean_.m1 << "+" << amp1_ << "sin(2pi " << freq_hz_ << " t), m2="
+     << mean_.m2 << "+" << amp2_ << "sin(2pi " << freq_hz_ << " t)";
+  return os.str();
+}
+
+StepMassProfile::StepMassProfile(const Masses& base, std::vector<double> times,
+                                 std::vector<Masses> values)
+    : base_(base), values_(std::move(values)) {
+  breakpoints_ = std::move(times);
+  if (breakpoints_.size() != values_.size()) {
+    throw core::InputError("step mass profile: " + std::to_string(breakpoints_.size()) +
+                           " step times but " + std::to_string(values_.size()) + " mass values");
+  }
+  for (std::size_t k = 0; k < breakpoints_.size(); ++k) {
+    if (!(breakpoints_[k] > (k ? breakpoints_[k - 1] : 0.0))) {
+      throw core::ConfigError("mass.step_times", std::to_string(breakpoints_[k]),
+                              "step times must be > 0 and strictly increasing");
+    }
+  }
+}
+Masses StepMassProfile::At(double, int piece) const {
+  return piece <= 0 ? base_ : values_[std::min<std::size_t>(piece, values_.size()) - 1];
+}
+double StepMassProfile::MinMass() const {
+  double m = std::min(base_.m1, base_.m2);
+  for (const auto& v : values_) m = std::min({m, v.m1, v.m2});
+  return m;
+}
+std::string StepMassProfile::Describe() const {
+  std::ostringstream os;
+  os << "steps from m1=" << base_.m1 << ", m2=" << base_.m2;
+  for (std::size_t k = 0; k < values_.size(); ++k) {
+    os << "; at t=" << breakpoints_[k] << " s m1=" << values_[k].m1 << ", m2=" << values_[k].m2;
+  }
+  return os.str();
+}
+
+TableMassProfile::TableMassProfile(std::vector<double> t, std::vector<Masses> m,
+                                   std::string source)
+    : t_(std::move(t)), m_(std::move(m)), source_(std::move(source)) {
+  if (t_.size() != m_.size() || t_.size() < 2) {
+    throw core::InputError("mass table '" + source_ + "': needs at least 2 rows, has " +
+                           std::to_string(t_.size()));
+  }
+  for (std::size_t k = 0; k < t_.size(); ++k) {
+    if (!(t_[k] >= 0.0)) {
+      throw core::InputError("mass table '" + source_ + "' row " + std::to_string(k + 1) +
+                             ": t = " + std::to_string(t_[k]) + " must be >= 0");
+    }
+    if (k > 0 && !(t_[k] > t_[k - 1])) {
+      throw core::InputError("mass table '" + source_ + "' row " + std::to_string(k + 1) +
+                             ": t = " + std::to_string(t_[k]) +
+                             " must be greater than the row before (times strictly increasing)");
+    }
+    if (!(m_[k].m1 > 0.0) || !(m_[k].m2 > 0.0)) {
+      throw core::InputError("mass table '" + source_ + "' row " + std::to_string(k + 1) +
+                             ": masses must be > 0 kg, got m1 = " + std::to_string(m_[k].m1) +
+                             ", m2 = " + std::to_string(m_[k].m2));
+    }
+  }
+  // Pieces: 0 before t_[0], k between rows k-1 and k, n after the last row. Rows at t = 0 are
+  // counted in piece_offset_ (the integrator never stops at t = 0).
+  for (double tk : t_) {
+    if (tk > 0.0) {
+      breakpoints_.push_back(tk);
+    } else {
+      ++piece_offset_;
+    }
+  }
+}
+
+std::unique_ptr<TableMassProfile> TableMassProfile::FromCsv(const std::string& path) {
+  const core::NumericTable table = core::ReadNumericCsv(path, {"t", "m1", "m2"});
+  std::vector<double> t;
+  std::vector<Masses> m;
+  for (const auto& row : table.rows) {
+    t.push_back(row[0]);
+    m.push_back({row[1], row[2]});
+  }
+  return std::make_unique<TableMassProfile>(std::move(t), std::move(m), path);
+}
+
+Masses TableMassProfile::At(double t, int piece) const {
+  const int n = static_cast<int>(t_.size());
+  if (piece <= 0) return m_.front();
+  if (piece >= n) return m_.back();
+  const std::size_t a = piece - 1, b = piece;
+  const double w = (t - t_[a]) / (t_[b] - t_[a]);
+  return {m_[a].m1 + w * (m_[b].m1 - m_[a].m1), m_[a].m2 + w * (m_[b].m2 - m_[a].m2)};
+}
+
+double TableMassProfile::MinMass() const {
+  double m = m_.front().m1;
+  for (const auto& v : m_) m = std::min({m, v.m1, v.m2});
+  return m;
+}
+
+std::string TableMassProfile::Describe() const {
+  return "piecewise-linear table '" + source_ + "' (" + std::to_string(t_.size()) + " rows)";
+}
+
+}  // namespace smclab::plant

@@ -1,0 +1,144 @@
+#include <charconv>
+#include <filesystem>
+
+#include "smclab/core/error.hpp"
+#include "smclab/plant/scenario.hpp"
+
+#ifndef SMCLAB_SOURCE_DIR
+#define SMCLAB_SOURCE_DIR "."
+#endif
+
+namespace smclab::plant {
+
+using core::ConfigError;
+using core::Range;
+
+void RegisterPlantParams(core::ParamRegistry* r) {
+  r->Add({"plant.a1", "1", "m", "length of link 1 (paper Table 1)"});
+  r->Add({"plant.a2", "1", "m", "length of link 2 (paper Table 1)"});
+  r->Add({"plant.g", "9.8", "m/s^2", "gravitational acceleration (paper Table 1)"});
+  r->Add({"plant.Fv", "1", "N*m*s/rad", "viscous friction coefficient F_v, (12)"});
+  r->Add({"plant.Fc", "2", "N*m", "Coulomb friction torque F_c, (12)"});
+  r->Add({"plant.coulomb", "sign", "-",
+          "Coulomb switching sgn(qdot): sign (event-located, exact) | sat | tanh | sigmoid"});
+  r->Add({"plant.coulomb_eps", "1e-3", "rad/s", "width of a smooth Coulomb switch"});
+  r->Add({"plant.q0", "0,0", "rad", "initial joint angles q(0) (paper: 0)"});
+  r->Add({"plant.qd0", "0,0", "rad/s", "initial joint velocities qdot(0) (paper: 0)"});
+  r->Add({"mass.profile", "table", "-",
+          "link-mass profile m(t): table | constant | sinusoid | steps (paper Fig. 3 is lost; "
+          "the default table is our assumption)"});
+  r->Add({"mass.table", "data/mass_profile_default.csv", "-",
+          "CSV 't,m1,m2' for profile=table, piecewise linear (relative paths also tried "
+          "against the smclab source folder)"});
+  r->Add({"mass.m1", "0.8", "kg", "m1 for constant/sinusoid (mean)/steps (initial); Lewis"});
+  r->Add({"mass.m2", "2.3", "kg", "m2 for constant/sinusoid (mean)/steps (initial); Lewis"});
+  r->Add({"mass.sin_amp", "0,1", "kg", "sinusoid amplitudes A1,A2: m_i + A_i sin(2 pi f t)"});
+  r->Add({"mass.sin_freq", "0.1", "Hz", "sinusoid frequency f"});
+  r->Add({"mass.step_times", "5,12.5", "s", "steps: times at which the masses jump"});
+  r->Add({"mass.step_m1", "1.0,0.8", "kg", "steps: m1 from each step time on"});
+  r->Add({"mass.step_m2", "3.3,2.3", "kg", "steps: m2 from each step time on"});
+  r->Add({"noise.kind", "held", "-",
+          "disturbance tau_d shape: held (zero-order hold) | linear | off (paper: bounded "
+          "random noise, no spectrum given)"});
+  r->Add({"noise.bound", "1", "N*m", "|tau_d,i| <= bound (paper Table 2)"});
+  r->Add({"noise.rate", "10", "Hz", "disturbance samples per second (Simulink's 0.1 s)"});
+  r->Add({"noise.seed", "1", "-", "seed of the disturbance generator (unsigned integer)"});
+  r->Add({"ref.kind", "paper", "-", "reference: paper (Table 2) | setpoint"});
+  r->Add({"ref.setpoint", "1.5707963267948966,0", "rad", "set point for ref.kind=setpoint"});
+}
+
+std::string ResolveDataPath(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::path(path).is_absolute() || fs::exists(path, ec)) return path;
+  const fs::path alt = fs::path(SMCLAB_SOURCE_DIR) / path;
+  if (fs::exists(alt, ec)) return alt.string();
+  return path;
+}
+
+namespace {
+
+std::uint64_t GetSeed(const core::Config& c, const std::string& key) {
+  const std::string& v = c.GetString(key);
+  std::uint64_t x = 0;
+  auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+  if (v.empty() || ec != std::errc() || p != v.data() + v.size()) {
+    throw ConfigError(key, v, "must be an unsigned integer (0 to 18446744073709551615)");
+  }
+  return x;
+}
+
+std::shared_ptr<const MassProfile> MassesFromConfig(const core::Config& c) {
+  const std::string& kind = c.GetString("mass.profile");
+  const Masses base{c.GetDouble("mass.m1", Range::Positive()),
+                    c.GetDouble("mass.m2", Range::Positive())};
+  if (kind == "table") {
+    const std::string& path = c.GetString("mass.table");
+    if (path.empty()) throw ConfigError("mass.table", path, "must name a CSV file 't,m1,m2'");
+    return TableMassProfile::FromCsv(ResolveDataPath(path));
+  }
+  if (kind == "constant") return std::make_shared<ConstantMassProfile>(base);
+  if (kind == "sinusoid") {
+    const Vec2 amp = c.GetVec2("mass.sin_amp", Range::NonNegative());
+    const double f = c.GetDouble("mass.sin_freq", Range::Positive());
+    auto p = std::make_shared<SinusoidalMassProfile>(base, amp[0], amp[1], f);
+    if (!(p->MinMass() > 0.0)) {
+      throw ConfigError("mass.sin_amp", c.GetString("mass.sin_amp"),
+                        "must be smaller than mass.m1 and mass.m2 (masses stay > 0)");
+    }
+    return p;
+  }
+  if (kind == "steps") {
+    const auto times = c.GetList("mass.step_times", Range::Positive());
+    const auto m1 = c.GetList("mass.step_m1", Range::Positive());
+    const auto m2 = c.GetList("mass.step_m2", Range::Positive());
+    if (m1.size() != times.size() || m2.size() != times.size()) {
+      throw ConfigError("mass.step_m1", c.GetString("mass.step_m1"),
+                        "mass.step_m1 and mass.step_m2 must have one value per step time (" +
+                            std::to_string(times.size()) + ")");
+    }
+    std::vector<Masses> values;
+    for (std::size_t k = 0; k < times.size(); ++k) values.push_back({m1[k], m2[k]});
+    return std::make_shared<StepMassProfile>(base, times, std::move(values));
+  }
+  throw ConfigError("mass.profile", kind, "must be one of table, constant, sinusoid, steps");
+}
+
+}  // namespace
+
+Scenario ScenarioFromConfig(const core::Config& c) {
+  ArmParams arm;
+  arm.a1 = c.GetDouble("plant.a1", Range::Positive());
+  arm.a2 = c.GetDouble("plant.a2", Range::Positive());
+  arm.g = c.GetDouble("plant.g", Range::NonNegative());
+  arm.Fv = c.GetDouble("plant.Fv", Range::NonNegative());
+  arm.Fc = c.GetDouble("plant.Fc", Range::NonNegative());
+
+  DisturbanceParams noise;
+  noise.kind = ParseDisturbanceKind("noise.kind", c.GetString("noise.kind"));
+  noise.bound = c.GetDouble("noise.bound", Range::NonNegative());
+  noise.rate = c.GetDouble("noise.rate", Range{0.0, 1e6, true, false});
+  noise.seed = GetSeed(c, "noise.seed");
+
+  Scenario s{TwoLinkArm(arm), MassesFromConfig(c), Disturbance(noise), nullptr};
+  const std::string& ref = c.GetString("ref.kind");
+  if (ref == "paper") {
+    s.reference = std::make_shared<PaperReference>();
+  } else if (ref == "setpoint") {
+    s.reference = std::make_shared<SetpointReference>(c.GetVec2("ref.setpoint"));
+  } else {
+    throw ConfigError("ref.kind", ref, "must be one of paper, setpoint");
+  }
+  s.coulomb = core::ParseSwitchKind("plant.coulomb", c.GetString("plant.coulomb"));
+  if (s.coulomb == core::SwitchKind::kNone) {
+    throw ConfigError("plant.coulomb", "none",
+                      "must be one of sign, sat, tanh, sigmoid (set plant.Fc=0 to remove "
+                      "Coulomb friction)");
+  }
+  s.coulomb_eps = c.GetDouble("plant.coulomb_eps", Range::Positive());
+  s.q0 = c.GetVec2("plant.q0");
+  s.qd0 = c.GetVec2("plant.qd0");
+  return s;
+}
+
+}  // namespace smclab::plant

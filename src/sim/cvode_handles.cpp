@@ -1,0 +1,151 @@
+#include "smclab/sim/cvode_handles.hpp"
+
+#include <cvode/cvode_ls.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <cstdlib>
+#include <stdexcept>
+
+namespace smclab::sim {
+
+std::string CvodeFlagName(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string out = name ? name : "unknown";
+  std::free(name);
+  return out;
+}
+
+void CheckCvodeFlag(int flag, const char* call) {
+  if (flag < 0) throw std::runtime_error(std::string(call) + " failed: " + CvodeFlagName(flag));
+}
+
+SolverStats& SolverStats::operator+=(const SolverStats& o) {
+  steps += o.steps;
+  rhs_evals += o.rhs_evals;
+  jac_rhs_evals += o.jac_rhs_evals;
+  jac_evals += o.jac_evals;
+  lin_setups += o.lin_setups;
+  err_test_fails += o.err_test_fails;
+  nonlin_iters += o.nonlin_iters;
+  nonlin_conv_fails += o.nonlin_conv_fails;
+  root_evals += o.root_evals;
+  restarts += o.restarts;
+  events += o.events;
+  events_robust += o.events_robust;
+  events_coulomb += o.events_coulomb;
+  return *this;
+}
+
+SunContext::SunContext() {
+  if (SUNContext_Create(nullptr, &ctx_) != 0 || ctx_ == nullptr) {
+    throw std::runtime_error("SUNContext_Create failed");
+  }
+}
+SunContext::~SunContext() { SUNContext_Free(&ctx_); }
+
+SerialVector::SerialVector(sunindextype n, SUNContext ctx) : v_(N_VNew_Serial(n, ctx)) {
+  if (v_ == nullptr) throw std::runtime_error("N_VNew_Serial failed");
+}
+SerialVector::~SerialVector() { N_VDestroy(v_); }
+
+void CvodeSolver::ErrHandler(int code, const char* module, const char* function, char* msg,
+                             void* self) {
+  auto* solver = static_cast<CvodeSolver*>(self);
+  solver->last_error_ = std::string(module ? module : "CVODE") + "/" +
+                        (function ? function : "?") + " (" + CvodeFlagName(code) + "): " +
+                        (msg ? msg : "");
+}
+
+CvodeSolver::CvodeSolver(SUNContext ctx, const CvodeOptions& o, CVRhsFn rhs, void* user_data,
+                         double t0, N_Vector y0, int num_roots, CVRootFn roots)
+    : num_roots_(num_roots), bdf_(o.method == CvodeOptions::Method::kBdf) {
+  std::string why;
+  if (!o.IsValid(&why)) throw std::invalid_argument(why);
+  mem_ = CVodeCreate(bdf_ ? CV_BDF : CV_ADAMS, ctx);
+  if (mem_ == nullptr) throw std::runtime_error("CVodeCreate failed");
+  try {
+    CheckCvodeFlag(CVodeSetErrHandlerFn(mem_, &CvodeSolver::ErrHandler, this),
+                   "CVodeSetErrHandlerFn");
+    CheckCvodeFlag(CVodeInit(mem_, rhs, t0, y0), "CVodeInit");
+    CheckCvodeFlag(CVodeSetUserData(mem_, user_data), "CVodeSetUserData");
+    CheckCvodeFlag(CVodeSStolerances(mem_, o.rtol, o.atol), "CVodeSStolerances");
+    CheckCvodeFlag(CVodeSetMaxNumSteps(mem_, o.max_steps), "CVodeSetMaxNumSteps");
+    if (o.max_step > 0.0) CheckCvodeFlag(CVodeSetMaxStep(mem_, o.max_step), "CVodeSetMaxStep");
+    if (o.max_order > 0) CheckCvodeFlag(CVodeSetMaxOrd(mem_, o.max_order), "CVodeSetMaxOrd");
+    const sunindextype n = N_VGetLength(y0);
+    if (bdf_) {
+      A_ = SUNDenseMatrix(n, n, ctx);
+      if (A_ == nullptr) throw std::runtime_error("SUNDenseMatrix failed");
+      LS_ = SUNLinSol_Dense(y0, A_, ctx);
+      if (LS_ == nullptr) throw std::runtime_error("SUNLinSol_Dense failed");
+      CheckCvodeFlag(CVodeSetLinearSolver(mem_, LS_, A_), "CVodeSetLinearSolver");
+      // No Jacobian function: CVODE's difference-quotient approximation.
+    } else {
+      NLS_ = SUNNonlinSol_FixedPoint(y0, 0, ctx);
+      if (NLS_ == nullptr) throw std::runtime_error("SUNNonlinSol_FixedPoint failed");
+      CheckCvodeFlag(CVodeSetNonlinearSolver(mem_, NLS_), "CVodeSetNonlinearSolver");
+    }
+    if (num_roots > 0) {
+      CheckCvodeFlag(CVodeRootInit(mem_, num_roots, roots), "CVodeRootInit");
+      CheckCvodeFlag(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
+    }
+  } catch (...) {
+    Release();
+    throw;
+  }
+}
+
+CvodeSolver::~CvodeSolver() { Release(); }
+
+void CvodeSolver::Release() {
+  if (mem_ != nullptr) CVodeFree(&mem_);
+  if (LS_ != nullptr) SUNLinSolFree(LS_);
+  if (A_ != nullptr) SUNMatDestroy(A_);
+  if (NLS_ != nullptr) SUNNonlinSolFree(NLS_);
+  mem_ = nullptr;
+  LS_ = nullptr;
+  A_ = nullptr;
+  NLS_ = nullptr;
+}
+
+int CvodeSolver::Advance(double tout, N_Vector y, double* t_reached) {
+  return CVode(mem_, tout, y, t_reached, CV_NORMAL);
+}
+
+void CvodeSolver::SetStopTime(double t_stop) {
+  CheckCvodeFlag(CVodeSetStopTime(mem_, t_stop), "CVodeSetStopTime");
+}
+
+void CvodeSolver::SetRootDirection(int* dirs) {
+  CheckCvodeFlag(CVodeSetRootDirection(mem_, dirs), "CVodeSetRootDirection");
+}
+
+void CvodeSolver::GetRootInfo(int* found) {
+  CheckCvodeFlag(CVodeGetRootInfo(mem_, found), "CVodeGetRootInfo");
+}
+
+void CvodeSolver::Collect(SolverStats* total) const {
+  SolverStats s;
+  CVodeGetNumSteps(mem_, &s.steps);
+  CVodeGetNumRhsEvals(mem_, &s.rhs_evals);
+  CVodeGetNumErrTestFails(mem_, &s.err_test_fails);
+  CVodeGetNumNonlinSolvIters(mem_, &s.nonlin_iters);
+  CVodeGetNumNonlinSolvConvFails(mem_, &s.nonlin_conv_fails);
+  CVodeGetNumLinSolvSetups(mem_, &s.lin_setups);
+  if (num_roots_ > 0) CVodeGetNumGEvals(mem_, &s.root_evals);
+  if (bdf_) {
+    CVodeGetNumJacEvals(mem_, &s.jac_evals);
+    CVodeGetNumLinRhsEvals(mem_, &s.jac_rhs_evals);
+  }
+  *total += s;
+}
+
+void CvodeSolver::ReInit(double t0, N_Vector y0, SolverStats* total) {
+  Collect(total);
+  CheckCvodeFlag(CVodeReInit(mem_, t0, y0), "CVodeReInit");
+  total->restarts += 1;
+}
+
+}  // namespace smclab::sim

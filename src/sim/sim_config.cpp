@@ -1,0 +1,136 @@
+#include <cmath>
+#include <sstream>
+
+#include "smclab/core/error.hpp"
+#include "smclab/sim/options.hpp"
+
+namespace smclab::sim {
+
+using core::ConfigError;
+using core::Range;
+
+const char* ToString(CvodeOptions::Method m) {
+  return m == CvodeOptions::Method::kBdf ? "bdf" : "adams";
+}
+const char* ToString(SimOptions::Mode m) {
+  return m == SimOptions::Mode::kContinuous ? "continuous" : "sampled";
+}
+
+namespace {
+template <typename T>
+std::string Str(T x) {
+  std::ostringstream os;
+  os << x;
+  return os.str();
+}
+bool Fail(std::string* why, const std::string& key, const std::string& value,
+          const std::string& allowed) {
+  if (why) *why = "key '" + key + "' = '" + value + "': " + allowed;
+  return false;
+}
+}  // namespace
+
+bool CvodeOptions::IsValid(std::string* why) const {
+  if (!(rtol > 0.0 && rtol < 1.0)) return Fail(why, "solver.rtol", Str(rtol), "must be in (0, 1)");
+  if (!(atol > 0.0) || !std::isfinite(atol)) {
+    return Fail(why, "solver.atol", Str(atol), "must be a finite number > 0");
+  }
+  if (!(max_step >= 0.0) || !std::isfinite(max_step)) {
+    return Fail(why, "solver.max_step", Str(max_step), "must be >= 0 (0 = no limit)");
+  }
+  if (max_steps < 1) return Fail(why, "solver.max_steps", Str(max_steps), "must be >= 1");
+  const int cap = method == Method::kBdf ? 5 : 12;
+  if (max_order < 0 || max_order > cap) {
+    return Fail(why, "solver.max_order", Str(max_order),
+                "must be in [0, " + Str(cap) + "] for " + ToString(method) + " (0 = default)");
+  }
+  return true;
+}
+
+bool SimOptions::IsValid(std::string* why) const {
+  if (!(t_final > 0.0) || !(t_final <= 1e6)) {
+    return Fail(why, "sim.T", Str(t_final), "must be in (0, 1e6]");
+  }
+  if (!(dt_out > 0.0) || !(dt_out <= t_final)) {
+    return Fail(why, "sim.dt_out", Str(dt_out), "must be in (0, sim.T]");
+  }
+  if (t_final / dt_out > 2e7) {
+    return Fail(why, "sim.dt_out", Str(dt_out), "gives more than 2e7 output rows; use a coarser grid");
+  }
+  if (mode == Mode::kSampled && (!(Ts > 0.0) || !(Ts <= t_final))) {
+    return Fail(why, "sim.Ts", Str(Ts), "must be in (0, sim.T]");
+  }
+  if (mode == Mode::kSampled && t_final / Ts > 2e7) {
+    return Fail(why, "sim.Ts", Str(Ts), "gives more than 2e7 samples; use a longer sample time");
+  }
+  if (!(blowup > 0.0) || !std::isfinite(blowup)) {
+    return Fail(why, "sim.blowup", Str(blowup), "must be a finite number > 0");
+  }
+  if (!(guard.hysteresis >= 0.0) || !std::isfinite(guard.hysteresis)) {
+    return Fail(why, "switch.hysteresis", Str(guard.hysteresis), "must be a finite number >= 0");
+  }
+  if (!(guard.dwell >= 0.0) || !std::isfinite(guard.dwell)) {
+    return Fail(why, "switch.dwell", Str(guard.dwell), "must be a finite number >= 0");
+  }
+  if (guard.max_events < 0) {
+    return Fail(why, "switch.max_events", Str(guard.max_events), "must be >= 0");
+  }
+  return cvode.IsValid(why);
+}
+
+void RegisterSimParams(core::ParamRegistry* r) {
+  r->Add({"sim.T", "20", "s", "simulated time (paper: 20 s)"});
+  r->Add({"sim.dt_out", "1e-3", "s", "output grid spacing; metrics are computed on this grid"});
+  r->Add({"sim.mode", "continuous", "-",
+          "continuous (controller inside the ODE) | sampled (controller at sim.Ts, zero-order "
+          "hold, discrete adaptation)"});
+  r->Add({"sim.Ts", "1e-3", "s", "controller sample time for sim.mode=sampled"});
+  r->Add({"sim.blowup", "1e6", "-", "a state entry beyond +-blowup ends the run as failed"});
+  r->Add({"solver.method", "bdf", "-", "bdf (stiff: Newton, dense LU) | adams (non-stiff)"});
+  r->Add({"solver.rtol", "1e-6", "-", "CVODE relative tolerance"});
+  r->Add({"solver.atol", "1e-8", "-", "CVODE absolute tolerance (every state)"});
+  r->Add({"solver.max_step", "0", "s", "largest internal step (0 = no limit)"});
+  r->Add({"solver.max_steps", "5000", "-", "largest number of steps between two outputs"});
+  r->Add({"solver.max_order", "0", "-", "largest method order (0 = CVODE default)"});
+  r->Add({"switch.hysteresis", "1e-3", "rad/s",
+          "hysteresis band delta of every exact sign held as a mode (robust term, Coulomb)"});
+  r->Add({"switch.dwell", "0", "s", "minimum time between two flips of one exact sign"});
+  r->Add({"switch.max_events", "200000", "-", "event budget; past it the run fails (Zeno guard)"});
+}
+
+SimOptions SimOptionsFromConfig(const core::Config& c) {
+  SimOptions o;
+  o.t_final = c.GetDouble("sim.T", Range{0.0, 1e6, true, false});
+  o.dt_out = c.GetDouble("sim.dt_out", Range::Positive());
+  const std::string& mode = c.GetString("sim.mode");
+  if (mode == "continuous") {
+    o.mode = SimOptions::Mode::kContinuous;
+  } else if (mode == "sampled") {
+    o.mode = SimOptions::Mode::kSampled;
+  } else {
+    throw ConfigError("sim.mode", mode, "must be one of continuous, sampled");
+  }
+  o.Ts = c.GetDouble("sim.Ts", Range::Positive());
+  o.blowup = c.GetDouble("sim.blowup", Range::Positive());
+  const std::string& method = c.GetString("solver.method");
+  if (method == "bdf") {
+    o.cvode.method = CvodeOptions::Method::kBdf;
+  } else if (method == "adams") {
+    o.cvode.method = CvodeOptions::Method::kAdams;
+  } else {
+    throw ConfigError("solver.method", method, "must be one of bdf, adams");
+  }
+  o.cvode.rtol = c.GetDouble("solver.rtol", Range{0.0, 1.0, true, true});
+  o.cvode.atol = c.GetDouble("solver.atol", Range::Positive());
+  o.cvode.max_step = c.GetDouble("solver.max_step", Range::NonNegative());
+  o.cvode.max_steps = c.GetInt("solver.max_steps", 1, 100000000);
+  o.cvode.max_order = c.GetInt("solver.max_order", 0, 12);
+  o.guard.hysteresis = c.GetDouble("switch.hysteresis", Range::NonNegative());
+  o.guard.dwell = c.GetDouble("switch.dwell", Range::NonNegative());
+  o.guard.max_events = c.GetInt("switch.max_events", 0, 2000000000);
+  std::string why;
+  if (!o.IsValid(&why)) throw core::InputError(why);  // why names the key, value and range
+  return o;
+}
+
+}  // namespace smclab::sim

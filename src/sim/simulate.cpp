@@ -1,0 +1,349 @@
+#include "smclab/sim/simulate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "smclab/control/rbf_network.hpp"
+#include "smclab/sim/closed_loop.hpp"
+
+namespace smclab::sim {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Two instants closer than this (relative to max(1, |t|)) are the same instant: grid points,
+/// breakpoints and sample times computed by different formulas meet within a few ulps.
+constexpr double kTimeTol = 1e-10;
+/// Consecutive events this close in time (relative) with no progress count towards Zeno.
+constexpr double kZenoTol = 1e-12;
+constexpr int kZenoCount = 100;
+
+double Tol(double t) { return kTimeTol * std::max(1.0, std::abs(t)); }
+
+std::string At(double t) {
+  std::ostringstream os;
+  os.precision(10);
+  os << " at t = " << t << " s";
+  return os.str();
+}
+
+class Runner {
+ public:
+  Runner(const ClosedLoop& loop, const SimOptions& opt)
+      : loop_(loop), opt_(opt), n_(loop.num_states()), y_(n_, ctx_) {
+    for (int c = 0; c < kNumChannels; ++c) {
+      if (loop.IsHeld(c)) root_channel_.push_back(c);
+    }
+    unlock_at_.fill(kInf);
+  }
+
+  SimulationResult Run() {
+    SimulationResult result;
+    IntegrationSummary& sum = result.summary;
+    Trajectory& traj = result.trajectory;
+    const double T = opt_.t_final;
+    const long N = static_cast<long>(std::floor(T / opt_.dt_out + 1e-9));
+    traj.Reserve(static_cast<std::size_t>(N + 1));
+
+    double* z = y_.data();
+    loop_.SetInitialState(z);
+    const plant::Scenario& sc = loop_.scenario();
+    seg_.noise_k = 0;
+    seg_.mass_piece = sc.masses->PieceAt(0.0);
+    for (int c : root_channel_) {
+      const double v = loop_.SwitchValue(c, 0.0, z);
+      // A joint at rest starts stuck; SettleStick() frees it if the torques break it away.
+      seg_.mode[c] = (c >= kCoulomb1 && v == 0.0) ? 0.0 : (v < 0.0 ? -1.0 : 1.0);
+    }
+    if (loop_.sampled()) TakeSample(0.0);
+    if (!SettleStick(0.0, &sum)) return result;
+
+    solver_ = std::make_unique<CvodeSolver>(ctx_, opt_.cvode, &Runner::Rhs, this, 0.0, y_.get(),
+                                            static_cast<int>(root_channel_.size()),
+                                            &Runner::Roots);
+    SetRootDirections();
+
+    double t = 0.0;
+    long k = 0;
+    while (true) {
+      while (k <= N && static_cast<double>(k) * opt_.dt_out <= t + Tol(t)) {
+        Record(static_cast<double>(k) * opt_.dt_out, t, &traj);
+        ++k;
+      }
+      if (t >= T - Tol(T)) break;
+      const double tb = NextBreak(T);
+      const double tg = k <= N ? static_cast<double>(k) * opt_.dt_out : T;
+      double tout = std::min(tg, tb);
+      if (std::abs(tg - tb) <= Tol(tb)) tout = tb;
+      solver_->SetStopTime(tb);
+      const int flag = solver_->Advance(tout, y_.get(), &t);
+      sum.flag = flag;
+      if (flag < 0) {
+        sum.status = "cvode-failure";
+        sum.message = "CVODE " + CvodeFlagName(flag) + At(t) + ": " + solver_->last_error();
+        break;
+      }
+      if (!CheckState(t, &sum)) break;
+      if (flag == CV_ROOT_RETURN) {
+        if (!HandleRoots(t, &sum)) break;
+        continue;
+      }
+      if (t >= tb - Tol(tb)) {
+        if (!ApplyBreaks(t, T, &sum)) break;
+      }
+    }
+    solver_->Collect(&stats_);
+    sum.stats = stats_;
+    sum.t_end = t;
+    if (sum.status.empty()) {
+      sum.ok = true;
+      sum.status = "ok";
+    }
+    return result;
+  }
+
+ private:
+  static int Rhs(double t, N_Vector y, N_Vector ydot, void* self) {
+    auto* r = static_cast<Runner*>(self);
+    // A non-finite derivative is a recoverable failure: CVODE retries with a smaller step and
+    // reports CV_REPTD_RHSERR if it keeps happening.
+    return r->loop_.CalcRhs(t, N_VGetArrayPointer(y), r->seg_, N_VGetArrayPointer(ydot)) ? 0
+                                                                                          : 1;
+  }
+
+  static int Roots(double t, N_Vector y, double* g, void* self) {
+    auto* r = static_cast<Runner*>(self);
+    const double* z = N_VGetArrayPointer(y);
+    for (std::size_t i = 0; i < r->root_channel_.size(); ++i) {
+      const int c = r->root_channel_[i];
+      const double mode = r->seg_.mode[c];
+      // Mode +1 flips when the value falls below −δ, mode −1 when it rises above +δ. A switch
+      // within its dwell returns a constant: it cannot flip until the dwell ends (a stop time).
+      if (c >= kCoulomb1) {
+        // Coulomb stick-slip: a sliding joint stops where q̇_i = 0; a stuck one breaks away where
+        // the torque needed to hold it reaches F_c. No band is needed: sticking is a state.
+        const int joint = c - kCoulomb1;
+        g[i] = mode == 0.0 ? r->loop_.coulomb_limit() -
+                                 std::abs(r->loop_.StickTorque(joint, t, z, r->seg_))
+                           : z[2 + joint];
+        continue;
+      }
+      g[i] = r->seg_.locked[c] ? mode
+                               : r->loop_.SwitchValue(c, t, z) + mode * r->opt_.guard.hysteresis;
+    }
+    return 0;
+  }
+
+  void SetRootDirections() {
+    if (root_channel_.empty()) return;
+    std::array<int, kNumChannels> dir{};
+    for (std::size_t i = 0; i < root_channel_.size(); ++i) {
+      const double mode = seg_.mode[root_channel_[i]];
+      dir[i] = mode == 0.0 ? -1 : (mode > 0.0 ? -1 : 1);
+    }
+    solver_->SetRootDirection(dir.data());
+  }
+
+  double NextBreak(double T) const {
+    double tb = T;
+    const plant::Scenario& sc = loop_.scenario();
+    if (sc.disturbance.has_breakpoints()) tb = std::min(tb, sc.disturbance.BreakTime(seg_.noise_k + 1));
+    const auto& bps = sc.masses->breakpoints();
+    if (mass_idx_ < bps.size()) tb = std::min(tb, bps[mass_idx_]);
+    for (double u : unlock_at_) tb = std::min(tb, u);
+    if (loop_.sampled()) tb = std::min(tb, static_cast<double>(sample_next_) * opt_.Ts);
+    return tb;
+  }
+
+  bool CheckState(double t, IntegrationSummary* sum) {
+    const double* z = y_.data();
+    for (int i = 0; i < n_; ++i) {
+      if (!std::isfinite(z[i])) {
+        sum->status = "non-finite";
+        sum->message = "state " + std::to_string(i) + " is not finite" + At(t);
+        return false;
+      }
+      if (std::abs(z[i]) > opt_.blowup) {
+        sum->status = "blow-up";
+        std::ostringstream os;
+        os << "state " << i << " = " << z[i] << " beyond sim.blowup = " << opt_.blowup << At(t);
+        sum->message = os.str();
+        return false;
+      }
+    }
+    return true;
+  }
+
+  /// Sets a switch's mode and accounts the event (dwell lock, Zeno and budget guards).
+  bool SetMode(int c, double mode, double t, IntegrationSummary* sum) {
+    seg_.mode[c] = mode;
+    stats_.events += 1;
+    (c >= kCoulomb1 ? stats_.events_coulomb : stats_.events_robust) += 1;
+    if (c < kCoulomb1 && opt_.guard.dwell > 0.0) {
+      seg_.locked[c] = true;
+      unlock_at_[c] = t + opt_.guard.dwell;
+    }
+    if (t - last_event_t_ <= kZenoTol * std::max(1.0, std::abs(t))) {
+      if (++zeno_run_ > kZenoCount) {
+        sum->status = "zeno";
+        sum->message = "Zeno: " + std::to_string(zeno_run_) +
+                       " sign flips with no progress in time" + At(t) +
+                       " (set switch.hysteresis > 0 or switch.dwell > 0)";
+        return false;
+      }
+    } else {
+      zeno_run_ = 0;
+    }
+    last_event_t_ = t;
+    if (opt_.guard.max_events > 0 && stats_.events > opt_.guard.max_events) {
+      sum->status = "event-budget";
+      sum->message = "more than switch.max_events = " + std::to_string(opt_.guard.max_events) +
+                     " sign flips" + At(t) + " (chattering; widen switch.hysteresis or dwell)";
+      return false;
+    }
+    return true;
+  }
+
+  bool HandleRoots(double t, IntegrationSummary* sum) {
+    std::array<int, kNumChannels> found{};
+    solver_->GetRootInfo(found.data());
+    for (std::size_t i = 0; i < root_channel_.size(); ++i) {
+      if (found[i] == 0) continue;
+      const int c = root_channel_[i];
+      if (c < kCoulomb1) {
+        if (!SetMode(c, -seg_.mode[c], t, sum)) return false;
+      } else if (!ResolveCoulomb(c, t, sum)) {
+        return false;
+      }
+    }
+    if (!SettleStick(t, sum)) return false;
+    solver_->ReInit(t, y_.get(), &stats_);
+    SetRootDirections();
+    return true;
+  }
+
+  /// At q̇_i = 0 (sliding joint) or at breakaway (stuck joint): stick if F_c can hold the joint,
+  /// else slide the way the net torque pushes.
+  bool ResolveCoulomb(int c, double t, IntegrationSummary* sum) {
+    const int joint = c - kCoulomb1;
+    const double f = loop_.StickTorque(joint, t, y_.data(), seg_);
+    if (seg_.mode[c] != 0.0 && std::abs(f) <= loop_.coulomb_limit()) {
+      y_.data()[2 + joint] = 0.0;  // |q̇_i| is within the root tolerance here; make it exact
+      return SetMode(c, 0.0, t, sum);
+    }
+    return SetMode(c, f < 0.0 ? -1.0 : 1.0, t, sum);
+  }
+
+  /// A stuck joint whose holding torque exceeds F_c right now (after a jump of τ_d, of τ at a
+  /// robust-sign event, or of the other joint's mode) breaks away at once.
+  bool SettleStick(double t, IntegrationSummary* sum) {
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int c = kCoulomb1; c <= kCoulomb2; ++c) {
+        if (!loop_.IsHeld(c) || seg_.mode[c] != 0.0) continue;
+        const double f = loop_.StickTorque(c - kCoulomb1, t, y_.data(), seg_);
+        if (std::abs(f) > loop_.coulomb_limit() && !SetMode(c, f < 0.0 ? -1.0 : 1.0, t, sum)) {
+          return false;
+        }
+      }
+    }
+    return true;
+  }
+
+  bool ApplyBreaks(double t, double T, IntegrationSummary* sum) {
+    const plant::Scenario& sc = loop_.scenario();
+    if (sc.disturbance.has_breakpoints()) {
+      while (sc.disturbance.BreakTime(seg_.noise_k + 1) <= t + Tol(t)) ++seg_.noise_k;
+    }
+    const auto& bps = sc.masses->breakpoints();
+    while (mass_idx_ < bps.size() && bps[mass_idx_] <= t + Tol(t)) {
+      ++mass_idx_;
+      ++seg_.mass_piece;
+    }
+    for (int c : root_channel_) {
+      if (c >= kCoulomb1 || !seg_.locked[c] || unlock_at_[c] > t + Tol(t)) continue;
+      seg_.locked[c] = false;
+      unlock_at_[c] = kInf;
+      // The value may have left the band while the switch was held: flip now.
+      const double v = loop_.SwitchValue(c, t, y_.data());
+      const double d = opt_.guard.hysteresis;
+      if ((seg_.mode[c] > 0.0 && v < -d) || (seg_.mode[c] < 0.0 && v > d)) {
+        if (!SetMode(c, -seg_.mode[c], t, sum)) return false;
+      }
+    }
+    if (loop_.sampled() && static_cast<double>(sample_next_) * opt_.Ts <= t + Tol(t)) {
+      TakeSample(t);
+    }
+    if (!SettleStick(t, sum)) return false;
+    if (t < T - Tol(T)) {
+      solver_->ReInit(t, y_.get(), &stats_);
+      SetRootDirections();
+    }
+    return true;
+  }
+
+  /// Sampled-data controller: τ held until the next sample, Ŵ ← Ŵ + T_s·Ŵ̇ (forward Euler).
+  void TakeSample(double t) {
+    std::array<double, 2 * control::kMaxNeurons> xdot{};
+    const LoopSample smp = loop_.CalcSample(t, y_.data(), seg_, xdot.data());
+    seg_.tau_held = smp.control.tau;
+    double* x = y_.data() + 4;
+    for (int i = 0; i < n_ - 4; ++i) x[i] += opt_.Ts * xdot[i];
+    while (static_cast<double>(sample_next_) * opt_.Ts <= t + Tol(t)) ++sample_next_;
+  }
+
+  void Record(double t_grid, double t, Trajectory* traj) const {
+    const double* z = y_.data();
+    LoopSample smp = loop_.CalcSample(t, z, seg_, nullptr);
+    if (loop_.sampled()) smp.control.tau = seg_.tau_held;
+    traj->t.push_back(t_grid);
+    traj->q.emplace_back(z[0], z[1]);
+    traj->qd.emplace_back(z[2], z[3]);
+    traj->q_ref.push_back(smp.ref.q);
+    traj->qd_ref.push_back(smp.ref.qd);
+    traj->tau.push_back(smp.control.tau);
+    traj->s.push_back(smp.control.s);
+    traj->tau_d.push_back(smp.tau_d);
+    traj->m.push_back(smp.masses);
+    const int nw = (n_ - 4) / 2;
+    Vec2 w = Vec2::Zero();
+    for (int j = 0; j < 2 && nw > 0; ++j) {
+      double acc = 0.0;
+      for (int i = 0; i < nw; ++i) acc += z[4 + j * nw + i] * z[4 + j * nw + i];
+      w[j] = std::sqrt(acc);
+    }
+    traj->w_norm.push_back(w);
+  }
+
+  const ClosedLoop& loop_;
+  const SimOptions& opt_;
+  int n_;
+  SunContext ctx_;
+  SerialVector y_;
+  std::unique_ptr<CvodeSolver> solver_;
+  SegmentState seg_;
+  std::vector<int> root_channel_;
+  std::array<double, kNumChannels> unlock_at_{};
+  std::size_t mass_idx_{0};
+  long sample_next_{0};
+  SolverStats stats_;
+  double last_event_t_{-kInf};
+  int zeno_run_{0};
+};
+
+}  // namespace
+
+SimulationResult Simulate(const plant::Scenario& scenario, const control::Controller& controller,
+                          const SimOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  const ClosedLoop loop(scenario, controller, options.mode == SimOptions::Mode::kSampled);
+  Runner runner(loop, options);
+  return runner.Run();
+}
+
+}  // namespace smclab::sim
