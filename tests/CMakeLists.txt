@@ -1,2 +1,27 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+# One test binary for the library, one file per unit.
+add_executable(smclab_tests
+  core/config_test.cpp core/switching_test.cpp core/csv_test.cpp
+  plant/two_link_arm_test.cpp plant/mass_profile_test.cpp plant/disturbance_test.cpp
+  plant/reference_test.cpp
+  control/rbf_network_test.cpp control/surface_test.cpp control/controller_contract_test.cpp
+  sim/simulate_test.cpp sim/discontinuity_test.cpp
+  metrics/metrics_test.cpp
+  exp/run_test.cpp)
+target_link_libraries(smclab_tests PRIVATE smclab GTest::gtest_main)
+target_compile_definitions(smclab_tests PRIVATE SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(smclab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The command line, end to end: exit codes, messages, files written or not.
+add_executable(smclab_cli_tests cli/cli_test.cpp)
+target_link_libraries(smclab_cli_tests PRIVATE GTest::gtest_main)
+target_compile_definitions(smclab_cli_tests PRIVATE
+  SMCLAB_BINARY="$<TARGET_FILE:smclab_cli>" SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(smclab_cli_tests smclab_cli)
+gtest_discover_tests(smclab_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Modules depend one way; an include that points backwards fails this test.
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+         -P ${PROJECT_SOURCE_DIR}/tests/layering_test.cmake)

@@ -17,14 +17,19 @@ double HighFrequencyRatio(const std::vector<double>& x, double dt, double cutoff
   double mean = 0.0;
   for (double v : x) mean += v;
   mean /= static_cast<double>(n);
-  std::vector<double> centred(n);
+  // Zero-padded to a power of two: kissfft is O(N·p) for a large prime factor p of N (a 20 s
+  // run on a 1 ms grid has N = 18001 = 47·383 in the window). Padding samples the same spectrum
+  // more finely; the energy ratio is that of the window's DTFT.
+  std::size_t m = 1;
+  while (m < n) m <<= 1;
+  std::vector<double> centred(m, 0.0);
   for (std::size_t k = 0; k < n; ++k) centred[k] = x[k] - mean;
   Eigen::FFT<double> fft;
   std::vector<std::complex<double>> spec;
   fft.fwd(spec, centred);
   double total = 0.0, high = 0.0;
-  for (std::size_t k = 1; k <= n / 2; ++k) {
-    const double f = static_cast<double>(k) / (static_cast<double>(n) * dt);
+  for (std::size_t k = 1; k <= m / 2; ++k) {
+    const double f = static_cast<double>(k) / (static_cast<double>(m) * dt);
     const double e = std::norm(spec[k]);
     total += e;
     if (f > cutoff) high += e;

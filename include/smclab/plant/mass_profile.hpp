@@ -38,6 +38,7 @@ class MassProfile {
 class ConstantMassProfile final : public MassProfile {
  public:
   explicit ConstantMassProfile(const Masses& m);
+  using MassProfile::At;
   Masses At(double t, int piece) const override;
   double MinMass() const override;
   std::string Describe() const override;
@@ -50,6 +51,7 @@ class ConstantMassProfile final : public MassProfile {
 class SinusoidalMassProfile final : public MassProfile {
  public:
   SinusoidalMassProfile(const Masses& mean, double amp1, double amp2, double freq_hz);
+  using MassProfile::At;
   Masses At(double t, int piece) const override;
   double MinMass() const override;
   std::string Describe() const override;
@@ -63,6 +65,7 @@ class SinusoidalMassProfile final : public MassProfile {
 class StepMassProfile final : public MassProfile {
  public:
   StepMassProfile(const Masses& base, std::vector<double> times, std::vector<Masses> values);
+  using MassProfile::At;
   Masses At(double t, int piece) const override;
   double MinMass() const override;
   std::string Describe() const override;
@@ -79,6 +82,7 @@ class TableMassProfile final : public MassProfile {
   TableMassProfile(std::vector<double> t, std::vector<Masses> m, std::string source);
   /// Reads a CSV with header "t,m1,m2". Throws core::InputError naming file, line and fault.
   static std::unique_ptr<TableMassProfile> FromCsv(const std::string& path);
+  using MassProfile::At;
   Masses At(double t, int piece) const override;
   double MinMass() const override;
   std::string Describe() const override;

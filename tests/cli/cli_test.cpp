@@ -1,0 +1,169 @@
+// The smclab binary end to end: exit codes, one-line messages, and what is (not) written.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int code;
+  std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Outcome RunSmclab(const std::string& args) {
+  static int counter = 0;
+  const fs::path dir = fs::temp_directory_path() / ("smclab_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path o = dir / ("o" + std::to_string(counter)), e = dir / ("e" + std::to_string(counter));
+  ++counter;
+  const std::string cmd = std::string(SMCLAB_BINARY) + " " + args + " >" + o.string() + " 2>" +
+                          e.string() + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(o), Slurp(e)};
+}
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("smclab_clitest_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(Cli, HelpListAndUsage) {
+  Outcome r = RunSmclab("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("simulate"), std::string::npos);
+  r = RunSmclab("simulate --help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* key : {"controller.phi", "solver.rtol", "mass.table", "switch.hysteresis",
+                          "metrics.hf_cutoff", "noise.seed"}) {
+    EXPECT_NE(r.out.find(key), std::string::npos) << key;
+  }
+  r = RunSmclab("list");
+  EXPECT_EQ(r.code, 0);
+  for (const char* p : {"nnbsmc", "nnbtsmc", "nnbbtsmc", "pd-gravity", "computed-torque"}) {
+    EXPECT_NE(r.out.find(p), std::string::npos) << p;
+  }
+  r = RunSmclab("");
+  EXPECT_EQ(r.code, 2);
+  r = RunSmclab("frobnicate");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(Lines(r.err), 1);
+}
+
+TEST(Cli, SimulateWritesOutputsAndIsByteReproducible) {
+  const fs::path a = FreshDir("ok_a"), b = FreshDir("ok_b");
+  Outcome r = RunSmclab("simulate --controller nnbtsmc --set sim.T=2 --out " + a.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("RMS"), std::string::npos);
+  r = RunSmclab("simulate --controller nnbtsmc --set sim.T=2 --quiet --out " + b.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  const std::string csv = Slurp(a / "timeseries.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "t,q1,q2,qd1,qd2,dq1,dq2,dqd1,dqd2,e1,e2,tau1,tau2,s1,s2,taud1,taud2,m1,m2,W1,W2");
+  EXPECT_EQ(Lines(csv), 2002);  // header + 2001 grid points
+  EXPECT_EQ(csv, Slurp(b / "timeseries.csv"));
+  EXPECT_EQ(Slurp(a / "metrics.json"), Slurp(b / "metrics.json"));
+  EXPECT_NE(Slurp(a / "metrics.json").find("\"status\": \"ok\""), std::string::npos);
+}
+
+TEST(Cli, ConfigFilesMergeInOrderAndSetWins) {
+  const fs::path dir = FreshDir("cfg");
+  fs::create_directories(dir);
+  std::ofstream(dir / "a.ini") << "[sim]\nT = 1\n[noise]\nseed = 3\n";
+  std::ofstream(dir / "b.ini") << "[noise]\nseed = 4\n";
+  const Outcome r = RunSmclab("simulate --controller pd-gravity --config " + (dir / "a.ini").string() +
+                        " --config " + (dir / "b.ini").string() +
+                        " --set noise.seed=9 --quiet --out " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string j = Slurp(dir / "out" / "metrics.json");
+  EXPECT_NE(j.find("\"seed\": \"9\""), std::string::npos);
+  EXPECT_NE(j.find("\"t_end\": 1.0"), std::string::npos) << j.substr(0, 300);
+}
+
+// Every bad input: exit 2, exactly one line naming the key/value, no output folder created.
+struct BadCase {
+  std::string args;
+  std::string expect;  // a piece of the one-line message
+};
+
+void PrintTo(const BadCase& c, std::ostream* os) { *os << "simulate " << c.args; }
+
+class CliBadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(CliBadInput, OneLineExitTwoNoOutput) {
+  const fs::path out = FreshDir("bad");
+  const Outcome r = RunSmclab("simulate " + GetParam().args + " --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(GetParam().expect), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out)) << "output folder created for bad input";
+  EXPECT_TRUE(r.out.empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllCases, CliBadInput,
+    ::testing::Values(
+        BadCase{"--controller nnsmc", "'--controller' = 'nnsmc'"},
+        BadCase{"--controller nnbsmc --bogus", "unrecognised option '--bogus'"},
+        BadCase{"--controller nnbsmc --set controller.nope=1", "'controller.nope'"},
+        BadCase{"--controller nnbsmc --set solver.rtol=1e-6x", "'solver.rtol' = '1e-6x'"},
+        BadCase{"--controller nnbtsmc --set controller.phi=1.5", "for the terminal surface"},
+        BadCase{"--controller nnbsmc --set controller.width=-1", "'controller.width'"},
+        BadCase{"--controller nnbsmc --set solver.rtol=0", "'solver.rtol' = '0'"},
+        BadCase{"--controller nnbsmc --set solver.atol=-1", "'solver.atol'"},
+        BadCase{"--controller nnbsmc --set sim.T=0", "'sim.T' = '0'"},
+        BadCase{"--controller nnbsmc --set mass.table=/nonexistent/m.csv",
+                "cannot be opened"},
+        BadCase{"--controller nnbsmc --set mass.table=" SMCLAB_SOURCE_DIR "/CMakeLists.txt",
+                "header must be 't,m1,m2'"},
+        BadCase{"--controller nnbsmc --config /nonexistent.ini", "cannot be opened"},
+        BadCase{"--controller nnbsmc --set noise.seed=-3", "'noise.seed' = '-3'"},
+        BadCase{"--controller nnbsmc --set sim.mode=discrete", "'sim.mode'"},
+        BadCase{"--set sim.T=1", "--controller is required"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) { return "case" + std::to_string(info.index); });
+
+TEST(Cli, UnwritableOutputFolder) {
+  for (const std::string out : {"/proc/smclab_out", "/dev/null/out"}) {
+    const Outcome r = RunSmclab("simulate --controller nnbsmc --set sim.T=0.1 --out " + out);
+    EXPECT_EQ(r.code, 2) << out;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("output folder"), std::string::npos) << r.err;
+  }
+  // A file where the folder should be.
+  const fs::path file = FreshDir("file");
+  std::ofstream(file) << "x";
+  const Outcome r = RunSmclab("simulate --controller nnbsmc --out " + file.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("not a folder"), std::string::npos) << r.err;
+  EXPECT_EQ(Slurp(file), "x");
+}
+
+TEST(Cli, FailedRunExitsThreeAndSaysSoInMetrics) {
+  const fs::path out = FreshDir("fail");
+  const Outcome r = RunSmclab("simulate --controller nnbsmc --set sim.blowup=1 --out " + out.string());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.out.find("blow-up"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("at t = "), std::string::npos) << r.out;
+  const std::string j = Slurp(out / "metrics.json");
+  EXPECT_NE(j.find("\"status\": \"blow-up\""), std::string::npos);
+  EXPECT_NE(j.find("\"complete\": false"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "timeseries.csv"));
+}
+
+}  // namespace

@@ -1,0 +1,93 @@
+// Contract over every preset: the same checks for every controller (Crocoddyl's habit).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "smclab/control/nn_smc_controller.hpp"
+#include "smclab/control/presets.hpp"
+#include "smclab/exp/run.hpp"
+
+namespace smclab::control {
+namespace {
+
+class ControllerContract : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    config_ = std::make_unique<core::Config>(exp::ResolveConfig(GetParam(), {}, {}));
+    setup_ = exp::BuildRun(*config_);
+  }
+  std::unique_ptr<core::Config> config_;
+  exp::RunSetup setup_;
+};
+
+TEST_P(ControllerContract, SizesAreChecked) {
+  const Controller& c = *setup_.controller;
+  ControlInput in;
+  std::vector<double> x(c.num_states() + 1, 0.0), xd(c.num_states() + 1, 0.0);
+  ControlOutput out;
+  EXPECT_THROW(c.Calc(in, x, {xd.data(), xd.size() - 1}, &out), std::invalid_argument);
+  EXPECT_THROW(c.Calc(in, {x.data(), x.size() - 1}, {xd.data(), xd.size() - 1}, nullptr),
+               std::invalid_argument);
+  EXPECT_THROW(c.SetInitialStates(x), std::invalid_argument);
+}
+
+TEST_P(ControllerContract, FiniteOutputsOverRandomStatesIncludingZeroError) {
+  const Controller& c = *setup_.controller;
+  std::mt19937_64 gen(99);
+  std::uniform_real_distribution<double> u(-2, 2);
+  std::vector<double> x(c.num_states()), xd(c.num_states());
+  for (int trial = 0; trial < 200; ++trial) {
+    ControlInput in;
+    in.t = std::abs(u(gen)) * 5;
+    in.ref = setup_.scenario.reference->Eval(in.t);
+    in.q = trial % 4 == 0 ? in.ref.q : Vec2(u(gen), u(gen));  // e = 0 every fourth trial
+    in.qdot = trial % 4 == 0 ? in.ref.qd : Vec2(u(gen), u(gen));
+    in.robust_sign = Vec2(trial % 2 ? 1.0 : -1.0, 1.0);
+    for (double& w : x) w = u(gen);
+    ControlOutput out;
+    c.Calc(in, x, xd, &out);
+    EXPECT_TRUE(out.tau.allFinite());
+    EXPECT_TRUE(out.s.allFinite());
+    for (double v : xd) EXPECT_TRUE(std::isfinite(v));
+    EXPECT_EQ(c.CalcSurface(in), out.s);
+  }
+}
+
+TEST_P(ControllerContract, InitialStatesAreTheConfiguredOnes) {
+  const Controller& c = *setup_.controller;
+  std::vector<double> x(c.num_states(), 5.0);
+  c.SetInitialStates(x);
+  for (double v : x) EXPECT_EQ(v, 0.0);  // Ŵ(0) = 0, the paper's
+}
+
+INSTANTIATE_TEST_SUITE_P(AllControllers, ControllerContract,
+                         ::testing::Values("nnbsmc", "nnbtsmc", "nnbbtsmc", "pd-gravity",
+                                           "computed-torque"));
+
+TEST(NnSmcController, TorqueIsNetworkPlusKvSPlusRobustTerm) {
+  // (22) by hand for one input: τ = Ŵᵀφ + K_v s + b tanh(s/ε).
+  const core::Config cfg = exp::ResolveConfig("nnbsmc", {}, {"controller.neurons=2"});
+  const exp::RunSetup setup = exp::BuildRun(cfg);
+  const auto& c = dynamic_cast<const NnSmcController&>(*setup.controller);
+  ControlInput in;
+  in.ref = setup.scenario.reference->Eval(1.0);
+  in.q = Vec2(0.5, 0.2);
+  in.qdot = Vec2(0.1, -0.3);
+  const std::vector<double> x{1.0, 2.0, -1.0, 0.5};  // Ŵ(:,1) = (1, 2), Ŵ(:,2) = (−1, 0.5)
+  std::vector<double> xd(4);
+  ControlOutput out;
+  c.Calc(in, x, xd, &out);
+  const Vec2 e = in.ref.q - in.q, ed = in.ref.qd - in.qdot;
+  const Vec2 s = ed + c.params().surface.Lambda.cwiseProduct(e);
+  const NeuronVector phi = c.rbf().Eval(NnSmcController::NetworkInput(in));
+  for (int j = 0; j < 2; ++j) {
+    const double nn = x[2 * j] * phi[0] + x[2 * j + 1] * phi[1];
+    const double tau = nn + c.params().Kv[j] * s[j] +
+                       c.params().b[j] * std::tanh(s[j] / c.params().eps);
+    EXPECT_NEAR(out.tau[j], tau, 1e-12);
+    EXPECT_NEAR(xd[2 * j], c.params().Fw[j] * phi[0] * s[j], 1e-12);  // Ŵ̇ = F_w φ sᵀ
+  }
+}
+
+}  // namespace
+}  // namespace smclab::control

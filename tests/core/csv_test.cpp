@@ -1,0 +1,46 @@
+#include "smclab/core/csv.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "smclab/core/error.hpp"
+
+namespace smclab::core {
+namespace {
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path.string();
+}
+
+TEST(Csv, ReadsHeaderCommentsAndRows) {
+  const auto p = WriteTemp("smclab_csv1.csv", "# c\nt,m1,m2\n0,1,2\n\n1.5, 3 ,4\n");
+  const NumericTable t = ReadNumericCsv(p, {"t", "m1", "m2"});
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[1], (std::vector<double>{1.5, 3, 4}));
+}
+
+TEST(Csv, FaultsNameFileAndLine) {
+  auto expect_msg = [](const std::string& text, const std::string& piece) {
+    const auto p = WriteTemp("smclab_csv2.csv", text);
+    try {
+      ReadNumericCsv(p, {"t", "m1", "m2"});
+      FAIL() << "no throw for " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(piece), std::string::npos) << e.what();
+    }
+  };
+  expect_msg("t,m1\n0,1\n", "header must be 't,m1,m2'");
+  expect_msg("t,m1,m2\n0,1\n", "line 2: expected 3 values, got 2");
+  expect_msg("t,m1,m2\n0,1,x\n", "line 2: 'x' is not a finite number");
+  expect_msg("t,m1,m2\n0,1,nan\n", "'nan' is not a finite number");
+  expect_msg("", "empty");
+  expect_msg(std::string("t,m1,m2\n0,1,\0\x01", 13), "line 2");
+  EXPECT_THROW(ReadNumericCsv("/nonexistent/x.csv", {"t"}), InputError);
+}
+
+}  // namespace
+}  // namespace smclab::core
