@@ -2,6 +2,7 @@
 // written), 3 the run failed (outputs written and marked failed), 1 internal error.
 #include <boost/program_options.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -118,8 +119,14 @@ int Simulate(int argc, char** argv) {
                   m.joint[0].rms, m.joint[1].rms);
       std::printf("  RMS e, t >= %g s     link1 %.6g  link2 %.6g\n", m.window_start,
                   m.joint[0].rms_window, m.joint[1].rms_window);
-      std::printf("  settling (|e|<%g)   link1 %.4g s  link2 %.4g s\n", m.options.settle_tol,
-                  m.joint[0].settling_time, m.joint[1].settling_time);
+      auto settle = [](double t) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.4g s", t);
+        return std::isnan(t) ? std::string("never") : std::string(buf);
+      };
+      std::printf("  settling (|e|<%g)   link1 %s  link2 %s\n", m.options.settle_tol,
+                  settle(m.joint[0].settling_time).c_str(),
+                  settle(m.joint[1].settling_time).c_str());
       std::printf("  TV(tau)/s [N*m/s]    link1 %.6g  link2 %.6g   (t >= %g s)\n",
                   m.joint[0].tv_per_s, m.joint[1].tv_per_s, m.window_start);
       std::printf("  HF ratio (> %g Hz)   link1 %.4g  link2 %.4g\n", m.options.hf_cutoff,
