@@ -17,6 +17,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 add_compile_definitions(SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -27,7 +28,7 @@ include(cmake/SmclabModule.cmake)
 # tests/layering_test.cmake refuses an include that points backwards.
 smclab_module(core
   SOURCES src/core/config.cpp src/core/error.cpp src/core/switching.cpp src/core/csv.cpp
-          src/core/atomic_file.cpp
+          src/core/atomic_file.cpp src/core/gene.cpp
   DEPS Eigen3::Eigen Boost::program_options)
 smclab_module(plant
   SOURCES src/plant/arm_params.cpp src/plant/two_link_arm.cpp src/plant/mass_profile.cpp
@@ -46,15 +47,18 @@ smclab_module(metrics
   SOURCES src/metrics/metrics.cpp
   DEPS smclab_sim)
 
+smclab_module(tune
+  SOURCES src/tune/ga.cpp src/tune/refine.cpp
+  DEPS smclab_metrics NLopt::nlopt Threads::Threads)
 smclab_module(exp
-  SOURCES src/exp/run.cpp
-  DEPS smclab_metrics nlohmann_json::nlohmann_json)
+  SOURCES src/exp/run.cpp src/exp/tuning.cpp
+  DEPS smclab_tune nlohmann_json::nlohmann_json)
 
 # The library users link: every module.
 add_library(smclab INTERFACE)
 target_link_libraries(smclab INTERFACE smclab_exp)
 
-add_executable(smclab_cli src/cli/main.cpp)
+add_executable(smclab_cli src/cli/main.cpp src/cli/tune_command.cpp)
 set_target_properties(smclab_cli PROPERTIES OUTPUT_NAME smclab)
 target_link_libraries(smclab_cli PRIVATE smclab)
 

@@ -11,6 +11,7 @@
 #include "smclab/control/presets.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
+#include "commands.hpp"
 #include "smclab/exp/run.hpp"
 
 namespace po = boost::program_options;
@@ -18,10 +19,10 @@ using namespace smclab;
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitInternal = 1;
-constexpr int kExitBadInput = 2;
-constexpr int kExitRunFailed = 3;
+using smclab::cli::kExitBadInput;
+using smclab::cli::kExitInternal;
+using smclab::cli::kExitOk;
+using smclab::cli::kExitRunFailed;
 
 const char* kUsage =
     "smclab - sliding-mode control workbench for robot manipulators\n"
@@ -30,12 +31,13 @@ const char* kUsage =
     "\n"
     "commands:\n"
     "  simulate   run one closed-loop simulation, write timeseries.csv and metrics.json\n"
+    "  tune       tune a controller's gains: genetic algorithm, then NLopt refinement\n"
     "  list       list the controller presets and their defaults\n"
     "\n"
     "  smclab <command> --help   options of a command\n"
     "\n"
     "exit codes: 0 ok, 2 bad input (nothing written), 3 run failed (outputs marked failed),\n"
-    "            1 internal error\n";
+    "            130 interrupted (tune: best so far written), 1 internal error\n";
 
 void PrintKeys(std::ostream& os) {
   os << "configuration keys (INI: [section] then name = value; --set section.name=value):\n";
@@ -179,8 +181,9 @@ int main(int argc, char** argv) {
     }
     if (cmd == "simulate") return Simulate(argc - 1, argv + 1);
     if (cmd == "list") return List(argc - 1, argv + 1);
+    if (cmd == "tune") return smclab::cli::TuneCommand(argc - 1, argv + 1);
     std::cerr << "smclab: error: unknown command '" << cmd
-              << "' (one of simulate, list; smclab --help)\n";
+              << "' (one of simulate, tune, list; smclab --help)\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "smclab: internal error: " << e.what() << "\n";

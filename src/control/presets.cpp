@@ -103,6 +103,43 @@ void ApplyPreset(const Preset& preset, core::Config* config) {
   for (const auto& [k, v] : preset.values) config->Set(k, v, "preset " + preset.name);
 }
 
+std::vector<core::GeneSpec> DeclareGenes(const core::Config& c) {
+  std::vector<core::GeneSpec> genes;
+  auto pair = [&](const std::string& base, const std::string& key, double lo, double hi,
+                  bool log, Range domain) {
+    for (int j = 0; j < 2; ++j) {
+      genes.push_back({base + std::to_string(j + 1), key, j, lo, hi, log, domain});
+    }
+  };
+  const std::string& kind = c.GetString("controller.kind");
+  if (kind == "pd-gravity" || kind == "computed-torque") {
+    pair("Kp", "controller.Kp", 1.0, 2000.0, true, Range::Positive());
+    pair("Kd", "controller.Kd", 1.0, 500.0, true, Range::Positive());
+    return genes;
+  }
+  const SurfaceKind surface =
+      ParseSurfaceKind("controller.surface", c.GetString("controller.surface"));
+  const core::SwitchKind sw =
+      core::ParseSwitchKind("controller.switching", c.GetString("controller.switching"));
+  pair("Kv", "controller.Kv", 1.0, 500.0, true, Range::Positive());
+  if (sw != core::SwitchKind::kNone) pair("b", "controller.b", 0.0, 20.0, false, Range::NonNegative());
+  pair("Lambda", "controller.Lambda", 0.1, 20.0, true, Range::Positive());
+  if (surface == SurfaceKind::kBacksteppingLiteral || surface == SurfaceKind::kBacksteppingOdd) {
+    pair("lambda", "controller.lambda", 0.0, 20.0, false, Range::NonNegative());
+  }
+  if (surface != SurfaceKind::kLinear) {
+    pair("phi", "controller.phi", 0.05, 0.95, false, Range::OpenUnit());
+  }
+  pair("Fw", "controller.Fw", 1.0, 1000.0, true, Range::NonNegative());
+  if (sw == core::SwitchKind::kSat || sw == core::SwitchKind::kTanh ||
+      sw == core::SwitchKind::kSigmoid) {
+    genes.push_back({"eps", "controller.eps", -1, 1e-3, 1.0, true, Range::Positive()});
+  }
+  genes.push_back({"width", "controller.width", -1, 0.5, 50.0, true, Range::Positive()});
+  genes.push_back({"spread", "controller.spread", -1, 0.0, 3.0, false, Range::NonNegative()});
+  return genes;
+}
+
 std::unique_ptr<Controller> ControllerFromConfig(const core::Config& c,
                                                  const plant::Scenario& scenario) {
   const std::string& kind = c.GetString("controller.kind");

@@ -1,0 +1,79 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "smclab/core/config.hpp"
+#include "smclab/core/gene.hpp"
+#include "smclab/tune/ga.hpp"
+#include "smclab/tune/refine.hpp"
+
+namespace smclab::exp {
+
+/// What to tune and how to score it (DESIGN §5): "simulate and score" over training scenarios.
+struct TuneSpec {
+  std::string preset;
+  std::vector<std::string> config_files;
+  std::vector<std::string> sets;
+  std::vector<std::string> bounds;       ///< --bound name=lo:hi ("Kv" sets Kv1 and Kv2)
+  std::vector<std::uint64_t> train_seeds{1};
+  std::vector<std::uint64_t> holdout_seeds;
+  double w_chatter{0.0};   ///< Weight on TV(τ1) + TV(τ2) per second [rad per N·m/s].
+  double w_effort{0.0};    ///< Weight on ∫τᵀτ dt.
+  double penalty{10.0};    ///< Cost of a failed run: penalty·(1 + unfinished fraction).
+};
+
+/// Score of one candidate over a scenario set.
+struct Score {
+  double mean{0}, stddev{0};
+  int failures{0};
+  std::vector<double> per_scenario;
+};
+
+/// The objective the GA and NLopt minimise, bound to a configuration. Immutable after
+/// construction (validates everything then, and runs nothing), thread-safe.
+class TuningProblem {
+ public:
+  /// Throws ConfigError/InputError/std::invalid_argument for a bad preset, key, gene or bound.
+  explicit TuningProblem(TuneSpec spec);
+
+  const std::vector<core::GeneSpec>& genes() const { return genes_; }
+  const TuneSpec& spec() const { return spec_; }
+  /// The base configuration (preset, files, sets) with no gene applied.
+  const core::Config& base() const { return base_; }
+
+  /// "--set" assignments that put the genes at unit-space point u into a configuration.
+  std::vector<std::string> Assignments(const std::vector<double>& u) const;
+  /// Unit-space point of the base configuration's own gains (clamped into the bounds).
+  std::vector<double> BaseGenes() const;
+  /// Cost over the training scenarios (their mean). A failed run is penalised, never thrown.
+  tune::Evaluation Evaluate(const std::vector<double>& u) const;
+  Score ScoreOn(const std::vector<double>& u, const std::vector<std::uint64_t>& seeds) const;
+  /// Cost of one scenario: RMS1 + RMS2 (+ weights); sets *failed.
+  double ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed) const;
+
+  /// A stable digest of everything that determines the GA's generations: configuration, genes
+  /// and bounds, training seeds, cost weights, GA operators and seed (not the thread count, not
+  /// the number of generations).
+  std::string Fingerprint(const tune::GaOptions& ga) const;
+
+ private:
+  TuneSpec spec_;
+  core::Config base_;
+  std::vector<core::GeneSpec> genes_;
+};
+
+/// The INI file `smclab simulate --config FILE` takes: the tuned controller.* values (17
+/// significant digits, so a rerun gives the tuned score exactly) after comment lines.
+std::string GainsIni(const TuningProblem& problem, const std::vector<double>& u,
+                     const std::vector<std::string>& comments);
+
+/// Checkpoint JSON of a GA state, tagged with the fingerprint; and back. Parse errors and a
+/// fingerprint mismatch throw core::InputError naming the file.
+std::string CheckpointJson(const tune::GaState& state, const std::string& fingerprint);
+tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerprint);
+
+/// History JSON: one entry per generation, plus the refinement and the final scores.
+std::string HistoryJson(const tune::GaState& state, const std::string& extra_json);
+
+}  // namespace smclab::exp

@@ -1,0 +1,14 @@
+#pragma once
+
+namespace smclab::cli {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitRunFailed = 3;
+constexpr int kExitInterrupted = 130;
+
+/// smclab tune: GA + NLopt refinement, gains INI, history and checkpoint.
+int TuneCommand(int argc, char** argv);
+
+}  // namespace smclab::cli

@@ -1,0 +1,278 @@
+// smclab tune: the paper's genetic algorithm over a controller's genes, NLopt refinement of its
+// best, then a held-out score. Writes FILE (INI gains), FILE's .history.json and
+// .checkpoint.json next to it, each atomically.
+#include <unistd.h>
+
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "commands.hpp"
+#include "smclab/core/atomic_file.hpp"
+#include "smclab/core/error.hpp"
+#include "smclab/exp/tuning.hpp"
+
+namespace po = boost::program_options;
+
+namespace smclab::cli {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSigint(int) { g_stop.store(true); }
+
+std::string SiblingPath(const std::string& file, const std::string& suffix) {
+  std::filesystem::path p(file);
+  p.replace_extension(suffix);
+  return p.string();
+}
+
+std::vector<std::uint64_t> Seeds(std::uint64_t first, int n) {
+  std::vector<std::uint64_t> s;
+  for (int i = 0; i < n; ++i) s.push_back(first + static_cast<std::uint64_t>(i));
+  return s;
+}
+
+std::string Fmt(const char* f, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+}  // namespace
+
+int TuneCommand(int argc, char** argv) {
+  po::options_description opts("smclab tune options");
+  std::string controller, out, refine = "bobyqa", selection = "tournament",
+                               crossover = "blend", mutation = "gaussian";
+  std::vector<std::string> configs, sets, bounds;
+  int population = 40, generations = 50, threads = 0, refine_evals = 200, stall = 0,
+      elitism = 2, train = 1, holdout = 10;
+  std::uint64_t seed = 1, train_first = 1, holdout_first = 1001;
+  double w_chatter = 0.0, w_effort = 0.0, penalty = 10.0, mutation_prob = 0.1,
+         mutation_scale = 0.1;
+  opts.add_options()("help,h", "show this help")(
+      "controller,c", po::value(&controller), "preset name (smclab list)")(
+      "config", po::value(&configs)->composing(), "INI file(s), merged in order")(
+      "set", po::value(&sets)->composing(), "key=value after the config files")(
+      "out,o", po::value(&out), "gains INI to write; history and checkpoint go next to it")(
+      "population", po::value(&population)->default_value(40), "GA population (>= 4)")(
+      "generations", po::value(&generations)->default_value(50), "GA generations (>= 1)")(
+      "stall", po::value(&stall)->default_value(0), "stop after this many generations without improvement (0 = off)")(
+      "seed", po::value(&seed)->default_value(1), "GA seed")(
+      "threads", po::value(&threads)->default_value(0), "evaluation threads (0 = all cores)")(
+      "selection", po::value(&selection)->default_value("tournament"), "tournament | threshold (the paper's)")(
+      "crossover", po::value(&crossover)->default_value("blend"), "blend (BLX-0.5) | sbx")(
+      "mutation", po::value(&mutation)->default_value("gaussian"), "gaussian | polynomial")(
+      "mutation-prob", po::value(&mutation_prob)->default_value(0.1), "per-gene mutation probability")(
+      "mutation-scale", po::value(&mutation_scale)->default_value(0.1), "Gaussian sigma in unit space")(
+      "elitism", po::value(&elitism)->default_value(2), "best individuals kept unchanged")(
+      "refine", po::value(&refine)->default_value("bobyqa"), "bobyqa | sbplx | neldermead | cobyla | none")(
+      "refine-evals", po::value(&refine_evals)->default_value(200), "NLopt evaluation budget")(
+      "bound", po::value(&bounds)->composing(), "gene bounds name=lo:hi, e.g. Kv=1:400 or phi1=0.1:0.9")(
+      "train-seeds", po::value(&train)->default_value(1), "training scenarios: noise seeds train-first ...")(
+      "train-first", po::value(&train_first)->default_value(1), "first training noise seed")(
+      "holdout-seeds", po::value(&holdout)->default_value(10), "held-out scenarios scored after tuning")(
+      "holdout-first", po::value(&holdout_first)->default_value(1001), "first held-out noise seed")(
+      "w-chatter", po::value(&w_chatter)->default_value(0.0), "cost weight on TV(tau1)+TV(tau2) per second")(
+      "w-effort", po::value(&w_effort)->default_value(0.0), "cost weight on the integral of tau'tau")(
+      "penalty", po::value(&penalty)->default_value(10.0), "cost of a failed run (times 1 + unfinished share)")(
+      "resume", "continue from the checkpoint next to --out")(
+      "list-genes", "print the controller's genes and default bounds, then exit")(
+      "quiet,q", "no progress lines");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "smclab tune: error: " << e.what() << " (smclab tune --help)\n";
+    return kExitBadInput;
+  }
+  if (vm.count("help")) {
+    std::cout << "usage: smclab tune --controller NAME [--config F] [--set k=v] --population P "
+                 "--generations G --seed S --threads N --refine METHOD --out FILE\n\n"
+              << opts
+              << "\ncost = mean over training scenarios of RMS1 + RMS2 + w_chatter*(TV1+TV2) + "
+                 "w_effort*effort;\na failed run costs penalty*(1 + unfinished share of T). "
+                 "Exit: 0 ok, 2 bad input, 130 interrupted\n(best so far written).\n";
+    return kExitOk;
+  }
+  auto fail = [](const std::string& msg) {
+    std::cerr << "smclab tune: error: " << msg << "\n";
+    return kExitBadInput;
+  };
+  if (controller.empty()) return fail("--controller is required (smclab list)");
+  if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads < 0) return fail("--threads " + std::to_string(threads) + ": must be >= 0");
+  if (refine_evals < 0) return fail("--refine-evals: must be >= 0");
+  if (train < 1) return fail("--train-seeds " + std::to_string(train) + ": must be >= 1");
+  if (holdout < 0) return fail("--holdout-seeds: must be >= 0");
+
+  tune::GaOptions ga;
+  exp::TuneSpec spec;
+  tune::RefineMethod method;
+  std::unique_ptr<exp::TuningProblem> problem;
+  std::optional<tune::GaState> resume;
+  std::string fingerprint;
+  const std::string history_path = SiblingPath(out, ".history.json");
+  const std::string checkpoint_path = SiblingPath(out, ".checkpoint.json");
+  try {
+    ga.population = population;
+    ga.generations = generations;
+    ga.stall = stall;
+    ga.seed = seed;
+    ga.threads = threads;
+    ga.elitism = elitism;
+    ga.mutation_prob = mutation_prob;
+    ga.mutation_scale = mutation_scale;
+    if (selection == "tournament") ga.selection = tune::GaOptions::Selection::kTournament;
+    else if (selection == "threshold") ga.selection = tune::GaOptions::Selection::kThreshold;
+    else return fail("--selection '" + selection + "': must be tournament or threshold");
+    if (crossover == "blend") ga.crossover = tune::GaOptions::Crossover::kBlend;
+    else if (crossover == "sbx") ga.crossover = tune::GaOptions::Crossover::kSbx;
+    else return fail("--crossover '" + crossover + "': must be blend or sbx");
+    if (mutation == "gaussian") ga.mutation = tune::GaOptions::Mutation::kGaussian;
+    else if (mutation == "polynomial") ga.mutation = tune::GaOptions::Mutation::kPolynomial;
+    else return fail("--mutation '" + mutation + "': must be gaussian or polynomial");
+    ga.Validate();
+    method = tune::ParseRefineMethod(refine);
+    spec.preset = controller;
+    spec.config_files = configs;
+    spec.sets = sets;
+    spec.bounds = bounds;
+    spec.train_seeds = Seeds(train_first, train);
+    spec.holdout_seeds = Seeds(holdout_first, holdout);
+    for (auto s : spec.holdout_seeds) {
+      for (auto t : spec.train_seeds) {
+        if (s == t) return fail("held-out seed " + std::to_string(s) + " is also a training seed");
+      }
+    }
+    spec.w_chatter = w_chatter;
+    spec.w_effort = w_effort;
+    spec.penalty = penalty;
+    problem = std::make_unique<exp::TuningProblem>(spec);
+    if (vm.count("list-genes")) {
+      for (const auto& g : problem->genes()) {
+        std::printf("%-8s %-20s [%g, %g]%s\n", g.name.c_str(), g.key.c_str(), g.lo, g.hi,
+                    g.log ? " log" : "");
+      }
+      return kExitOk;
+    }
+    if (out.empty()) return fail("--out is required (the gains INI to write)");
+    fingerprint = problem->Fingerprint(ga);
+    if (vm.count("resume")) resume = exp::ReadCheckpoint(checkpoint_path, fingerprint);
+    const std::string dir = std::filesystem::path(out).parent_path().string();
+    core::PrepareOutputDir(dir.empty() ? "." : dir);
+  } catch (const std::invalid_argument& e) {
+    return fail(e.what());
+  }
+
+  std::signal(SIGINT, OnSigint);
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const bool quiet = vm.count("quiet") != 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const long evals_before = resume ? resume->evaluations : 0;
+  tune::GaCallbacks cb;
+  cb.stop = &g_stop;
+  cb.on_generation = [&](const tune::GaState& s) {
+    core::WriteFileAtomic(checkpoint_path, exp::CheckpointJson(s, fingerprint));
+    if (quiet) return;
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double rate = el > 0 ? (s.evaluations - evals_before) / el : 0.0;
+    const int left = generations - 1 - s.generation;
+    const double per_gen = el / std::max(1, s.generation + 1 - (resume ? resume->generation + 1 : 0));
+    std::fprintf(stderr, "%sgeneration %d/%d  best %.6g  failures %d  %.1f eval/s  ETA %.0f s%s",
+                 tty ? "\r" : "", s.generation + 1, generations, s.best_cost,
+                 s.history.back().failures, rate, left * per_gen, tty ? "   " : "\n");
+    std::fflush(stderr);
+  };
+  auto objective = [&](const std::vector<double>& u) { return problem->Evaluate(u); };
+  // The configuration's own gains (the preset's hand defaults) are individual 0.
+  const tune::GaResult gar = tune::RunGa(objective, static_cast<int>(problem->genes().size()),
+                                         ga, cb, resume, {problem->BaseGenes()});
+  if (tty && !quiet) std::fprintf(stderr, "\n");
+  tune::GaState state = gar.state;
+  if (state.generation < 0) {
+    std::fprintf(stderr, "smclab tune: interrupted before the first generation finished; "
+                         "nothing written\n");
+    return kExitInterrupted;
+  }
+  tune::RefineResult ref;
+  ref.x = state.best_x;
+  ref.cost = state.best_cost;
+  ref.status = "skipped";
+  if (!gar.interrupted) {
+    if (!quiet && method != tune::RefineMethod::kNone) {
+      std::fprintf(stderr, "refining with %s (%d evaluations)...\n", tune::ToString(method),
+                   refine_evals);
+    }
+    ref = tune::Refine(objective, state.best_x, state.best_cost, method, refine_evals, &g_stop);
+  }
+  const bool interrupted = gar.interrupted || g_stop.load();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  exp::Score held;
+  if (!interrupted && !spec.holdout_seeds.empty()) {
+    held = problem->ScoreOn(ref.x, spec.holdout_seeds);
+  }
+  nlohmann::ordered_json res;
+  res["controller"] = controller;
+  res["complete"] = !interrupted;
+  res["ga_best"] = state.best_cost;
+  res["generations_run"] = state.generation + 1;
+  res["stalled"] = gar.stalled;
+  res["refine"] = {{"method", tune::ToString(method)}, {"evaluations", ref.evaluations},
+                   {"status", ref.status}, {"improved", ref.improved}, {"cost", ref.cost}};
+  res["training_score"] = ref.cost;
+  res["holdout"] = {{"seeds", spec.holdout_seeds}, {"mean", held.mean}, {"stddev", held.stddev},
+                    {"failures", held.failures}, {"per_seed", held.per_scenario}};
+  res["failures_during_ga"] = [&] {
+    long f = 0;
+    for (const auto& h : state.history) f += h.failures;
+    return f;
+  }();
+  res["wall_seconds"] = wall;
+  std::string cmdline = "smclab tune";
+  for (int i = 1; i < argc; ++i) cmdline += std::string(" ") + argv[i];
+  std::vector<std::string> comments = {
+      "smclab tune " + std::string(interrupted ? "(INTERRUPTED: best so far) " : "") +
+          "controller " + controller + ", fingerprint " + fingerprint,
+      "command: " + cmdline,
+      "training score (mean RMS1+RMS2" + std::string(w_chatter > 0 || w_effort > 0 ? " + weights" : "") +
+          " over " + std::to_string(spec.train_seeds.size()) + " seed(s) from " +
+          std::to_string(train_first) + "): " + Fmt("%.6g", ref.cost),
+  };
+  if (!interrupted && !spec.holdout_seeds.empty()) {
+    comments.push_back("held-out score over " + std::to_string(spec.holdout_seeds.size()) +
+                       " seeds from " + std::to_string(holdout_first) + ": " +
+                       Fmt("%.6g", held.mean) + " +- " + Fmt("%.3g", held.stddev) + " (" +
+                       std::to_string(held.failures) + " failed)");
+  }
+  comments.push_back("use: smclab simulate --controller " + controller + " --config " + out);
+  try {
+    core::WriteFileAtomic(out, exp::GainsIni(*problem, ref.x, comments));
+    core::WriteFileAtomic(history_path, exp::HistoryJson(state, res.dump()));
+  } catch (const std::exception& e) {
+    std::cerr << "smclab tune: error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  if (!quiet || interrupted) {
+    std::printf("%s: GA best %.6g after %d generations, %s -> %.6g (%ld evaluations)\n",
+                interrupted ? "interrupted" : "tuned", state.best_cost, state.generation + 1,
+                tune::ToString(method), ref.cost, ref.evaluations);
+    if (!interrupted && !spec.holdout_seeds.empty()) {
+      std::printf("  held-out (%zu seeds): %.6g +- %.3g, %d failed\n", spec.holdout_seeds.size(),
+                  held.mean, held.stddev, held.failures);
+    }
+    std::printf("  wrote %s, %s (checkpoint %s), %.1f s\n", out.c_str(), history_path.c_str(),
+                checkpoint_path.c_str(), wall);
+  }
+  return interrupted ? kExitInterrupted : kExitOk;
+}
+
+}  // namespace smclab::cli

@@ -1,0 +1,279 @@
+#include "smclab/exp/tuning.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "smclab/control/presets.hpp"
+#include "smclab/core/error.hpp"
+#include "smclab/core/random.hpp"
+#include "smclab/exp/run.hpp"
+
+namespace smclab::exp {
+
+namespace {
+
+std::string Num17(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+void ApplyBound(const std::string& text, std::vector<core::GeneSpec>* genes) {
+  const auto eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
+  if (eq == std::string::npos || colon == std::string::npos) {
+    throw std::invalid_argument("--bound '" + text + "': must be name=lo:hi, e.g. Kv=1:400");
+  }
+  const std::string name = text.substr(0, eq);
+  const auto lo = core::ParseDouble(text.substr(eq + 1, colon - eq - 1));
+  const auto hi = core::ParseDouble(text.substr(colon + 1));
+  if (!lo || !hi) {
+    throw std::invalid_argument("--bound '" + text + "': lo and hi must be finite numbers");
+  }
+  if (!(*lo < *hi)) {
+    throw std::invalid_argument("--bound '" + text + "': lo must be below hi");
+  }
+  bool matched = false;
+  std::string names;
+  for (core::GeneSpec& g : *genes) {
+    names += (names.empty() ? "" : ", ") + g.name;
+    const bool base_match = g.component >= 0 && g.name.substr(0, g.name.size() - 1) == name;
+    if (g.name != name && !base_match) continue;
+    matched = true;
+    if (!g.domain.Contains(*lo) || !g.domain.Contains(*hi)) {
+      throw std::invalid_argument("--bound '" + text + "': " + g.name + " (" + g.key +
+                                  ") must be " + g.domain.Describe());
+    }
+    if (g.log && !(*lo > 0.0)) {
+      throw std::invalid_argument("--bound '" + text + "': " + g.name +
+                                  " is searched on a log scale, lo must be > 0");
+    }
+    g.lo = *lo;
+    g.hi = *hi;
+  }
+  if (!matched) {
+    throw std::invalid_argument("--bound '" + text + "': unknown gene '" + name +
+                                "' for this controller (genes: " + names + ")");
+  }
+}
+
+}  // namespace
+
+TuningProblem::TuningProblem(TuneSpec spec)
+    : spec_(std::move(spec)), base_(ResolveConfig(spec_.preset, spec_.config_files, spec_.sets)) {
+  genes_ = control::DeclareGenes(base_);
+  for (const auto& b : spec_.bounds) ApplyBound(b, &genes_);
+  if (spec_.train_seeds.empty()) throw std::invalid_argument("tuning needs a training seed");
+  if (!(spec_.w_chatter >= 0.0) || !(spec_.w_effort >= 0.0) || !(spec_.penalty > 0.0)) {
+    throw std::invalid_argument("--w-chatter and --w-effort must be >= 0, --penalty > 0");
+  }
+  // Both corners of the box and the base configuration must build (catches bad keys now).
+  BuildRun(ResolveConfig(spec_.preset, spec_.config_files, [&] {
+    auto s = spec_.sets;
+    for (const auto& a : Assignments(std::vector<double>(genes_.size(), 0.0))) s.push_back(a);
+    return s;
+  }()));
+  BuildRun(base_);
+}
+
+std::vector<std::string> TuningProblem::Assignments(const std::vector<double>& u) const {
+  std::map<std::string, std::pair<std::string, std::string>> pairs;  // key → (c0, c1)
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < genes_.size(); ++i) {
+    const core::GeneSpec& g = genes_[i];
+    const std::string v = Num17(g.Decode(u[i]));
+    if (g.component < 0) {
+      out.push_back(g.key + "=" + v);
+    } else {
+      (g.component == 0 ? pairs[g.key].first : pairs[g.key].second) = v;
+    }
+  }
+  for (const auto& [k, p] : pairs) out.push_back(k + "=" + p.first + "," + p.second);
+  return out;
+}
+
+std::vector<double> TuningProblem::BaseGenes() const {
+  std::vector<double> u;
+  for (const core::GeneSpec& g : genes_) {
+    const double x = g.component < 0 ? base_.GetDouble(g.key) : base_.GetVec2(g.key)[g.component];
+    u.push_back(g.Encode(x));
+  }
+  return u;
+}
+
+double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t seed,
+                                   bool* failed) const {
+  std::vector<std::string> sets = spec_.sets;
+  sets.push_back("noise.seed=" + std::to_string(seed));
+  for (const auto& a : Assignments(u)) sets.push_back(a);
+  const RunSetup setup = BuildRun(ResolveConfig(spec_.preset, spec_.config_files, sets));
+  const RunResult r = Execute(setup);
+  const double T = setup.sim.t_final;
+  if (!r.sim.summary.ok || !r.has_metrics) {
+    *failed = true;
+    // Graded so that the GA still sees which failures got further.
+    return spec_.penalty * (1.0 + (T - r.sim.summary.t_end) / T);
+  }
+  const auto& m = r.metrics;
+  double cost = m.joint[0].rms + m.joint[1].rms;
+  cost += spec_.w_chatter * (m.joint[0].tv_per_s + m.joint[1].tv_per_s);
+  cost += spec_.w_effort * m.effort;
+  if (!std::isfinite(cost)) {
+    *failed = true;
+    return 2.0 * spec_.penalty;
+  }
+  *failed = false;
+  return cost;
+}
+
+tune::Evaluation TuningProblem::Evaluate(const std::vector<double>& u) const {
+  tune::Evaluation e;
+  for (std::uint64_t seed : spec_.train_seeds) {
+    bool failed = false;
+    e.cost += ScenarioCost(u, seed, &failed);
+    e.failed = e.failed || failed;
+  }
+  e.cost /= static_cast<double>(spec_.train_seeds.size());
+  return e;
+}
+
+Score TuningProblem::ScoreOn(const std::vector<double>& u,
+                             const std::vector<std::uint64_t>& seeds) const {
+  Score s;
+  s.per_scenario.resize(seeds.size());
+  std::vector<char> failed(seeds.size(), 0);
+  tune::ParallelFor(static_cast<int>(seeds.size()), 1, [&](int i) {
+    bool f = false;
+    s.per_scenario[i] = ScenarioCost(u, seeds[i], &f);
+    failed[i] = f;
+  });
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    s.mean += s.per_scenario[i];
+    s.failures += failed[i];
+  }
+  if (!seeds.empty()) s.mean /= static_cast<double>(seeds.size());
+  for (double v : s.per_scenario) s.stddev += (v - s.mean) * (v - s.mean);
+  if (seeds.size() > 1) s.stddev = std::sqrt(s.stddev / static_cast<double>(seeds.size() - 1));
+  return s;
+}
+
+std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
+  nlohmann::ordered_json j;
+  j["preset"] = spec_.preset;
+  j["config"] = base_.values();
+  nlohmann::ordered_json genes = nlohmann::ordered_json::array();
+  for (const auto& g : genes_) genes.push_back({g.name, g.key, g.component, g.lo, g.hi, g.log});
+  j["genes"] = genes;
+  j["train"] = spec_.train_seeds;
+  j["weights"] = {spec_.w_chatter, spec_.w_effort, spec_.penalty};
+  // Not the generation count, the refinement or the held-out seeds: they do not change the
+  // generations already run, so a checkpoint can be resumed with more generations.
+  j["ga"] = {ga.population, ga.stall, static_cast<int>(ga.selection), ga.tournament_size,
+             ga.threshold_fraction, static_cast<int>(ga.crossover), ga.crossover_prob,
+             ga.blend_alpha, ga.sbx_eta, static_cast<int>(ga.mutation), ga.mutation_prob,
+             ga.mutation_scale, ga.poly_eta, ga.elitism, ga.seed};
+  const std::string text = j.dump();
+  std::uint64_t h = 0x243F6A8885A308D3ULL;
+  for (unsigned char c : text) h = core::Mix64(h ^ c);
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string GainsIni(const TuningProblem& problem, const std::vector<double>& u,
+                     const std::vector<std::string>& comments) {
+  std::string out;
+  for (const auto& c : comments) out += "# " + c + "\n";
+  std::map<std::string, std::map<std::string, std::string>> sections;
+  for (const auto& a : problem.Assignments(u)) {
+    const auto eq = a.find('='), dot = a.find('.');
+    sections[a.substr(0, dot)][a.substr(dot + 1, eq - dot - 1)] = a.substr(eq + 1);
+  }
+  for (const auto& [sec, kv] : sections) {
+    out += "[" + sec + "]\n";
+    for (const auto& [k, v] : kv) out += k + " = " + v + "\n";
+  }
+  return out;
+}
+
+std::string CheckpointJson(const tune::GaState& s, const std::string& fingerprint) {
+  nlohmann::ordered_json j;
+  j["format"] = "smclab-tune-checkpoint-1";
+  j["fingerprint"] = fingerprint;
+  j["generation"] = s.generation;
+  j["population"] = s.population;
+  j["cost"] = s.cost;
+  std::vector<int> failed(s.failed.begin(), s.failed.end());
+  j["failed"] = failed;
+  j["best_x"] = s.best_x;
+  j["best_cost"] = s.best_cost;
+  j["stall_count"] = s.stall_count;
+  j["evaluations"] = s.evaluations;
+  nlohmann::ordered_json h = nlohmann::ordered_json::array();
+  for (const auto& g : s.history) {
+    h.push_back({{"generation", g.generation}, {"best", g.best}, {"mean", g.mean},
+                 {"worst", g.worst}, {"failures", g.failures}, {"evaluations", g.evaluations},
+                 {"wall_seconds", g.wall_seconds}});
+  }
+  j["history"] = h;
+  return j.dump(1) + "\n";
+}
+
+tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerprint) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw core::InputError("checkpoint '" + path + "': cannot be opened for reading");
+  tune::GaState s;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (j.at("format") != "smclab-tune-checkpoint-1") {
+      throw core::InputError("checkpoint '" + path + "': not an smclab tuning checkpoint");
+    }
+    if (j.at("fingerprint") != fingerprint) {
+      throw core::InputError("checkpoint '" + path +
+                             "': written by a tuning with another configuration, genes, seed or "
+                             "GA settings (fingerprint " +
+                             j.at("fingerprint").get<std::string>() + ", this run " +
+                             fingerprint + ")");
+    }
+    s.generation = j.at("generation").get<int>();
+    s.population = j.at("population").get<std::vector<std::vector<double>>>();
+    s.cost = j.at("cost").get<std::vector<double>>();
+    for (int f : j.at("failed").get<std::vector<int>>()) s.failed.push_back(static_cast<char>(f));
+    s.best_x = j.at("best_x").get<std::vector<double>>();
+    s.best_cost = j.at("best_cost").get<double>();
+    s.stall_count = j.at("stall_count").get<int>();
+    s.evaluations = j.at("evaluations").get<long>();
+    for (const auto& g : j.at("history")) {
+      s.history.push_back({g.at("generation").get<int>(), g.at("best").get<double>(),
+                           g.at("mean").get<double>(), g.at("worst").get<double>(),
+                           g.at("failures").get<int>(), g.at("evaluations").get<long>(),
+                           g.at("wall_seconds").get<double>()});
+    }
+  } catch (const core::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw core::InputError("checkpoint '" + path + "': unreadable (" + e.what() + ")");
+  }
+  if (s.population.size() != s.cost.size() || s.population.size() != s.failed.size()) {
+    throw core::InputError("checkpoint '" + path + "': inconsistent population and costs");
+  }
+  return s;
+}
+
+std::string HistoryJson(const tune::GaState& s, const std::string& extra_json) {
+  nlohmann::ordered_json j;
+  nlohmann::ordered_json h = nlohmann::ordered_json::array();
+  for (const auto& g : s.history) {
+    h.push_back({{"generation", g.generation}, {"best", g.best}, {"mean", g.mean},
+                 {"worst", g.worst}, {"failures", g.failures}, {"evaluations", g.evaluations},
+                 {"wall_seconds", g.wall_seconds}});
+  }
+  j["generations"] = h;
+  j["result"] = nlohmann::ordered_json::parse(extra_json);
+  return j.dump(2) + "\n";
+}
+
+}  // namespace smclab::exp
