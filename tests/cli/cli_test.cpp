@@ -167,3 +167,91 @@ TEST(Cli, FailedRunExitsThreeAndSaysSoInMetrics) {
 }
 
 }  // namespace
+
+namespace {
+
+// smclab tune: every bad input exits 2 with one line and leaves an existing gains file alone.
+class TuneBadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(TuneBadInput, OneLineExitTwoNothingOverwritten) {
+  const fs::path dir = FreshDir("tune_bad");
+  fs::create_directories(dir);
+  const fs::path gains = dir / "g.ini";
+  std::ofstream(gains) << "# earlier result\n";
+  std::ofstream(dir / "g.checkpoint.json") << "{\"format\": \"smclab-tune-checkpoint-1\", "
+                                              "\"fingerprint\": \"0000000000000000\"}";
+  // Cases leave out --population or --generations when they test them; the rest keep it small.
+  std::string args = GetParam().args;
+  if (args.find("--population") == std::string::npos) args += " --population 4";
+  if (args.find("--generations") == std::string::npos) args += " --generations 1";
+  const Outcome r = RunSmclab("tune --quiet " + args + " --out " + gains.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(GetParam().expect), std::string::npos) << r.err;
+  EXPECT_EQ(Slurp(gains), "# earlier result\n");
+  EXPECT_FALSE(fs::exists(dir / "g.history.json"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllCases, TuneBadInput,
+    ::testing::Values(
+        BadCase{"--controller nnbtsmc --bound Kv=5:1", "lo must be below hi"},
+        BadCase{"--controller nnbtsmc --bound phi=0:1.5", "must be a number in (0, 1)"},
+        BadCase{"--controller nnbtsmc --population 3", "--population 3: must be >= 4"},
+        BadCase{"--controller nnbtsmc --generations 0", "--generations 0: must be >= 1"},
+        BadCase{"--controller nnbtsmc --bound gain=1:2", "unknown gene 'gain'"},
+        BadCase{"--controller nnbtsmc --refine lbfgs", "--refine 'lbfgs'"},
+        BadCase{"--controller nnbtsmc --resume", "written by a tuning with another configuration"},
+        BadCase{"--controller nnbtsmc --set controller.nope=1", "'controller.nope'"},
+        BadCase{"--controller nnbtsmc --threads -1", "--threads -1"},
+        BadCase{"--controller nope", "'--controller' = 'nope'"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) { return "case" + std::to_string(info.index); });
+
+TEST(Cli, TuneUnreadableCheckpoint) {
+  const fs::path dir = FreshDir("tune_ckpt");
+  fs::create_directories(dir);
+  std::ofstream(dir / "g.checkpoint.json") << "\x01\x02 not json";
+  const Outcome r = RunSmclab("tune --controller nnbsmc --resume --quiet --out " +
+                              (dir / "g.ini").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unreadable"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "g.ini"));
+}
+
+TEST(Cli, TuneWritesGainsThatSimulateTakesAndResumeExtends) {
+  const fs::path dir = FreshDir("tune_ok");
+  const std::string common = "tune --controller nnbsmc --set sim.T=2 --population 6 --seed 4 "
+                             "--refine-evals 5 --holdout-seeds 2 --quiet ";
+  Outcome r = RunSmclab(common + "--generations 3 --out " + (dir / "full.ini").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = RunSmclab(common + "--generations 1 --out " + (dir / "part.ini").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = RunSmclab(common + "--generations 3 --resume --out " + (dir / "part.ini").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto body = [](const std::string& s) {  // the gains, without the comment lines
+    std::string out, line;
+    std::istringstream is(s);
+    while (std::getline(is, line)) {
+      if (line.empty() || line[0] != '#') out += line + "\n";
+    }
+    return out;
+  };
+  const std::string gains = Slurp(dir / "full.ini");
+  EXPECT_EQ(body(gains), body(Slurp(dir / "part.ini")));
+  EXPECT_NE(gains.find("[controller]"), std::string::npos);
+  EXPECT_NE(Slurp(dir / "full.history.json").find("\"generations\""), std::string::npos);
+  // The file's training score is what simulate gives with it.
+  const auto at = gains.find("from 1): ") + 9;
+  const double score = std::stod(gains.substr(at, gains.find('\n', at) - at));
+  r = RunSmclab("simulate --controller nnbsmc --set sim.T=2 --config " +
+                (dir / "full.ini").string() + " --out " + (dir / "sim").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string j = Slurp(dir / "sim" / "metrics.json");
+  auto rms = [&](const std::string& joint) {
+    const auto p = j.find("\"rms\": ", j.find("\"" + joint + "\"")) + 7;
+    return std::stod(j.substr(p, j.find_first_of(",\n", p) - p));
+  };
+  EXPECT_NEAR(rms("joint1") + rms("joint2"), score, 1e-5 * score);
+}
+
+}  // namespace

@@ -1,0 +1,93 @@
+#include "smclab/exp/tuning.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "smclab/core/error.hpp"
+#include "smclab/exp/run.hpp"
+
+namespace smclab::exp {
+namespace {
+
+TuneSpec Spec(const std::string& preset, std::vector<std::string> sets = {}) {
+  TuneSpec s;
+  s.preset = preset;
+  s.sets = std::move(sets);
+  return s;
+}
+
+TEST(TuningProblem, BlowUpCandidateIsPenalisedNotFatal) {
+  const TuningProblem p(Spec("nnbsmc", {"sim.T=1", "sim.blowup=0.5"}));
+  const tune::Evaluation e = p.Evaluate(p.BaseGenes());
+  EXPECT_TRUE(e.failed);
+  EXPECT_TRUE(std::isfinite(e.cost));
+  EXPECT_GT(e.cost, 10.0);  // penalty·(1 + unfinished share)
+  EXPECT_LT(e.cost, 20.0);
+}
+
+TEST(TuningProblem, BaseGenesReproduceTheBaseConfiguration) {
+  const TuningProblem p(Spec("nnbtsmc", {"sim.T=2"}));
+  bool failed = true;
+  const double via_genes = p.ScenarioCost(p.BaseGenes(), 1, &failed);
+  EXPECT_FALSE(failed);
+  const RunSetup s = BuildRun(ResolveConfig("nnbtsmc", {}, {"sim.T=2", "noise.seed=1"}));
+  const RunResult r = Execute(s);
+  EXPECT_NEAR(via_genes, r.metrics.joint[0].rms + r.metrics.joint[1].rms, 1e-9);
+}
+
+TEST(TuningProblem, AFewGenerationsBeatTheHandDefaultsOfNnbtsmc) {
+  const TuningProblem p(Spec("nnbtsmc", {"sim.T=3", "switch.max_events=20000"}));
+  const double hand = p.Evaluate(p.BaseGenes()).cost;
+  tune::GaOptions o;
+  o.population = 8;
+  o.generations = 3;
+  o.threads = 2;
+  const tune::GaResult r = tune::RunGa(
+      [&](const std::vector<double>& u) { return p.Evaluate(u); },
+      static_cast<int>(p.genes().size()), o, {}, {}, {p.BaseGenes()});
+  EXPECT_LT(r.state.best_cost, hand);
+}
+
+TEST(TuningProblem, BoundsAreCheckedAgainstTheParameterDomain) {
+  auto with = [](std::vector<std::string> b) {
+    TuneSpec s = Spec("nnbtsmc");
+    s.bounds = std::move(b);
+    return TuningProblem(s);
+  };
+  EXPECT_NO_THROW(with({"Kv=1:400", "phi1=0.1:0.9"}));
+  const auto& g = with({"Kv=2:300"}).genes();
+  EXPECT_EQ(g[0].lo, 2.0);
+  EXPECT_EQ(g[1].hi, 300.0);
+  EXPECT_THROW(with({"phi=0:1.2"}), std::invalid_argument);   // φ ∈ (0, 1)
+  EXPECT_THROW(with({"Kv=5:5"}), std::invalid_argument);      // lo >= hi
+  EXPECT_THROW(with({"Kv=-1:5"}), std::invalid_argument);     // K_v > 0
+  EXPECT_THROW(with({"lambda=0:1"}), std::invalid_argument);  // not a terminal-surface gene
+  EXPECT_THROW(with({"Kv=1"}), std::invalid_argument);        // malformed
+}
+
+TEST(Checkpoint, RoundTripsAndRefusesAnotherConfiguration) {
+  tune::GaState s;
+  s.generation = 2;
+  s.population = {{0.1, 0.2}, {0.3, 0.123456789012345678}};
+  s.cost = {1.0, 0.5};
+  s.failed = {0, 1};
+  s.best_x = {0.3, 0.123456789012345678};
+  s.best_cost = 0.5;
+  s.evaluations = 7;
+  s.history.push_back({0, 1, 2, 3, 1, 7, 0.5});
+  const auto path = (std::filesystem::temp_directory_path() / "smclab_ckpt.json").string();
+  std::ofstream(path) << CheckpointJson(s, "abc");
+  const tune::GaState r = ReadCheckpoint(path, "abc");
+  EXPECT_EQ(r.population, s.population);  // bit-exact doubles
+  EXPECT_EQ(r.failed, s.failed);
+  EXPECT_EQ(r.history.size(), 1u);
+  EXPECT_THROW(ReadCheckpoint(path, "xyz"), core::InputError);
+  std::ofstream(path) << "{\"format\": ";
+  EXPECT_THROW(ReadCheckpoint(path, "abc"), core::InputError);
+  EXPECT_THROW(ReadCheckpoint("/nonexistent/ckpt.json", "abc"), core::InputError);
+}
+
+}  // namespace
+}  // namespace smclab::exp
