@@ -1,3 +1,5 @@
 # Timings (Google Benchmark). Not tests: run them by hand, see README "Speed".
 add_executable(smclab_bench bench_simulate.cpp)
 target_link_libraries(smclab_bench PRIVATE smclab benchmark::benchmark)
+add_executable(smclab_bench_tune bench_tune.cpp)
+target_link_libraries(smclab_bench_tune PRIVATE smclab benchmark::benchmark)

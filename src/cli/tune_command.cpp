@@ -1,15 +1,11 @@
 // smclab tune: the paper's genetic algorithm over a controller's genes, NLopt refinement of its
 // best, then a held-out score. Writes FILE (INI gains), FILE's .history.json and
-// .checkpoint.json next to it, each atomically.
-#include <unistd.h>
+// .checkpoint.json next to it, each atomically (exp::RunTuning does the work).
 
 #include <boost/program_options.hpp>
-#include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "commands.hpp"
@@ -26,22 +22,10 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void OnSigint(int) { g_stop.store(true); }
 
-std::string SiblingPath(const std::string& file, const std::string& suffix) {
-  std::filesystem::path p(file);
-  p.replace_extension(suffix);
-  return p.string();
-}
-
 std::vector<std::uint64_t> Seeds(std::uint64_t first, int n) {
   std::vector<std::uint64_t> s;
   for (int i = 0; i < n; ++i) s.push_back(first + static_cast<std::uint64_t>(i));
   return s;
-}
-
-std::string Fmt(const char* f, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
 }
 
 }  // namespace
@@ -117,10 +101,7 @@ int TuneCommand(int argc, char** argv) {
   exp::TuneSpec spec;
   tune::RefineMethod method;
   std::unique_ptr<exp::TuningProblem> problem;
-  std::optional<tune::GaState> resume;
   std::string fingerprint;
-  const std::string history_path = SiblingPath(out, ".history.json");
-  const std::string checkpoint_path = SiblingPath(out, ".checkpoint.json");
   try {
     ga.population = population;
     ga.generations = generations;
@@ -165,7 +146,7 @@ int TuneCommand(int argc, char** argv) {
     }
     if (out.empty()) return fail("--out is required (the gains INI to write)");
     fingerprint = problem->Fingerprint(ga);
-    if (vm.count("resume")) resume = exp::ReadCheckpoint(checkpoint_path, fingerprint);
+    if (vm.count("resume")) exp::ReadCheckpoint(exp::CheckpointPathFor(out), fingerprint);
     const std::string dir = std::filesystem::path(out).parent_path().string();
     core::PrepareOutputDir(dir.empty() ? "." : dir);
   } catch (const std::invalid_argument& e) {
@@ -173,106 +154,44 @@ int TuneCommand(int argc, char** argv) {
   }
 
   std::signal(SIGINT, OnSigint);
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
-  const bool quiet = vm.count("quiet") != 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  const long evals_before = resume ? resume->evaluations : 0;
-  tune::GaCallbacks cb;
-  cb.stop = &g_stop;
-  cb.on_generation = [&](const tune::GaState& s) {
-    core::WriteFileAtomic(checkpoint_path, exp::CheckpointJson(s, fingerprint));
-    if (quiet) return;
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double rate = el > 0 ? (s.evaluations - evals_before) / el : 0.0;
-    const int left = generations - 1 - s.generation;
-    const double per_gen = el / std::max(1, s.generation + 1 - (resume ? resume->generation + 1 : 0));
-    std::fprintf(stderr, "%sgeneration %d/%d  best %.6g  failures %d  %.1f eval/s  ETA %.0f s%s",
-                 tty ? "\r" : "", s.generation + 1, generations, s.best_cost,
-                 s.history.back().failures, rate, left * per_gen, tty ? "   " : "\n");
-    std::fflush(stderr);
-  };
-  auto objective = [&](const std::vector<double>& u) { return problem->Evaluate(u); };
-  // The configuration's own gains (the preset's hand defaults) are individual 0.
-  const tune::GaResult gar = tune::RunGa(objective, static_cast<int>(problem->genes().size()),
-                                         ga, cb, resume, {problem->BaseGenes()});
-  if (tty && !quiet) std::fprintf(stderr, "\n");
-  tune::GaState state = gar.state;
-  if (state.generation < 0) {
-    std::fprintf(stderr, "smclab tune: interrupted before the first generation finished; "
-                         "nothing written\n");
-    return kExitInterrupted;
-  }
-  tune::RefineResult ref;
-  ref.x = state.best_x;
-  ref.cost = state.best_cost;
-  ref.status = "skipped";
-  if (!gar.interrupted) {
-    if (!quiet && method != tune::RefineMethod::kNone) {
-      std::fprintf(stderr, "refining with %s (%d evaluations)...\n", tune::ToString(method),
-                   refine_evals);
-    }
-    ref = tune::Refine(objective, state.best_x, state.best_cost, method, refine_evals, &g_stop);
-  }
-  const bool interrupted = gar.interrupted || g_stop.load();
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  exp::Score held;
-  if (!interrupted && !spec.holdout_seeds.empty()) {
-    held = problem->ScoreOn(ref.x, spec.holdout_seeds);
-  }
-  nlohmann::ordered_json res;
-  res["controller"] = controller;
-  res["complete"] = !interrupted;
-  res["ga_best"] = state.best_cost;
-  res["generations_run"] = state.generation + 1;
-  res["stalled"] = gar.stalled;
-  res["refine"] = {{"method", tune::ToString(method)}, {"evaluations", ref.evaluations},
-                   {"status", ref.status}, {"improved", ref.improved}, {"cost", ref.cost}};
-  res["training_score"] = ref.cost;
-  res["holdout"] = {{"seeds", spec.holdout_seeds}, {"mean", held.mean}, {"stddev", held.stddev},
-                    {"failures", held.failures}, {"per_seed", held.per_scenario}};
-  res["failures_during_ga"] = [&] {
-    long f = 0;
-    for (const auto& h : state.history) f += h.failures;
-    return f;
-  }();
-  res["wall_seconds"] = wall;
-  std::string cmdline = "smclab tune";
-  for (int i = 1; i < argc; ++i) cmdline += std::string(" ") + argv[i];
-  std::vector<std::string> comments = {
-      "smclab tune " + std::string(interrupted ? "(INTERRUPTED: best so far) " : "") +
-          "controller " + controller + ", fingerprint " + fingerprint,
-      "command: " + cmdline,
-      "training score (mean RMS1+RMS2" + std::string(w_chatter > 0 || w_effort > 0 ? " + weights" : "") +
-          " over " + std::to_string(spec.train_seeds.size()) + " seed(s) from " +
-          std::to_string(train_first) + "): " + Fmt("%.6g", ref.cost),
-  };
-  if (!interrupted && !spec.holdout_seeds.empty()) {
-    comments.push_back("held-out score over " + std::to_string(spec.holdout_seeds.size()) +
-                       " seeds from " + std::to_string(holdout_first) + ": " +
-                       Fmt("%.6g", held.mean) + " +- " + Fmt("%.3g", held.stddev) + " (" +
-                       std::to_string(held.failures) + " failed)");
-  }
-  comments.push_back("use: smclab simulate --controller " + controller + " --config " + out);
+  exp::TuneRunOptions run;
+  run.ga = ga;
+  run.refine = method;
+  run.refine_evals = refine_evals;
+  run.out = out;
+  run.resume = vm.count("resume") != 0;
+  run.progress = vm.count("quiet") == 0;
+  run.stop = &g_stop;
+  run.command_line = "smclab tune";
+  for (int i = 1; i < argc; ++i) run.command_line += std::string(" ") + argv[i];
+  exp::TuneOutcome o;
   try {
-    core::WriteFileAtomic(out, exp::GainsIni(*problem, ref.x, comments));
-    core::WriteFileAtomic(history_path, exp::HistoryJson(state, res.dump()));
+    o = exp::RunTuning(*problem, run);
+  } catch (const std::invalid_argument& e) {
+    return fail(e.what());
   } catch (const std::exception& e) {
     std::cerr << "smclab tune: error: " << e.what() << "\n";
     return kExitInternal;
   }
-  if (!quiet || interrupted) {
-    std::printf("%s: GA best %.6g after %d generations, %s -> %.6g (%ld evaluations)\n",
-                interrupted ? "interrupted" : "tuned", state.best_cost, state.generation + 1,
-                tune::ToString(method), ref.cost, ref.evaluations);
-    if (!interrupted && !spec.holdout_seeds.empty()) {
-      std::printf("  held-out (%zu seeds): %.6g +- %.3g, %d failed\n", spec.holdout_seeds.size(),
-                  held.mean, held.stddev, held.failures);
-    }
-    std::printf("  wrote %s, %s (checkpoint %s), %.1f s\n", out.c_str(), history_path.c_str(),
-                checkpoint_path.c_str(), wall);
+  if (o.state.generation < 0) {
+    std::fprintf(stderr, "smclab tune: interrupted before the first generation finished; "
+                         "nothing written\n");
+    return kExitInterrupted;
   }
-  return interrupted ? kExitInterrupted : kExitOk;
+  if (run.progress || o.interrupted) {
+    std::printf("%s: GA best %.6g after %d generations, %s -> %.6g (%ld evaluations)\n",
+                o.interrupted ? "interrupted" : "tuned", o.state.best_cost,
+                o.state.generation + 1, tune::ToString(method), o.refine.cost,
+                o.refine.evaluations);
+    if (!o.interrupted && !spec.holdout_seeds.empty()) {
+      std::printf("  held-out (%zu seeds): %.6g +- %.3g, %d failed\n",
+                  spec.holdout_seeds.size(), o.holdout.mean, o.holdout.stddev,
+                  o.holdout.failures);
+    }
+    std::printf("  wrote %s, %s (checkpoint %s), %.1f s\n", out.c_str(), o.history_path.c_str(),
+                o.checkpoint_path.c_str(), o.wall_seconds);
+  }
+  return o.interrupted ? kExitInterrupted : kExitOk;
 }
 
 }  // namespace smclab::cli

@@ -141,11 +141,11 @@ tune::Evaluation TuningProblem::Evaluate(const std::vector<double>& u) const {
 }
 
 Score TuningProblem::ScoreOn(const std::vector<double>& u,
-                             const std::vector<std::uint64_t>& seeds) const {
+                             const std::vector<std::uint64_t>& seeds, int threads) const {
   Score s;
   s.per_scenario.resize(seeds.size());
   std::vector<char> failed(seeds.size(), 0);
-  tune::ParallelFor(static_cast<int>(seeds.size()), 1, [&](int i) {
+  tune::ParallelFor(static_cast<int>(seeds.size()), threads, [&](int i) {
     bool f = false;
     s.per_scenario[i] = ScenarioCost(u, seeds[i], &f);
     failed[i] = f;
@@ -274,6 +274,123 @@ std::string HistoryJson(const tune::GaState& s, const std::string& extra_json) {
   j["generations"] = h;
   j["result"] = nlohmann::ordered_json::parse(extra_json);
   return j.dump(2) + "\n";
+}
+
+}  // namespace smclab::exp
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "smclab/core/atomic_file.hpp"
+
+namespace smclab::exp {
+
+std::string CheckpointPathFor(const std::string& gains) {
+  return std::filesystem::path(gains).replace_extension(".checkpoint.json").string();
+}
+std::string HistoryPathFor(const std::string& gains) {
+  return std::filesystem::path(gains).replace_extension(".history.json").string();
+}
+
+TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
+  TuneOutcome o;
+  o.gains_path = opt.out;
+  o.history_path = HistoryPathFor(opt.out);
+  o.checkpoint_path = CheckpointPathFor(opt.out);
+  const std::string fingerprint = problem.Fingerprint(opt.ga);
+  std::optional<tune::GaState> resume;
+  if (opt.resume) resume = ReadCheckpoint(o.checkpoint_path, fingerprint);
+  const TuneSpec& spec = problem.spec();
+
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const long evals_before = resume ? resume->evaluations : 0;
+  const int first_gen = resume ? resume->generation + 1 : 0;
+  tune::GaCallbacks cb;
+  cb.stop = opt.stop;
+  cb.on_generation = [&](const tune::GaState& s) {
+    core::WriteFileAtomic(o.checkpoint_path, CheckpointJson(s, fingerprint));
+    if (!opt.progress) return;
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double rate = el > 0 ? (s.evaluations - evals_before) / el : 0.0;
+    const int left = opt.ga.generations - 1 - s.generation;
+    const double per_gen = el / std::max(1, s.generation + 1 - first_gen);
+    std::fprintf(stderr, "%sgeneration %d/%d  best %.6g  failures %d  %.1f eval/s  ETA %.0f s%s",
+                 tty ? "\r" : "", s.generation + 1, opt.ga.generations, s.best_cost,
+                 s.history.back().failures, rate, left * per_gen, tty ? "   " : "\n");
+    std::fflush(stderr);
+  };
+  auto objective = [&](const std::vector<double>& u) { return problem.Evaluate(u); };
+  // The configuration's own gains (the preset's hand defaults) are individual 0.
+  const tune::GaResult gar = tune::RunGa(objective, static_cast<int>(problem.genes().size()),
+                                         opt.ga, cb, resume, {problem.BaseGenes()});
+  if (tty && opt.progress) std::fprintf(stderr, "\n");
+  o.state = gar.state;
+  o.stalled = gar.stalled;
+  if (o.state.generation < 0) {
+    o.interrupted = true;
+    return o;  // nothing complete to write
+  }
+  o.refine.x = o.state.best_x;
+  o.refine.cost = o.state.best_cost;
+  o.refine.status = "skipped";
+  if (!gar.interrupted) {
+    if (opt.progress && opt.refine != tune::RefineMethod::kNone) {
+      std::fprintf(stderr, "refining with %s (%d evaluations)...\n", tune::ToString(opt.refine),
+                   opt.refine_evals);
+    }
+    o.refine = tune::Refine(objective, o.state.best_x, o.state.best_cost, opt.refine,
+                            opt.refine_evals, opt.stop);
+  }
+  o.interrupted = gar.interrupted || (opt.stop && opt.stop->load());
+  if (!o.interrupted && !spec.holdout_seeds.empty()) {
+    o.holdout = problem.ScoreOn(o.refine.x, spec.holdout_seeds, opt.ga.threads);
+  }
+  o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::ordered_json res;
+  res["controller"] = spec.preset;
+  res["complete"] = !o.interrupted;
+  res["ga_best"] = o.state.best_cost;
+  res["generations_run"] = o.state.generation + 1;
+  res["stalled"] = o.stalled;
+  res["refine"] = {{"method", tune::ToString(opt.refine)}, {"evaluations", o.refine.evaluations},
+                   {"status", o.refine.status}, {"improved", o.refine.improved},
+                   {"cost", o.refine.cost}};
+  res["training_seeds"] = spec.train_seeds;
+  res["training_score"] = o.refine.cost;
+  res["holdout"] = {{"seeds", spec.holdout_seeds}, {"mean", o.holdout.mean},
+                    {"stddev", o.holdout.stddev}, {"failures", o.holdout.failures},
+                    {"per_seed", o.holdout.per_scenario}};
+  long failures = 0;
+  for (const auto& h : o.state.history) failures += h.failures;
+  res["failures_during_ga"] = failures;
+  res["wall_seconds"] = o.wall_seconds;
+
+  char score[64];
+  std::snprintf(score, sizeof score, "%.6g", o.refine.cost);
+  const bool weighted = spec.w_chatter > 0 || spec.w_effort > 0;
+  std::vector<std::string> comments = {
+      "smclab tune " + std::string(o.interrupted ? "(INTERRUPTED: best so far) " : "") +
+          "controller " + spec.preset + ", fingerprint " + fingerprint,
+      "command: " + opt.command_line,
+      "training score (mean RMS1+RMS2" + std::string(weighted ? " + weights" : "") + " over " +
+          std::to_string(spec.train_seeds.size()) + " seed(s) from " +
+          std::to_string(spec.train_seeds.front()) + "): " + score,
+  };
+  if (!o.interrupted && !spec.holdout_seeds.empty()) {
+    char held[128];
+    std::snprintf(held, sizeof held, "%.6g +- %.3g (%d failed)", o.holdout.mean,
+                  o.holdout.stddev, o.holdout.failures);
+    comments.push_back("held-out score over " + std::to_string(spec.holdout_seeds.size()) +
+                       " seeds from " + std::to_string(spec.holdout_seeds.front()) + ": " + held);
+  }
+  comments.push_back("use: smclab simulate --controller " + spec.preset + " --config " + opt.out);
+  core::WriteFileAtomic(opt.out, GainsIni(problem, o.refine.x, comments));
+  core::WriteFileAtomic(o.history_path, HistoryJson(o.state, res.dump()));
+  return o;
 }
 
 }  // namespace smclab::exp

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -48,7 +49,9 @@ class TuningProblem {
   std::vector<double> BaseGenes() const;
   /// Cost over the training scenarios (their mean). A failed run is penalised, never thrown.
   tune::Evaluation Evaluate(const std::vector<double>& u) const;
-  Score ScoreOn(const std::vector<double>& u, const std::vector<std::uint64_t>& seeds) const;
+  /// Scores per seed (in parallel on `threads`), their mean and sample standard deviation.
+  Score ScoreOn(const std::vector<double>& u, const std::vector<std::uint64_t>& seeds,
+                int threads = 1) const;
   /// Cost of one scenario: RMS1 + RMS2 (+ weights); sets *failed.
   double ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed) const;
 
@@ -75,5 +78,41 @@ tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerp
 
 /// History JSON: one entry per generation, plus the refinement and the final scores.
 std::string HistoryJson(const tune::GaState& state, const std::string& extra_json);
+
+}  // namespace smclab::exp
+
+namespace smclab::exp {
+
+/// How to run one tuning: GA, refinement, outputs.
+struct TuneRunOptions {
+  tune::GaOptions ga;
+  tune::RefineMethod refine{tune::RefineMethod::kBobyqa};
+  int refine_evals{200};
+  std::string out;               ///< Gains INI; .history.json and .checkpoint.json beside it.
+  bool resume{false};            ///< Continue from the checkpoint beside `out`.
+  bool progress{true};           ///< Progress lines on stderr (\r-updated on a terminal).
+  std::string command_line;      ///< Recorded in the gains file's comments.
+  const std::atomic<bool>* stop{nullptr};  ///< SIGINT: stop after the evaluations in flight.
+};
+
+struct TuneOutcome {
+  bool interrupted{false};
+  bool stalled{false};
+  tune::GaState state;
+  tune::RefineResult refine;
+  Score holdout;
+  double wall_seconds{0};
+  std::string gains_path, history_path, checkpoint_path;
+};
+
+/// The checkpoint and history paths beside a gains file.
+std::string CheckpointPathFor(const std::string& gains);
+std::string HistoryPathFor(const std::string& gains);
+
+/// Runs the GA (checkpoint after every generation, atomically), refines its best with NLopt,
+/// scores the winner on the held-out seeds and writes the gains INI and the history JSON
+/// atomically. Interrupted: writes the best so far, marked as such. Throws core::InputError
+/// for an unreadable or foreign checkpoint before doing any work.
+TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& options);
 
 }  // namespace smclab::exp
