@@ -11,4 +11,7 @@ constexpr int kExitInterrupted = 130;
 /// smclab tune: GA + NLopt refinement, gains INI, history and checkpoint.
 int TuneCommand(int argc, char** argv);
 
+/// smclab reproduce: Table 3, Figures 3-9 and the report.
+int ReproduceCommand(int argc, char** argv);
+
 }  // namespace smclab::cli

@@ -255,3 +255,94 @@ TEST(Cli, TuneWritesGainsThatSimulateTakesAndResumeExtends) {
 }
 
 }  // namespace
+
+namespace {
+
+// PNG: signature, then the IHDR chunk with width and height (big-endian).
+std::pair<int, int> PngSize(const std::string& bytes) {
+  if (bytes.size() < 24 || bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0 ||
+      bytes.compare(12, 4, "IHDR") != 0) {
+    return {0, 0};
+  }
+  auto be = [&](std::size_t at) {
+    return (static_cast<unsigned char>(bytes[at]) << 24) |
+           (static_cast<unsigned char>(bytes[at + 1]) << 16) |
+           (static_cast<unsigned char>(bytes[at + 2]) << 8) | static_cast<unsigned char>(bytes[at + 3]);
+  };
+  return {static_cast<int>(be(16)), static_cast<int>(be(20))};
+}
+
+TEST(Cli, ReproduceShortHorizonWritesEverythingAndRerunsIdentically) {
+  const fs::path a = FreshDir("repro_a"), b = FreshDir("repro_b");
+  const std::string args = "reproduce --set sim.T=2 --seeds 2 --quiet --out ";
+  Outcome r = RunSmclab(args + a.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"table3.md", "table3.csv", "report.md", "series/NNBTSMCWGA.csv"}) {
+    EXPECT_TRUE(fs::exists(a / f)) << f;
+  }
+  const std::vector<std::string> figs = {"fig3_masses", "fig4_tracking", "fig5_transient",
+                                         "fig6_velocity", "fig7_errors", "fig8_torques",
+                                         "fig9_nnbtsmcwga_torques", "fig10_rms_vs_chattering"};
+  for (const auto& f : figs) {
+    const auto [w, h] = PngSize(Slurp(a / (f + ".png")));
+    EXPECT_GE(w, 600) << f;
+    EXPECT_GE(h, 300) << f;
+    EXPECT_LE(w, 4000) << f;
+    EXPECT_EQ(Slurp(a / (f + ".pdf")).substr(0, 5), "%PDF-") << f;
+  }
+  // Every row, with the paper's values as printed in the paper.
+  const std::string csv = Slurp(a / "table3.csv");
+  for (const char* row :
+       {"\nNNBSMC,", "\nNNBSMCWGA,", "\nNNBTSMCWGA,", "\nNNBBTSMCWGA,", "\nNNBTSMC,",
+        "\nNNBBTSMC,", "\nNNBBTSMCWGA-odd,", "\nNNBTSMCWGA-paper-bounds,", "\npd-gravity,",
+        "\ncomputed-torque,"}) {
+    EXPECT_NE(csv.find(row), std::string::npos) << row;
+  }
+  const std::string md = Slurp(a / "table3.md");
+  for (const char* v : {"| 0.103 |", "| 0.0746 |", "| 0.0133 |", "| 0.061 |", "| 0.0258 |",
+                        "| 0.0147 |", "| 0.0005718 |", "| 0.0093 |"}) {
+    EXPECT_NE(md.find(v), std::string::npos) << v;
+  }
+  EXPECT_NE(csv.substr(0, csv.find('\n')).find("paper_rms1,paper_rms2,rms1,rms2,ratio1,ratio2"),
+            std::string::npos);
+  EXPECT_NE(Slurp(a / "report.md").find("The paper's claims, checked"), std::string::npos);
+  // Same options, same bytes.
+  r = RunSmclab(args + b.string() + " --threads 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const auto& f : {"table3.csv", "table3.md", "report.md", "series/NNBSMCWGA.csv",
+                        "fig4_tracking.png", "fig9_nnbtsmcwga_torques.pdf"}) {
+    EXPECT_EQ(Slurp(a / f), Slurp(b / f)) << f;
+  }
+}
+
+TEST(Cli, ReproduceBadInput) {
+  Outcome r = RunSmclab("reproduce --frobnicate");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(Lines(r.err), 1);
+  r = RunSmclab("reproduce --no-plots --out /dev/null/x");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("output folder"), std::string::npos) << r.err;
+  r = RunSmclab("reproduce --seeds 0 --out /tmp/smclab_never");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--seeds 0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists("/tmp/smclab_never"));
+  r = RunSmclab("reproduce --set controller.phi=2 --out /tmp/smclab_never");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists("/tmp/smclab_never"));
+}
+
+TEST(Cli, ReproduceMissingGainsFile) {
+  // Run from a folder whose data/reproduce_rows.csv names a gains file that is not there.
+  const fs::path dir = FreshDir("repro_missing");
+  fs::create_directories(dir / "data");
+  std::ofstream(dir / "data" / "reproduce_rows.csv")
+      << "name,preset,gains,sets,what\nX,nnbsmc,data/gains/absent.ini,-,test\n";
+  const std::string cmd = "cd " + dir.string() + " && " + SMCLAB_BINARY +
+                          " reproduce --no-plots --out out 2>err.txt; echo $? > rc.txt";
+  std::system(cmd.c_str());
+  EXPECT_EQ(Slurp(dir / "rc.txt"), "2\n");
+  EXPECT_NE(Slurp(dir / "err.txt").find("gains file 'data/gains/absent.ini'"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+}  // namespace

@@ -1,0 +1,79 @@
+// smclab reproduce: the paper's Table 3 and Figures 3-9 side by side with our runs, and a report.
+#include <unistd.h>
+
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <climits>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "commands.hpp"
+#include "smclab/exp/reproduce.hpp"
+
+namespace po = boost::program_options;
+
+namespace smclab::cli {
+
+int ReproduceCommand(int argc, char** argv) {
+  po::options_description opts("smclab reproduce options");
+  exp::ReproduceOptions o;
+  int threads = 0;
+  opts.add_options()("help,h", "show this help")(
+      "out,o", po::value(&o.out)->default_value("results/paper"), "output folder")(
+      "retune", "rerun every tuning first (the commands recorded in data/gains/*.ini)")(
+      "seeds", po::value(&o.seeds)->default_value(20),
+      "robustness: noise seeds per row, from 2001 (held out from tuning)")(
+      "no-plots", "skip the figures (no matplotlib needed)")(
+      "set", po::value(&o.sets)->composing(),
+      "key=value applied to every row (e.g. sim.T=5 for a quick look)")(
+      "threads", po::value(&threads)->default_value(0), "threads (0 = all cores)")(
+      "quiet,q", "print nothing on success");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "smclab reproduce: error: " << e.what() << " (smclab reproduce --help)\n";
+    return kExitBadInput;
+  }
+  if (vm.count("help")) {
+    std::cout << "usage: smclab reproduce [--out results/paper] [--retune] [--seeds N] "
+                 "[--no-plots]\n\n"
+              << opts
+              << "\nwrites table3.md, table3.csv, report.md, series/*.csv and fig3-fig10 "
+                 "(.png, .pdf) under --out.\n";
+    return kExitOk;
+  }
+  if (threads < 0) {
+    std::cerr << "smclab reproduce: error: --threads " << threads << ": must be >= 0\n";
+    return kExitBadInput;
+  }
+  o.threads = threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
+                           : threads;
+  o.retune = vm.count("retune") != 0;
+  o.plots = vm.count("no-plots") == 0;
+  o.progress = vm.count("quiet") == 0;
+  char self[PATH_MAX] = {0};
+  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+  o.self_exe = n > 0 ? std::string(self, n) : std::string(argv[0]);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string table;
+  try {
+    table = exp::Reproduce(o);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "smclab reproduce: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "smclab reproduce: error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (o.progress) {
+    std::cout << table << "\nwrote " << o.out << "/table3.md, table3.csv, report.md"
+              << (o.plots ? ", fig3-fig10 (.png, .pdf)" : "") << " in " << wall << " s\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace smclab::cli

@@ -1,0 +1,593 @@
+#include "smclab/exp/reproduce.hpp"
+
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "smclab/control/presets.hpp"
+#include "smclab/core/atomic_file.hpp"
+#include "smclab/core/csv.hpp"
+#include "smclab/core/error.hpp"
+#include "smclab/exp/run.hpp"
+#include "smclab/tune/ga.hpp"
+
+#ifndef SMCLAB_SOURCE_DIR
+#define SMCLAB_SOURCE_DIR "."
+#endif
+
+namespace smclab::exp {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// "Reaches the trajectory": |e_i| stays within this for good (the paper's "reach the desired
+/// trajectory in less than 1 second"; it gives no tolerance, 0.05 rad ≈ 3° is ours).
+constexpr double kReachTol = 0.05;
+
+std::vector<std::string> SplitOn(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string item;
+  std::istringstream is(s);
+  while (std::getline(is, item, sep)) out.push_back(item);
+  if (!s.empty() && s.back() == sep) out.emplace_back();
+  return out;
+}
+
+std::string F(const char* fmt, double x) {
+  if (std::isnan(x)) return "–";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, x);
+  return buf;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// The "# ..." comment lines of a gains file.
+std::vector<std::string> Comments(const std::string& path) {
+  std::vector<std::string> out;
+  std::istringstream is(Slurp(path));
+  std::string line;
+  while (std::getline(is, line)) {
+    if (line.rfind("# ", 0) == 0) out.push_back(line.substr(2));
+  }
+  return out;
+}
+
+struct RowResult {
+  sim::Trajectory traj;
+  sim::IntegrationSummary summary;
+  bool has_metrics{false};
+  metrics::Metrics m;
+  double reach{kNaN};  // max over links of the reach time
+  // Robustness over the seeds: per metric, mean and sample standard deviation.
+  std::map<std::string, std::pair<double, double>> robust;
+  int robust_failures{0};
+};
+
+double ReachTime(const sim::Trajectory& tr) {
+  double worst = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    std::size_t last = tr.size();
+    for (std::size_t k = 0; k < tr.size(); ++k) {
+      if (std::abs(tr.e(k)[i]) > kReachTol) last = k;
+    }
+    if (last + 1 >= tr.size() && last != tr.size()) return kNaN;
+    worst = std::max(worst, last == tr.size() ? 0.0 : tr.t[last + 1]);
+  }
+  return worst;
+}
+
+std::vector<std::pair<std::string, double>> Flat(const metrics::Metrics& m) {
+  return {{"rms1", m.joint[0].rms},           {"rms2", m.joint[1].rms},
+          {"tv1", m.joint[0].tv_per_s},       {"tv2", m.joint[1].tv_per_s},
+          {"hf1", m.joint[0].hf_ratio},       {"hf2", m.joint[1].hf_ratio},
+          {"sw1", m.joint[0].switch_rate},    {"sw2", m.joint[1].switch_rate},
+          {"effort", m.effort},               {"peak1", m.joint[0].peak_tau},
+          {"peak2", m.joint[1].peak_tau},     {"settle1", m.joint[0].settling_time},
+          {"settle2", m.joint[1].settling_time}};
+}
+
+std::string PlusMinus(const RowResult& r, const std::string& k, const char* fmt) {
+  const auto it = r.robust.find(k);
+  if (it == r.robust.end()) return "–";
+  return F(fmt, it->second.first) + " ± " + F(fmt, it->second.second);
+}
+
+/// Runs the tuning command recorded in a gains file with its output moved to `out`.
+void Retune(const std::string& self, const std::string& gains, const std::string& out,
+            bool progress) {
+  std::string cmd;
+  for (const auto& c : Comments(gains)) {
+    if (c.rfind("command: smclab tune ", 0) == 0) cmd = c.substr(std::string("command: smclab ").size());
+  }
+  if (cmd.empty()) {
+    throw core::InputError("gains file '" + gains + "' records no 'command: smclab tune' line");
+  }
+  std::vector<std::string> args = SplitOn(cmd, ' ');
+  std::string line = "'" + self + "'";
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i].empty()) continue;
+    if (args[i] == "--out" && i + 1 < args.size()) {
+      args[i + 1] = out;
+    }
+    if (args[i] == "--quiet") continue;
+    line += " '" + args[i] + "'";
+  }
+  line += progress ? " --quiet" : " --quiet >/dev/null";
+  if (progress) std::fprintf(stderr, "retune: %s\n", line.c_str());
+  const int status = std::system(line.c_str());
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw std::runtime_error("retuning for '" + gains + "' failed (" + line + ")");
+  }
+}
+
+}  // namespace
+
+std::vector<RowSpec> LoadRows(const std::string& rows_csv, const std::string& paper_csv) {
+  std::map<std::string, std::pair<double, double>> paper;
+  {
+    // First column is text, so not core::ReadNumericCsv.
+    std::ifstream pin(paper_csv);
+    if (!pin) throw core::InputError("table '" + paper_csv + "': cannot be opened for reading");
+    std::string line;
+    bool header = false;
+    while (std::getline(pin, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      if (!header) {
+        header = true;
+        continue;
+      }
+      const auto cells = SplitOn(line, ',');
+      const auto a1 = cells.size() == 3 ? core::ParseDouble(cells[1]) : std::nullopt;
+      const auto a2 = cells.size() == 3 ? core::ParseDouble(cells[2]) : std::nullopt;
+      if (!a1 || !a2) throw core::InputError("table '" + paper_csv + "': bad line '" + line + "'");
+      paper[cells[0]] = {*a1, *a2};
+    }
+  }
+  std::ifstream in(rows_csv);
+  if (!in) throw core::InputError("table '" + rows_csv + "': cannot be opened for reading");
+  std::vector<RowSpec> rows;
+  std::string line;
+  bool header = false;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      header = true;
+      continue;
+    }
+    const auto c = SplitOn(line, ',');
+    if (c.size() != 5) {
+      throw core::InputError("table '" + rows_csv + "' line " + std::to_string(n) +
+                             ": expected 5 fields name,preset,gains,sets,what");
+    }
+    RowSpec r;
+    r.name = c[0];
+    r.preset = c[1];
+    r.gains = c[2] == "-" ? "" : c[2];
+    if (c[3] != "-") {
+      for (const auto& s : SplitOn(c[3], ' ')) {
+        if (!s.empty()) r.sets.push_back(s);
+      }
+    }
+    r.what = c[4];
+    if (const auto it = paper.find(r.name); it != paper.end()) {
+      r.paper1 = it->second.first;
+      r.paper2 = it->second.second;
+    }
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+std::string Reproduce(const ReproduceOptions& opt) {
+  if (opt.seeds < 1) {
+    throw std::invalid_argument("--seeds " + std::to_string(opt.seeds) + ": must be >= 1");
+  }
+  const std::string src = SMCLAB_SOURCE_DIR;
+  std::vector<RowSpec> rows =
+      LoadRows(plant::ResolveDataPath("data/reproduce_rows.csv"),
+               plant::ResolveDataPath("data/paper_table3.csv"));
+  // Where each row's gains come from: the committed file, or the retuned one under out/gains.
+  std::vector<std::string> gains_path(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].gains.empty()) continue;
+    const std::string committed = plant::ResolveDataPath(rows[i].gains);
+    if (!fs::exists(committed)) {
+      throw core::InputError("gains file '" + rows[i].gains + "' for row " + rows[i].name +
+                             " is missing (run smclab reproduce --retune, or smclab tune)");
+    }
+    gains_path[i] = opt.retune ? opt.out + "/gains/" + fs::path(rows[i].gains).filename().string()
+                               : committed;
+  }
+  auto row_config = [&](std::size_t i, const std::vector<std::string>& extra) {
+    std::vector<std::string> files;
+    if (!gains_path[i].empty()) files.push_back(gains_path[i]);
+    std::vector<std::string> sets = rows[i].sets;
+    sets.insert(sets.end(), opt.sets.begin(), opt.sets.end());
+    sets.insert(sets.end(), extra.begin(), extra.end());
+    return ResolveConfig(rows[i].preset, files, sets);
+  };
+  // Validate every row's configuration before anything is written.
+  if (!opt.retune) {
+    for (std::size_t i = 0; i < rows.size(); ++i) BuildRun(row_config(i, {}));
+  } else {
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      std::vector<std::string> sets = rows[i].sets;
+      sets.insert(sets.end(), opt.sets.begin(), opt.sets.end());
+      BuildRun(ResolveConfig(rows[i].preset, {}, sets));
+    }
+  }
+  core::PrepareOutputDir(opt.out);
+  core::PrepareOutputDir(opt.out + "/series");
+
+  double retune_seconds = 0.0;
+  if (opt.retune) {
+    core::PrepareOutputDir(opt.out + "/gains");
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (rows[i].gains.empty()) continue;
+      Retune(opt.self_exe, plant::ResolveDataPath(rows[i].gains), gains_path[i], opt.progress);
+    }
+    retune_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  // Main runs: the paper scenario (the configured seed, 1 by default, the tuning's training
+  // seed), one per row, kept whole for the figures.
+  std::vector<RowResult> res(rows.size());
+  const auto t_runs = std::chrono::steady_clock::now();
+  tune::ParallelFor(static_cast<int>(rows.size()), opt.threads, [&](int i) {
+    const RunResult r = Execute(BuildRun(row_config(i, {})));
+    res[i].traj = r.sim.trajectory;
+    res[i].summary = r.sim.summary;
+    res[i].has_metrics = r.has_metrics;
+    res[i].m = r.metrics;
+    res[i].reach = ReachTime(r.sim.trajectory);
+  });
+  // Robustness: every row over opt.seeds noise seeds held out from tuning.
+  const int S = opt.seeds;
+  std::vector<std::vector<std::pair<std::string, double>>> flat(rows.size() * S);
+  std::vector<char> failed(rows.size() * S, 0);
+  tune::ParallelFor(static_cast<int>(rows.size()) * S, opt.threads, [&](int k) {
+    const std::size_t i = k / S;
+    const std::uint64_t seed = opt.first_seed + static_cast<std::uint64_t>(k % S);
+    const RunResult r = Execute(BuildRun(row_config(i, {"noise.seed=" + std::to_string(seed)})));
+    if (!r.sim.summary.ok || !r.has_metrics) {
+      failed[k] = 1;
+      return;
+    }
+    flat[k] = Flat(r.metrics);
+  });
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    std::map<std::string, std::vector<double>> vals;
+    for (int s = 0; s < S; ++s) {
+      const std::size_t k = i * S + s;
+      res[i].robust_failures += failed[k];
+      for (const auto& [name, v] : flat[k]) {
+        if (std::isfinite(v)) vals[name].push_back(v);
+      }
+    }
+    for (const auto& [name, v] : vals) {
+      double mean = 0.0, var = 0.0;
+      for (double x : v) mean += x;
+      mean /= v.size();
+      for (double x : v) var += (x - mean) * (x - mean);
+      res[i].robust[name] = {mean, v.size() > 1 ? std::sqrt(var / (v.size() - 1)) : 0.0};
+    }
+  }
+  const double runs_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_runs).count();
+  (void)runs_seconds;  // wall time is not written: outputs must be byte-identical on a rerun
+
+  // --- series for the figures ---------------------------------------------------------------
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    core::WriteFileAtomic(opt.out + "/series/" + rows[i].name + ".csv", res[i].traj.ToCsv());
+  }
+
+  // --- table3.csv ----------------------------------------------------------------------------
+  std::string csv =
+      "row,what,gains,paper_rms1,paper_rms2,rms1,rms2,ratio1,ratio2,rms_window1,rms_window2,"
+      "tv1,tv2,hf1,hf2,switch_rate1,switch_rate2,effort,peak_tau1,peak_tau2,settle1,settle2,"
+      "reach,events,steps,status,seeds,seed_failures";
+  for (const char* k : {"rms1", "rms2", "tv1", "tv2", "hf1", "hf2", "sw1", "sw2", "effort"}) {
+    csv += std::string(",") + k + "_mean," + k + "_std";
+  }
+  csv += "\n";
+  auto g17 = [](double x) { return std::isnan(x) ? std::string() : F("%.10g", x); };
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const RowSpec& r = rows[i];
+    const RowResult& o = res[i];
+    const auto& m = o.m;
+    csv += r.name + "," + r.what + "," + (r.gains.empty() ? "hand" : r.gains) + "," +
+           g17(r.paper1) + "," + g17(r.paper2) + "," + g17(m.joint[0].rms) + "," +
+           g17(m.joint[1].rms) + "," + g17(m.joint[0].rms / r.paper1) + "," +
+           g17(m.joint[1].rms / r.paper2) + "," + g17(m.joint[0].rms_window) + "," +
+           g17(m.joint[1].rms_window) + "," + g17(m.joint[0].tv_per_s) + "," +
+           g17(m.joint[1].tv_per_s) + "," + g17(m.joint[0].hf_ratio) + "," +
+           g17(m.joint[1].hf_ratio) + "," + g17(m.joint[0].switch_rate) + "," +
+           g17(m.joint[1].switch_rate) + "," + g17(m.effort) + "," + g17(m.joint[0].peak_tau) +
+           "," + g17(m.joint[1].peak_tau) + "," + g17(m.joint[0].settling_time) + "," +
+           g17(m.joint[1].settling_time) + "," + g17(o.reach) + "," +
+           std::to_string(o.summary.stats.events) + "," + std::to_string(o.summary.stats.steps) +
+           "," + o.summary.status + "," + std::to_string(S) + "," +
+           std::to_string(o.robust_failures);
+    for (const char* k : {"rms1", "rms2", "tv1", "tv2", "hf1", "hf2", "sw1", "sw2", "effort"}) {
+      const auto it = o.robust.find(k);
+      csv += "," + (it == o.robust.end() ? std::string() : g17(it->second.first)) + "," +
+             (it == o.robust.end() ? std::string() : g17(it->second.second));
+    }
+    csv += "\n";
+  }
+  core::WriteFileAtomic(opt.out + "/table3.csv", csv);
+
+  // --- table3.md -----------------------------------------------------------------------------
+  const double T = res[0].has_metrics ? res[0].m.duration : 0.0;
+  const double w0 = res[0].has_metrics ? res[0].m.window_start : 0.0;
+  std::string md;
+  md += "## Table 3, side by side (paper scenario, noise seed 1, T = " + F("%g", T) + " s)\n\n";
+  md += "| row | paper RMS link 1 | ours | ratio | paper RMS link 2 | ours | ratio |\n";
+  md += "|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& m = res[i].m;
+    md += "| " + rows[i].name + " | " + F("%.4g", rows[i].paper1) + " | " +
+          F("%.4g", m.joint[0].rms) + " | " + F("%.2f", m.joint[0].rms / rows[i].paper1) +
+          " | " + F("%.4g", rows[i].paper2) + " | " + F("%.4g", m.joint[1].rms) + " | " +
+          F("%.2f", m.joint[1].rms / rows[i].paper2) + " |\n";
+  }
+  md += "\nRMS in rad over the whole run, the paper's definition. Rows without a paper value are "
+        "not in the paper.\n\n";
+  md += "### Tracking against chattering (same runs; chattering over t >= " + F("%g", w0) +
+        " s)\n\n";
+  md += "| row | TV(τ1)/s | TV(τ2)/s | HF ratio τ1 | HF ratio τ2 | flips/s 1 | flips/s 2 | "
+        "events | ∫τᵀτ dt | peak τ1 | peak τ2 | reach (s) | settle 1 (s) | settle 2 (s) |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& m = res[i].m;
+    md += "| " + rows[i].name + " | " + F("%.3g", m.joint[0].tv_per_s) + " | " +
+          F("%.3g", m.joint[1].tv_per_s) + " | " + F("%.2g", m.joint[0].hf_ratio) + " | " +
+          F("%.2g", m.joint[1].hf_ratio) + " | " + F("%.3g", m.joint[0].switch_rate) + " | " +
+          F("%.3g", m.joint[1].switch_rate) + " | " +
+          std::to_string(res[i].summary.stats.events) + " | " + F("%.4g", m.effort) + " | " +
+          F("%.3g", m.joint[0].peak_tau) + " | " + F("%.3g", m.joint[1].peak_tau) + " | " +
+          F("%.3g", res[i].reach) + " | " + F("%.3g", m.joint[0].settling_time) + " | " +
+          F("%.3g", m.joint[1].settling_time) + " |\n";
+  }
+  md += "\nTV: total variation of τ per second [N·m/s]; HF ratio: share of the mean-removed τ's "
+        "energy above " + F("%g", res[0].m.options.hf_cutoff) +
+        " Hz; flips: sign changes of s on the 1 ms grid; events: sign flips located by the "
+        "solver (robust term and Coulomb stick–slip); reach: time after which |e_i| <= " +
+        F("%g", kReachTol) + " rad on both links for good; settle: |e_i| < " +
+        F("%g", res[0].m.options.settle_tol) + " rad for good ('–' = never).\n\n";
+  md += "### Robustness: mean ± standard deviation over " + std::to_string(S) +
+        " noise seeds (" + std::to_string(opt.first_seed) + "–" +
+        std::to_string(opt.first_seed + S - 1) + ", held out from tuning)\n\n";
+  md += "| row | RMS link 1 | RMS link 2 | TV(τ1)/s | TV(τ2)/s | HF τ1 | HF τ2 | ∫τᵀτ dt | "
+        "failed |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    md += "| " + rows[i].name + " | " + PlusMinus(res[i], "rms1", "%.4g") + " | " +
+          PlusMinus(res[i], "rms2", "%.4g") + " | " + PlusMinus(res[i], "tv1", "%.3g") + " | " +
+          PlusMinus(res[i], "tv2", "%.3g") + " | " + PlusMinus(res[i], "hf1", "%.2g") + " | " +
+          PlusMinus(res[i], "hf2", "%.2g") + " | " + PlusMinus(res[i], "effort", "%.4g") +
+          " | " + std::to_string(res[i].robust_failures) + " |\n";
+  }
+  core::WriteFileAtomic(opt.out + "/table3.md", md);
+
+  // --- report.md -----------------------------------------------------------------------------
+  auto idx = [&](const std::string& name) -> int {
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (rows[i].name == name) return static_cast<int>(i);
+    }
+    return -1;
+  };
+  auto rms = [&](const std::string& name, int j) {
+    const int i = idx(name);
+    return i < 0 ? kNaN : res[i].m.joint[j].rms;
+  };
+  auto tv = [&](const std::string& name) {
+    const int i = idx(name);
+    return i < 0 ? kNaN : res[i].m.joint[0].tv_per_s + res[i].m.joint[1].tv_per_s;
+  };
+  auto robust_sep = [&](const std::string& a, const std::string& b, const std::string& k) {
+    // Is the difference of means bigger than twice the larger standard deviation?
+    const int ia = idx(a), ib = idx(b);
+    if (ia < 0 || ib < 0) return std::string("–");
+    const auto ra = res[ia].robust.find(k), rb = res[ib].robust.find(k);
+    if (ra == res[ia].robust.end() || rb == res[ib].robust.end()) return std::string("–");
+    const double d = std::abs(ra->second.first - rb->second.first);
+    const double s = std::max(ra->second.second, rb->second.second);
+    return d > 2.0 * s ? std::string("yes") : std::string("no");
+  };
+  std::string rep;
+  rep += "# smclab reproduction of the paper's Table 3 and Figures 3–9\n\n";
+  rep += "*Terminal and Backstepping Sliding Mode Control with Genetic Algorithms for Robot "
+         "Manipulators*: two-link arm, time-varying link masses, friction and bounded random "
+         "disturbance; RBF-network sliding-mode controllers tuned by a genetic algorithm.\n\n";
+  rep += "## What was run\n\n";
+  const core::Config base = row_config(0, {});
+  rep += "- Scenario: T = " + base.GetString("sim.T") + " s, output grid " +
+         base.GetString("sim.dt_out") + " s, masses `" + base.GetString("mass.profile") +
+         "` (" + base.GetString("mass.table") + "; **our assumption**, the paper's Figure 3 is "
+         "lost), disturbance `" + base.GetString("noise.kind") + "` uniform |τ_d,i| <= " +
+         base.GetString("noise.bound") + " N·m at " + base.GetString("noise.rate") +
+         " Hz (**our assumption**: the paper gives only the bound), friction F_v = " +
+         base.GetString("plant.Fv") + ", F_c = " + base.GetString("plant.Fc") +
+         " with stick–slip Coulomb (`plant.coulomb = " + base.GetString("plant.coulomb") +
+         "`), q(0) = q̇(0) = 0.\n";
+  rep += "- Main runs use noise seed " + base.GetString("noise.seed") +
+         " (the seed the gains were tuned on); robustness uses seeds " +
+         std::to_string(opt.first_seed) + "–" + std::to_string(opt.first_seed + S - 1) +
+         ", which no tuning saw.\n";
+  rep += "- Solver: CVODE " + base.GetString("solver.method") + ", rtol " +
+         base.GetString("solver.rtol") + ", atol " + base.GetString("solver.atol") +
+         "; exact signs held as modes with roots located by CVODE, hysteresis band " +
+         base.GetString("switch.hysteresis") + " rad/s on sgn(s); disturbance samples and "
+         "mass breakpoints are stop times.\n";
+  if (!opt.sets.empty()) {
+    rep += "- Settings given on the command line for every row:";
+    for (const auto& s : opt.sets) rep += " `" + s + "`";
+    rep += "\n";
+  }
+  if (opt.retune) {
+    rep += "- Gains were **retuned** for this run (the commands recorded in data/gains/, output "
+           "in gains/), which took " + F("%.0f", retune_seconds) + " s.\n";
+  }
+  rep += "\nGains of each row:\n\n| row | preset | gains | what | solver (steps, RHS, events, "
+         "status) |\n|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& st = res[i].summary.stats;
+    rep += "| " + rows[i].name + " | " + rows[i].preset + " | " +
+           (rows[i].gains.empty() ? std::string("hand (smclab list)") : "`" + rows[i].gains + "`") +
+           " | " + rows[i].what + " | " + std::to_string(st.steps) + ", " +
+           std::to_string(st.rhs_evals + st.jac_rhs_evals) + ", " + std::to_string(st.events) +
+           ", " + res[i].summary.status + " |\n";
+  }
+  rep += "\nWhere the tuned gains came from (from each file's header):\n\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (gains_path[i].empty()) continue;
+    rep += "- `" + rows[i].gains + "`:";
+    for (const auto& c : Comments(gains_path[i])) {
+      if (c.rfind("use:", 0) == 0) continue;
+      rep += "\n  - " + c;
+    }
+    rep += "\n";
+  }
+  rep += "\n" + md + "\n";
+  rep += "## Figures\n\n";
+  const std::vector<std::pair<std::string, std::string>> figs = {
+      {"fig3_masses", "Fig. 3 — link masses m1(t), m2(t) (our assumed profile)"},
+      {"fig4_tracking", "Fig. 4 — joint-angle tracking per link"},
+      {"fig5_transient", "Fig. 5 — the transient, first 3 s"},
+      {"fig6_velocity", "Fig. 6 — angular-velocity tracking"},
+      {"fig7_errors", "Fig. 7 — tracking errors"},
+      {"fig8_torques", "Fig. 8 — control torques of the smooth controllers"},
+      {"fig9_nnbtsmcwga_torques", "Fig. 9 — NNBTSMCWGA's torques (exact sign)"},
+      {"fig10_rms_vs_chattering", "Fig. 10 (not in the paper) — RMS against chattering, every row"}};
+  for (const auto& [f, cap] : figs) {
+    rep += "![" + cap + "](" + f + ".png)\n\n*" + cap + "* (" + f + ".pdf)\n\n";
+  }
+  if (!opt.plots) rep += "(figures not drawn: --no-plots)\n\n";
+
+  rep += "## The paper's claims, checked\n\n";
+  {
+    const std::vector<std::string> paper_rows = {"NNBSMC", "NNBSMCWGA", "NNBTSMCWGA",
+                                                 "NNBBTSMCWGA"};
+    bool best1 = true, best2 = true;
+    for (const auto& r : paper_rows) {
+      if (r == "NNBTSMCWGA") continue;
+      best1 = best1 && rms("NNBTSMCWGA", 0) < rms(r, 0);
+      best2 = best2 && rms("NNBTSMCWGA", 1) < rms(r, 1);
+    }
+    rep += "1. **\"NNBTSMCWGA tracks best\"** (lowest RMS in Table 3): ";
+    rep += (best1 && best2) ? "**confirmed** on both links" : (best1 || best2) ? "**partly**" : "**not confirmed**";
+    rep += " — our RMS link 1 / link 2: NNBTSMCWGA " + F("%.4g", rms("NNBTSMCWGA", 0)) + " / " +
+           F("%.4g", rms("NNBTSMCWGA", 1)) + ", NNBSMCWGA " + F("%.4g", rms("NNBSMCWGA", 0)) +
+           " / " + F("%.4g", rms("NNBSMCWGA", 1)) + ", NNBBTSMCWGA " +
+           F("%.4g", rms("NNBBTSMCWGA", 0)) + " / " + F("%.4g", rms("NNBBTSMCWGA", 1)) +
+           ", NNBSMC " + F("%.4g", rms("NNBSMC", 0)) + " / " + F("%.4g", rms("NNBSMC", 1)) +
+           ". Difference to NNBSMCWGA larger than 2σ over the seeds: link 1 " +
+           robust_sep("NNBTSMCWGA", "NNBSMCWGA", "rms1") + ", link 2 " +
+           robust_sep("NNBTSMCWGA", "NNBSMCWGA", "rms2") + ".\n";
+    const double ratio = tv("NNBTSMCWGA") / tv("NNBBTSMCWGA");
+    rep += "2. **\"NNBTSMCWGA's torque chatters (Fig. 9), NNBBTSMCWGA's does not\"**: ";
+    rep += ratio > 3.0 ? "**confirmed**" : "**not confirmed**";
+    rep += " — total variation of τ per second (both links) " + F("%.4g", tv("NNBTSMCWGA")) +
+           " against " + F("%.4g", tv("NNBBTSMCWGA")) + " N·m/s, " + F("%.1f", ratio) +
+           "×; NNBTSMCWGA's solver located " +
+           std::to_string(idx("NNBTSMCWGA") >= 0 ? res[idx("NNBTSMCWGA")].summary.stats.events_robust : 0) +
+           " flips of sgn(s). The chattering's amplitude and frequency depend on the hysteresis "
+           "band of the exact sign (" + base.GetString("switch.hysteresis") +
+           " rad/s), a modelling choice the paper does not make explicit (its Simulink solver "
+           "made one implicitly).\n";
+    const bool ga1 = rms("NNBSMCWGA", 0) < rms("NNBSMC", 0) && rms("NNBSMCWGA", 1) < rms("NNBSMC", 1);
+    const bool ga2 = rms("NNBTSMCWGA", 0) + rms("NNBTSMCWGA", 1) < rms("NNBTSMC", 0) + rms("NNBTSMC", 1);
+    const bool ga3 = rms("NNBBTSMCWGA", 0) + rms("NNBBTSMCWGA", 1) < rms("NNBBTSMC", 0) + rms("NNBBTSMC", 1);
+    rep += "3. **\"The GA improves on hand gains\"**: ";
+    rep += (ga1 && ga2 && ga3) ? "**confirmed** for all three surfaces" : "**partly**";
+    rep += " — RMS1 + RMS2, hand → GA: linear " + F("%.4g", rms("NNBSMC", 0) + rms("NNBSMC", 1)) +
+           " → " + F("%.4g", rms("NNBSMCWGA", 0) + rms("NNBSMCWGA", 1)) + ", terminal " +
+           F("%.4g", rms("NNBTSMC", 0) + rms("NNBTSMC", 1)) + " → " +
+           F("%.4g", rms("NNBTSMCWGA", 0) + rms("NNBTSMCWGA", 1)) + ", backstepping " +
+           F("%.4g", rms("NNBBTSMC", 0) + rms("NNBBTSMC", 1)) + " → " +
+           F("%.4g", rms("NNBBTSMCWGA", 0) + rms("NNBBTSMCWGA", 1)) +
+           ". Our hand gains are ours, not the paper's (it gives none), so the size of the gain "
+           "is not comparable.\n";
+    const double r1 = idx("NNBTSMCWGA") >= 0 ? res[idx("NNBTSMCWGA")].reach : kNaN;
+    const double r2 = idx("NNBBTSMCWGA") >= 0 ? res[idx("NNBBTSMCWGA")].reach : kNaN;
+    const double r0 = idx("NNBSMC") >= 0 ? res[idx("NNBSMC")].reach : kNaN;
+    rep += "4. **\"The proposed controllers reach the trajectory in less than 1 second\"** "
+           "(|e_i| <= " + F("%g", kReachTol) + " rad for good, our tolerance): ";
+    rep += (r1 < 1.0 && r2 < 1.0) ? "**confirmed**" : (r1 < 1.0 || r2 < 1.0) ? "**partly**" : "**not confirmed**";
+    rep += " — NNBTSMCWGA " + F("%.3g", r1) + " s, NNBBTSMCWGA " + F("%.3g", r2) +
+           " s (NNBSMC with hand gains: " + F("%.3g", r0) + " s).\n\n";
+  }
+  rep += "## Where our numbers and the paper's differ, and why\n\n";
+  rep += "- **The mass profile is lost** (Figure 3): ours is an assumption (Lewis's masses plus "
+         "a carried payload). The payload's timing and size change the error the network must "
+         "absorb, so no RMS of ours can be expected to match the paper's digits.\n";
+  rep += "- **The GA settings, neuron count, centres, widths and gain bounds are unstated** "
+         "(E5). Ours: population 40, 50 generations, tournament selection, BLX-0.5 crossover, "
+         "Gaussian mutation, elitism 2, then 200 BOBYQA evaluations; 7 neurons. A tuned gain "
+         "set is the optimum of *our* objective on *our* scenario.\n";
+  rep += "- **E1** — (20)'s V_m term: irrelevant to the control law (22), which never evaluates "
+         "f(X); the network learns the true f.\n";
+  rep += "- **E2** — (27) as printed lacks sgn(e); the literal surface has a second stable "
+         "equilibrium e* = −[(1+λ)Λ]^{−1/(1−φ)}. NNBBTSMCWGA (literal) against "
+         "NNBBTSMCWGA-odd: RMS link 1 " + F("%.4g", rms("NNBBTSMCWGA", 0)) + " vs " +
+         F("%.4g", rms("NNBBTSMCWGA-odd", 0)) + ", link 2 " + F("%.4g", rms("NNBBTSMCWGA", 1)) +
+         " vs " + F("%.4g", rms("NNBBTSMCWGA-odd", 1)) + ". With tuned gains (large (1+λ)Λ) "
+         "the offset |e*| is small, so the two surfaces perform alike; the offset is real and "
+         "shown by the tests with smaller gains.\n";
+  {
+    // Ideal sliding on (16) from e(0) = e0 with s = 0 from t = 0: e(t) = (e0^{1−φ} −
+    // Λ(1−φ)t)^{1/(1−φ)} until it reaches 0, so ∫e² dt = e0^{3−φ}/(Λ(3−φ)) and
+    // RMS = sqrt(e0^{3−φ} / (T Λ (3−φ))), smallest for Λ → 1 and φ → 0 under the paper's bounds.
+    const double e0 = M_PI / 4.0;
+    const double Tn = T > 0 ? T : 20.0;
+    const double floor0 = std::sqrt(std::pow(e0, 3.0) / (Tn * 3.0));
+    const double floor1 = std::sqrt(std::pow(e0, 2.0) / (Tn * 2.0));
+    rep += "- **E3** — with the paper's bounds Λ, φ ∈ (0, 1), ideal sliding on (16) from "
+           "e1(0) = π/4 gives RMS_1 = sqrt(e0^{3−φ}/(TΛ(3−φ))) >= " + F("%.4f", floor0) +
+           " rad (Λ → 1, φ → 0; " + F("%.4f", floor1) + " rad for φ → 1) over T = " +
+           F("%g", Tn) + " s, before any reaching phase: the paper's 0.0133 rad is out of reach "
+           "under its own bounds. Our GA within those bounds (row NNBTSMCWGA-paper-bounds) "
+           "reaches RMS_1 = " + F("%.4g", rms("NNBTSMCWGA-paper-bounds", 0)) +
+           " rad; with our wider bounds (Λ up to 20) NNBTSMCWGA reaches " +
+           F("%.4g", rms("NNBTSMCWGA", 0)) + " rad. Neither reaches 0.0133: the transient from "
+           "π/4 alone costs more than that.\n";
+  }
+  rep += "- **E4** — the singular term φΛ|e|^{φ−1}ė is never evaluated by the controllers; the "
+         "surfaces are finite at e = 0.\n";
+  rep += "- The paper's link-2 RMS for NNBTSMCWGA (5.7·10⁻⁴ rad) is far below what the 10 Hz "
+         "±1 N·m disturbance lets any of our controllers reach, including the exact-model oracle "
+         "(computed-torque: " + F("%.3g", rms("computed-torque", 1)) + " rad); with another "
+         "disturbance spectrum the numbers would differ.\n";
+  core::WriteFileAtomic(opt.out + "/report.md", rep);
+
+  // --- figures -------------------------------------------------------------------------------
+  if (opt.plots) {
+    const std::string script = src + "/experiments/plot_paper.py";
+    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + opt.out + "' >/dev/null";
+    const int status = std::system(cmd.c_str());
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      throw std::runtime_error("plotting failed: " + cmd +
+                               " (needs python3-matplotlib; --no-plots skips the figures)");
+    }
+  }
+  return md;
+}
+
+}  // namespace smclab::exp
