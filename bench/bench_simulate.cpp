@@ -48,8 +48,7 @@ void BM_Paper_nnbtsmc_tanh_no_grid(benchmark::State& s) {
 }
 // Same, all smooth and no disturbance: no restart at all.
 void BM_Paper_nnbtsmc_tanh_smooth_no_noise(benchmark::State& s) {
-  RunPaper(s, "nnbtsmc",
-           {"controller.switching=tanh", "plant.coulomb=tanh", "noise.kind=off"});
+  RunPaper(s, "nnbtsmc", {"controller.switching=tanh", "plant.coulomb=tanh", "noise.kind=off"});
 }
 // Event-located exact sign (the preset's default), hysteresis band 1e-3 rad/s.
 void BM_Paper_nnbtsmc_sign(benchmark::State& s) { RunPaper(s, "nnbtsmc", {}); }

@@ -19,9 +19,9 @@ void BM_GaGeneration(benchmark::State& state, const std::string& preset) {
   o.threads = static_cast<int>(state.range(0));
   long evals = 0;
   for (auto _ : state) {
-    const tune::GaResult r = tune::RunGa(
-        [&](const std::vector<double>& u) { return problem.Evaluate(u); },
-        static_cast<int>(problem.genes().size()), o, {}, {}, {problem.BaseGenes()});
+    const tune::GaResult r =
+        tune::RunGa([&](const std::vector<double>& u) { return problem.Evaluate(u); },
+                    static_cast<int>(problem.genes().size()), o, {}, {}, {problem.BaseGenes()});
     evals += r.state.evaluations;
   }
   state.SetItemsProcessed(evals);
@@ -30,5 +30,10 @@ void BM_GaGeneration(benchmark::State& state, const std::string& preset) {
 }  // namespace
 
 BENCHMARK_CAPTURE(BM_GaGeneration, nnbsmc, std::string("nnbsmc"))
-    ->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1)->Repetitions(3);
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1)
+    ->Repetitions(3);
 BENCHMARK_MAIN();

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "commands.hpp"
 #include "smclab/control/presets.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
-#include "commands.hpp"
 #include "smclab/exp/run.hpp"
 
 namespace po = boost::program_options;
@@ -61,11 +61,10 @@ int Simulate(int argc, char** argv) {
   std::vector<std::string> configs, sets;
   opts.add_options()("help,h", "show this help and every configuration key")(
       "controller,c", po::value(&controller), "preset name (smclab list)")(
-      "config", po::value(&configs)->composing(),
-      "INI file; several merge in order, later wins")(
+      "config", po::value(&configs)->composing(), "INI file; several merge in order, later wins")(
       "set", po::value(&sets)->composing(), "key=value, applied after every --config")(
-      "out,o", po::value(&out), "output folder (created if missing)")(
-      "quiet,q", "print nothing on success");
+      "out,o", po::value(&out), "output folder (created if missing)")("quiet,q",
+                                                                      "print nothing on success");
   po::variables_map vm;
   try {
     po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
@@ -102,8 +101,7 @@ int Simulate(int argc, char** argv) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   const exp::RunResult result = exp::Execute(setup);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   try {
     core::WriteFileAtomic(out + "/timeseries.csv", result.sim.trajectory.ToCsv());
     core::WriteFileAtomic(out + "/metrics.json", exp::MetricsJson(config, setup, result));
@@ -138,11 +136,12 @@ int Simulate(int argc, char** argv) {
                   m.joint[0].peak_tau, m.joint[1].peak_tau, m.effort);
     }
     const auto& st = sum.stats;
-    std::printf("  solver %s/%s: %ld steps, %ld RHS (+%ld Jacobian DQ), %ld Jacobians, %ld "
-                "error-test and %ld Newton failures, %ld events, %ld restarts\n",
-                sim::ToString(setup.sim.cvode.method), sim::ToString(setup.sim.mode), st.steps,
-                st.rhs_evals, st.jac_rhs_evals, st.jac_evals, st.err_test_fails,
-                st.nonlin_conv_fails, st.events, st.restarts);
+    std::printf(
+        "  solver %s/%s: %ld steps, %ld RHS (+%ld Jacobian DQ), %ld Jacobians, %ld "
+        "error-test and %ld Newton failures, %ld events, %ld restarts\n",
+        sim::ToString(setup.sim.cvode.method), sim::ToString(setup.sim.mode), st.steps,
+        st.rhs_evals, st.jac_rhs_evals, st.jac_evals, st.err_test_fails, st.nonlin_conv_fails,
+        st.events, st.restarts);
     std::printf("  wrote %s/timeseries.csv, %s/metrics.json\n", out.c_str(), out.c_str());
   }
   return sum.ok ? kExitOk : kExitRunFailed;

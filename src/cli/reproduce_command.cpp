@@ -49,8 +49,8 @@ int ReproduceCommand(int argc, char** argv) {
     std::cerr << "smclab reproduce: error: --threads " << threads << ": must be >= 0\n";
     return kExitBadInput;
   }
-  o.threads = threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
-                           : threads;
+  o.threads =
+      threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : threads;
   o.retune = vm.count("retune") != 0;
   o.plots = vm.count("no-plots") == 0;
   o.progress = vm.count("quiet") == 0;

@@ -5,8 +5,8 @@
 #include <boost/program_options.hpp>
 #include <csignal>
 #include <cstdio>
-#include <iostream>
 #include <filesystem>
+#include <iostream>
 #include <thread>
 
 #include "commands.hpp"
@@ -33,40 +33,50 @@ std::vector<std::uint64_t> Seeds(std::uint64_t first, int n) {
 
 int TuneCommand(int argc, char** argv) {
   po::options_description opts("smclab tune options");
-  std::string controller, out, refine = "bobyqa", selection = "tournament",
-                               crossover = "blend", mutation = "gaussian";
+  std::string controller, out, refine = "bobyqa", selection = "tournament", crossover = "blend",
+                               mutation = "gaussian";
   std::vector<std::string> configs, sets, bounds;
-  int population = 40, generations = 50, threads = 0, refine_evals = 200, stall = 0,
-      elitism = 2, train = 1, holdout = 10;
+  int population = 40, generations = 50, threads = 0, refine_evals = 200, stall = 0, elitism = 2,
+      train = 1, holdout = 10;
   std::uint64_t seed = 1, train_first = 1, holdout_first = 1001;
-  double w_chatter = 0.0, w_effort = 0.0, penalty = 10.0, mutation_prob = 0.1,
-         mutation_scale = 0.1;
-  opts.add_options()("help,h", "show this help")(
-      "controller,c", po::value(&controller), "preset name (smclab list)")(
+  double w_chatter = 0.0, w_effort = 0.0, penalty = 10.0, mutation_prob = 0.1, mutation_scale = 0.1;
+  opts.add_options()("help,h", "show this help")("controller,c", po::value(&controller),
+                                                 "preset name (smclab list)")(
       "config", po::value(&configs)->composing(), "INI file(s), merged in order")(
       "set", po::value(&sets)->composing(), "key=value after the config files")(
       "out,o", po::value(&out), "gains INI to write; history and checkpoint go next to it")(
       "population", po::value(&population)->default_value(40), "GA population (>= 4)")(
       "generations", po::value(&generations)->default_value(50), "GA generations (>= 1)")(
-      "stall", po::value(&stall)->default_value(0), "stop after this many generations without improvement (0 = off)")(
+      "stall", po::value(&stall)->default_value(0),
+      "stop after this many generations without improvement (0 = off)")(
       "seed", po::value(&seed)->default_value(1), "GA seed")(
       "threads", po::value(&threads)->default_value(0), "evaluation threads (0 = all cores)")(
-      "selection", po::value(&selection)->default_value("tournament"), "tournament | threshold (the paper's)")(
+      "selection", po::value(&selection)->default_value("tournament"),
+      "tournament | threshold (the paper's)")(
       "crossover", po::value(&crossover)->default_value("blend"), "blend (BLX-0.5) | sbx")(
       "mutation", po::value(&mutation)->default_value("gaussian"), "gaussian | polynomial")(
-      "mutation-prob", po::value(&mutation_prob)->default_value(0.1), "per-gene mutation probability")(
-      "mutation-scale", po::value(&mutation_scale)->default_value(0.1), "Gaussian sigma in unit space")(
+      "mutation-prob", po::value(&mutation_prob)->default_value(0.1),
+      "per-gene mutation probability")("mutation-scale",
+                                       po::value(&mutation_scale)->default_value(0.1),
+                                       "Gaussian sigma in unit space")(
       "elitism", po::value(&elitism)->default_value(2), "best individuals kept unchanged")(
-      "refine", po::value(&refine)->default_value("bobyqa"), "bobyqa | sbplx | neldermead | cobyla | none")(
+      "refine", po::value(&refine)->default_value("bobyqa"),
+      "bobyqa | sbplx | neldermead | cobyla | none")(
       "refine-evals", po::value(&refine_evals)->default_value(200), "NLopt evaluation budget")(
-      "bound", po::value(&bounds)->composing(), "gene bounds name=lo:hi, e.g. Kv=1:400 or phi1=0.1:0.9")(
-      "train-seeds", po::value(&train)->default_value(1), "training scenarios: noise seeds train-first ...")(
+      "bound", po::value(&bounds)->composing(),
+      "gene bounds name=lo:hi, e.g. Kv=1:400 or phi1=0.1:0.9")(
+      "train-seeds", po::value(&train)->default_value(1),
+      "training scenarios: noise seeds train-first ...")(
       "train-first", po::value(&train_first)->default_value(1), "first training noise seed")(
-      "holdout-seeds", po::value(&holdout)->default_value(10), "held-out scenarios scored after tuning")(
+      "holdout-seeds", po::value(&holdout)->default_value(10),
+      "held-out scenarios scored after tuning")(
       "holdout-first", po::value(&holdout_first)->default_value(1001), "first held-out noise seed")(
-      "w-chatter", po::value(&w_chatter)->default_value(0.0), "cost weight on TV(tau1)+TV(tau2) per second")(
-      "w-effort", po::value(&w_effort)->default_value(0.0), "cost weight on the integral of tau'tau")(
-      "penalty", po::value(&penalty)->default_value(10.0), "cost of a failed run (times 1 + unfinished share)")(
+      "w-chatter", po::value(&w_chatter)->default_value(0.0),
+      "cost weight on TV(tau1)+TV(tau2) per second")("w-effort",
+                                                     po::value(&w_effort)->default_value(0.0),
+                                                     "cost weight on the integral of tau'tau")(
+      "penalty", po::value(&penalty)->default_value(10.0),
+      "cost of a failed run (times 1 + unfinished share)")(
       "resume", "continue from the checkpoint next to --out")(
       "list-genes", "print the controller's genes and default bounds, then exit")(
       "quiet,q", "no progress lines");
@@ -112,15 +122,24 @@ int TuneCommand(int argc, char** argv) {
     ga.elitism = elitism;
     ga.mutation_prob = mutation_prob;
     ga.mutation_scale = mutation_scale;
-    if (selection == "tournament") ga.selection = tune::GaOptions::Selection::kTournament;
-    else if (selection == "threshold") ga.selection = tune::GaOptions::Selection::kThreshold;
-    else return fail("--selection '" + selection + "': must be tournament or threshold");
-    if (crossover == "blend") ga.crossover = tune::GaOptions::Crossover::kBlend;
-    else if (crossover == "sbx") ga.crossover = tune::GaOptions::Crossover::kSbx;
-    else return fail("--crossover '" + crossover + "': must be blend or sbx");
-    if (mutation == "gaussian") ga.mutation = tune::GaOptions::Mutation::kGaussian;
-    else if (mutation == "polynomial") ga.mutation = tune::GaOptions::Mutation::kPolynomial;
-    else return fail("--mutation '" + mutation + "': must be gaussian or polynomial");
+    if (selection == "tournament")
+      ga.selection = tune::GaOptions::Selection::kTournament;
+    else if (selection == "threshold")
+      ga.selection = tune::GaOptions::Selection::kThreshold;
+    else
+      return fail("--selection '" + selection + "': must be tournament or threshold");
+    if (crossover == "blend")
+      ga.crossover = tune::GaOptions::Crossover::kBlend;
+    else if (crossover == "sbx")
+      ga.crossover = tune::GaOptions::Crossover::kSbx;
+    else
+      return fail("--crossover '" + crossover + "': must be blend or sbx");
+    if (mutation == "gaussian")
+      ga.mutation = tune::GaOptions::Mutation::kGaussian;
+    else if (mutation == "polynomial")
+      ga.mutation = tune::GaOptions::Mutation::kPolynomial;
+    else
+      return fail("--mutation '" + mutation + "': must be gaussian or polynomial");
     ga.Validate();
     method = tune::ParseRefineMethod(refine);
     spec.preset = controller;
@@ -175,19 +194,18 @@ int TuneCommand(int argc, char** argv) {
     return kExitInternal;
   }
   if (o.state.generation < 0) {
-    std::fprintf(stderr, "smclab tune: interrupted before the first generation finished; "
-                         "nothing written\n");
+    std::fprintf(stderr,
+                 "smclab tune: interrupted before the first generation finished; "
+                 "nothing written\n");
     return kExitInterrupted;
   }
   if (run.progress || o.interrupted) {
     std::printf("%s: GA best %.6g after %d generations, %s -> %.6g (%ld evaluations)\n",
-                o.interrupted ? "interrupted" : "tuned", o.state.best_cost,
-                o.state.generation + 1, tune::ToString(method), o.refine.cost,
-                o.refine.evaluations);
+                o.interrupted ? "interrupted" : "tuned", o.state.best_cost, o.state.generation + 1,
+                tune::ToString(method), o.refine.cost, o.refine.evaluations);
     if (!o.interrupted && !spec.holdout_seeds.empty()) {
-      std::printf("  held-out (%zu seeds): %.6g +- %.3g, %d failed\n",
-                  spec.holdout_seeds.size(), o.holdout.mean, o.holdout.stddev,
-                  o.holdout.failures);
+      std::printf("  held-out (%zu seeds): %.6g +- %.3g, %d failed\n", spec.holdout_seeds.size(),
+                  o.holdout.mean, o.holdout.stddev, o.holdout.failures);
     }
     std::printf("  wrote %s, %s (checkpoint %s), %.1f s\n", out.c_str(), o.history_path.c_str(),
                 o.checkpoint_path.c_str(), o.wall_seconds);

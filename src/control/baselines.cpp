@@ -32,12 +32,12 @@ PdGravityController::PdGravityController(const PdParams& params, const plant::Tw
   params_.Validate();
 }
 
-void PdGravityController::DoCalc(const ControlInput& in, std::span<const double>,
-                                 std::span<double>, ControlOutput* out) const {
+void PdGravityController::DoCalc(const ControlInput& in, std::span<const double>, std::span<double>,
+                                 ControlOutput* out) const {
   const Vec2 e = in.ref.q - in.q;
   const Vec2 edot = in.ref.qd - in.qdot;
-  out->tau = params_.Kp.cwiseProduct(e) + params_.Kd.cwiseProduct(edot) +
-             arm_.Gravity(in.q, in.masses);
+  out->tau =
+      params_.Kp.cwiseProduct(e) + params_.Kd.cwiseProduct(edot) + arm_.Gravity(in.q, in.masses);
   out->s = PdSurface(params_, in);
 }
 

@@ -73,8 +73,8 @@ void NnSmcController::DoCalc(const ControlInput& in, std::span<const double> x,
     double* wd = xdot.data() + j * n;
     double acc = 0.0;
     for (int i = 0; i < n; ++i) {
-      acc += w[i] * phi[i];                                             // Ŵᵀφ, (13)
-      wd[i] = params_.Fw[j] * phi[i] * s[j] - params_.leak * w[i];      // Theorem 1
+      acc += w[i] * phi[i];                                         // Ŵᵀφ, (13)
+      wd[i] = params_.Fw[j] * phi[i] * s[j] - params_.leak * w[i];  // Theorem 1
     }
     nn[j] = acc;
   }

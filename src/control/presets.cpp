@@ -34,8 +34,8 @@ void RegisterControlParams(core::ParamRegistry* r) {
   r->Add({"controller.centres", "", "-",
           "per-neuron centre levels l_1..l_n (overrides neurons and spread)"});
   r->Add({"controller.widths", "", "-", "per-neuron widths sigma_1..sigma_n (overrides width)"});
-  r->Add({"controller.Kp", "100", "N*m/rad (computed-torque: 1/s^2)",
-          "baselines: proportional gain"});
+  r->Add(
+      {"controller.Kp", "100", "N*m/rad (computed-torque: 1/s^2)", "baselines: proportional gain"});
   r->Add({"controller.Kd", "20", "N*m*s/rad (computed-torque: 1/s)", "baselines: derivative gain"});
 }
 
@@ -82,9 +82,7 @@ const std::vector<Preset>& Presets() {
        {{"controller.kind", "pd-gravity"}, {"controller.Kp", "400"}, {"controller.Kd", "40"}}},
       {"computed-torque",
        "oracle baseline: computed torque with the exact model (knows m(t) and F, not tau_d)",
-       {{"controller.kind", "computed-torque"},
-        {"controller.Kp", "100"},
-        {"controller.Kd", "20"}}},
+       {{"controller.kind", "computed-torque"}, {"controller.Kp", "100"}, {"controller.Kd", "20"}}},
   };
   return presets;
 }
@@ -105,8 +103,8 @@ void ApplyPreset(const Preset& preset, core::Config* config) {
 
 std::vector<core::GeneSpec> DeclareGenes(const core::Config& c) {
   std::vector<core::GeneSpec> genes;
-  auto pair = [&](const std::string& base, const std::string& key, double lo, double hi,
-                  bool log, Range domain) {
+  auto pair = [&](const std::string& base, const std::string& key, double lo, double hi, bool log,
+                  Range domain) {
     for (int j = 0; j < 2; ++j) {
       genes.push_back({base + std::to_string(j + 1), key, j, lo, hi, log, domain});
     }
@@ -122,7 +120,8 @@ std::vector<core::GeneSpec> DeclareGenes(const core::Config& c) {
   const core::SwitchKind sw =
       core::ParseSwitchKind("controller.switching", c.GetString("controller.switching"));
   pair("Kv", "controller.Kv", 1.0, 500.0, true, Range::Positive());
-  if (sw != core::SwitchKind::kNone) pair("b", "controller.b", 0.0, 20.0, false, Range::NonNegative());
+  if (sw != core::SwitchKind::kNone)
+    pair("b", "controller.b", 0.0, 20.0, false, Range::NonNegative());
   pair("Lambda", "controller.Lambda", 0.1, 20.0, true, Range::Positive());
   if (surface == SurfaceKind::kBacksteppingLiteral || surface == SurfaceKind::kBacksteppingOdd) {
     pair("lambda", "controller.lambda", 0.0, 20.0, false, Range::NonNegative());
@@ -164,9 +163,9 @@ std::unique_ptr<Controller> ControllerFromConfig(const core::Config& c,
     try {
       p.surface.phi = c.GetVec2("controller.phi", Range::OpenUnit());
     } catch (const core::ConfigError&) {
-      throw core::ConfigError("controller.phi", c.GetString("controller.phi"),
-                              std::string("must be in (0, 1) for the ") +
-                                  ToString(p.surface.kind) + " surface");
+      throw core::ConfigError(
+          "controller.phi", c.GetString("controller.phi"),
+          std::string("must be in (0, 1) for the ") + ToString(p.surface.kind) + " surface");
     }
   }
   p.robust = core::ParseSwitchKind("controller.switching", c.GetString("controller.switching"));

@@ -18,10 +18,14 @@ SurfaceKind ParseSurfaceKind(const std::string& key, const std::string& value) {
 
 const char* ToString(SurfaceKind kind) {
   switch (kind) {
-    case SurfaceKind::kLinear: return "linear";
-    case SurfaceKind::kTerminal: return "terminal";
-    case SurfaceKind::kBacksteppingLiteral: return "backstepping";
-    case SurfaceKind::kBacksteppingOdd: return "backstepping-odd";
+    case SurfaceKind::kLinear:
+      return "linear";
+    case SurfaceKind::kTerminal:
+      return "terminal";
+    case SurfaceKind::kBacksteppingLiteral:
+      return "backstepping";
+    case SurfaceKind::kBacksteppingOdd:
+      return "backstepping-odd";
   }
   return "?";
 }
@@ -40,12 +44,11 @@ void SurfaceParams::Validate() const {
   }
   if (kind == SurfaceKind::kLinear) return;
   if (!(phi.array() > 0.0).all() || !(phi.array() < 1.0).all()) {
-    throw core::ConfigError("controller.phi", Pair(phi),
-                            std::string("must be in (0, 1) for the ") + ToString(kind) +
-                                " surface");
+    throw core::ConfigError(
+        "controller.phi", Pair(phi),
+        std::string("must be in (0, 1) for the ") + ToString(kind) + " surface");
   }
-  if (kind != SurfaceKind::kTerminal &&
-      (!(lambda.array() >= 0.0).all() || !lambda.allFinite())) {
+  if (kind != SurfaceKind::kTerminal && (!(lambda.array() >= 0.0).all() || !lambda.allFinite())) {
     throw core::ConfigError("controller.lambda", Pair(lambda), "must be finite numbers >= 0");
   }
 }
@@ -61,8 +64,12 @@ Vec2 SlidingSurface::Shift(const Vec2& e) const {
     const double sg = (e[i] > 0.0) - (e[i] < 0.0);
     const double L = params_.Lambda[i], l = params_.lambda[i], p = params_.phi[i];
     switch (params_.kind) {
-      case SurfaceKind::kLinear: out[i] = L * e[i]; break;
-      case SurfaceKind::kTerminal: out[i] = L * std::pow(ae, p) * sg; break;  // (16)
+      case SurfaceKind::kLinear:
+        out[i] = L * e[i];
+        break;
+      case SurfaceKind::kTerminal:
+        out[i] = L * std::pow(ae, p) * sg;
+        break;  // (16)
       // (27) as printed: no sgn(e) on the fractional term (erratum E2).
       case SurfaceKind::kBacksteppingLiteral:
         out[i] = std::pow(ae, p) / L + (1.0 + l) * e[i];
@@ -83,10 +90,18 @@ Vec2 SlidingSurface::ShiftSlope(const Vec2& e, double delta_e) const {
     const double L = params_.Lambda[i], l = params_.lambda[i], p = params_.phi[i];
     const double frac = p * std::pow(ae, p - 1.0);  // d|e|^φ/d|e|
     switch (params_.kind) {
-      case SurfaceKind::kLinear: out[i] = L; break;
-      case SurfaceKind::kTerminal: out[i] = L * frac; break;
-      case SurfaceKind::kBacksteppingLiteral: out[i] = sg * frac / L + (1.0 + l); break;
-      case SurfaceKind::kBacksteppingOdd: out[i] = frac / L + (1.0 + l); break;
+      case SurfaceKind::kLinear:
+        out[i] = L;
+        break;
+      case SurfaceKind::kTerminal:
+        out[i] = L * frac;
+        break;
+      case SurfaceKind::kBacksteppingLiteral:
+        out[i] = sg * frac / L + (1.0 + l);
+        break;
+      case SurfaceKind::kBacksteppingOdd:
+        out[i] = frac / L + (1.0 + l);
+        break;
     }
   }
   return out;

@@ -1,7 +1,7 @@
 #include "smclab/core/config.hpp"
 
-#include <boost/program_options/parsers.hpp>
 #include <boost/program_options/options_description.hpp>
+#include <boost/program_options/parsers.hpp>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -101,9 +101,9 @@ void Config::MergeIniFile(const std::string& path) {
       throw ConfigError(key, value, "given twice in config file '" + path + "'");
     }
     if (registry_->Find(key) == nullptr) {
-      throw ConfigError(key, value,
-                        "unknown key in config file '" + path +
-                            "' (smclab simulate --help lists every key)");
+      throw ConfigError(
+          key, value,
+          "unknown key in config file '" + path + "' (smclab simulate --help lists every key)");
     }
     Set(key, value, path);
   }
@@ -143,9 +143,8 @@ int Config::GetInt(const std::string& key, int lo, int hi) const {
   int x = 0;
   auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
   if (t.empty() || ec != std::errc() || ptr != t.data() + t.size() || x < lo || x > hi) {
-    throw ConfigError(key, v,
-                      "must be an integer in [" + std::to_string(lo) + ", " +
-                          std::to_string(hi) + "]");
+    throw ConfigError(
+        key, v, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
   return x;
 }
@@ -164,8 +163,8 @@ std::vector<double> Config::GetList(const std::string& key, const Range& range) 
   std::size_t start = 0;
   while (true) {
     const auto comma = v.find(',', start);
-    const std::string item = v.substr(start, comma == std::string::npos ? std::string::npos
-                                                                         : comma - start);
+    const std::string item =
+        v.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     const auto x = ParseDouble(item);
     if (!x || !range.Contains(*x)) {
       throw ConfigError(key, v, "must be a comma-separated list of " + range.Describe() + "s");
@@ -183,14 +182,14 @@ Vec2 Config::GetVec2(const std::string& key, const Range& range) const {
   try {
     xs = GetList(key, range);
   } catch (const ConfigError&) {
-    throw ConfigError(key, v, "must be one value or two comma-separated values, each " +
-                                  range.Describe());
+    throw ConfigError(key, v,
+                      "must be one value or two comma-separated values, each " + range.Describe());
   }
   if (xs.size() == 1) return Vec2(xs[0], xs[0]);
   if (xs.size() == 2) return Vec2(xs[0], xs[1]);
-  throw ConfigError(key, v,
-                    "must be one value (both joints) or two comma-separated values, each " +
-                        range.Describe());
+  throw ConfigError(
+      key, v,
+      "must be one value (both joints) or two comma-separated values, each " + range.Describe());
 }
 
 }  // namespace smclab::core

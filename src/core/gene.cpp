@@ -12,8 +12,8 @@ double GeneSpec::Decode(double u) const {
 }
 
 double GeneSpec::Encode(double x) const {
-  const double u = log ? (std::log(x) - std::log(lo)) / (std::log(hi) - std::log(lo))
-                       : (x - lo) / (hi - lo);
+  const double u =
+      log ? (std::log(x) - std::log(lo)) / (std::log(hi) - std::log(lo)) : (x - lo) / (hi - lo);
   return std::clamp(u, 0.0, 1.0);
 }
 

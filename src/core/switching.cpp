@@ -18,22 +18,32 @@ SwitchKind ParseSwitchKind(const std::string& key, const std::string& value) {
 
 const char* ToString(SwitchKind kind) {
   switch (kind) {
-    case SwitchKind::kNone: return "none";
-    case SwitchKind::kSign: return "sign";
-    case SwitchKind::kSat: return "sat";
-    case SwitchKind::kTanh: return "tanh";
-    case SwitchKind::kSigmoid: return "sigmoid";
+    case SwitchKind::kNone:
+      return "none";
+    case SwitchKind::kSign:
+      return "sign";
+    case SwitchKind::kSat:
+      return "sat";
+    case SwitchKind::kTanh:
+      return "tanh";
+    case SwitchKind::kSigmoid:
+      return "sigmoid";
   }
   return "?";
 }
 
 double Switch(SwitchKind kind, double x, double eps) {
   switch (kind) {
-    case SwitchKind::kNone: return 0.0;
-    case SwitchKind::kSign: return (x > 0.0) - (x < 0.0);
-    case SwitchKind::kSat: return std::clamp(x / eps, -1.0, 1.0);
-    case SwitchKind::kTanh: return std::tanh(x / eps);
-    case SwitchKind::kSigmoid: return x / (std::abs(x) + eps);
+    case SwitchKind::kNone:
+      return 0.0;
+    case SwitchKind::kSign:
+      return (x > 0.0) - (x < 0.0);
+    case SwitchKind::kSat:
+      return std::clamp(x / eps, -1.0, 1.0);
+    case SwitchKind::kTanh:
+      return std::tanh(x / eps);
+    case SwitchKind::kSigmoid:
+      return x / (std::abs(x) + eps);
   }
   return 0.0;
 }

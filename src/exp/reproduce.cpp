@@ -91,12 +91,18 @@ double ReachTime(const sim::Trajectory& tr) {
 }
 
 std::vector<std::pair<std::string, double>> Flat(const metrics::Metrics& m) {
-  return {{"rms1", m.joint[0].rms},           {"rms2", m.joint[1].rms},
-          {"tv1", m.joint[0].tv_per_s},       {"tv2", m.joint[1].tv_per_s},
-          {"hf1", m.joint[0].hf_ratio},       {"hf2", m.joint[1].hf_ratio},
-          {"sw1", m.joint[0].switch_rate},    {"sw2", m.joint[1].switch_rate},
-          {"effort", m.effort},               {"peak1", m.joint[0].peak_tau},
-          {"peak2", m.joint[1].peak_tau},     {"settle1", m.joint[0].settling_time},
+  return {{"rms1", m.joint[0].rms},
+          {"rms2", m.joint[1].rms},
+          {"tv1", m.joint[0].tv_per_s},
+          {"tv2", m.joint[1].tv_per_s},
+          {"hf1", m.joint[0].hf_ratio},
+          {"hf2", m.joint[1].hf_ratio},
+          {"sw1", m.joint[0].switch_rate},
+          {"sw2", m.joint[1].switch_rate},
+          {"effort", m.effort},
+          {"peak1", m.joint[0].peak_tau},
+          {"peak2", m.joint[1].peak_tau},
+          {"settle1", m.joint[0].settling_time},
           {"settle2", m.joint[1].settling_time}};
 }
 
@@ -111,7 +117,8 @@ void Retune(const std::string& self, const std::string& gains, const std::string
             bool progress) {
   std::string cmd;
   for (const auto& c : Comments(gains)) {
-    if (c.rfind("command: smclab tune ", 0) == 0) cmd = c.substr(std::string("command: smclab ").size());
+    if (c.rfind("command: smclab tune ", 0) == 0)
+      cmd = c.substr(std::string("command: smclab ").size());
   }
   if (cmd.empty()) {
     throw core::InputError("gains file '" + gains + "' records no 'command: smclab tune' line");
@@ -199,9 +206,8 @@ std::string Reproduce(const ReproduceOptions& opt) {
     throw std::invalid_argument("--seeds " + std::to_string(opt.seeds) + ": must be >= 1");
   }
   const std::string src = SMCLAB_SOURCE_DIR;
-  std::vector<RowSpec> rows =
-      LoadRows(plant::ResolveDataPath("data/reproduce_rows.csv"),
-               plant::ResolveDataPath("data/paper_table3.csv"));
+  std::vector<RowSpec> rows = LoadRows(plant::ResolveDataPath("data/reproduce_rows.csv"),
+                                       plant::ResolveDataPath("data/paper_table3.csv"));
   // Where each row's gains come from: the committed file, or the retuned one under out/gains.
   std::vector<std::string> gains_path(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -211,8 +217,8 @@ std::string Reproduce(const ReproduceOptions& opt) {
       throw core::InputError("gains file '" + rows[i].gains + "' for row " + rows[i].name +
                              " is missing (run smclab reproduce --retune, or smclab tune)");
     }
-    gains_path[i] = opt.retune ? opt.out + "/gains/" + fs::path(rows[i].gains).filename().string()
-                               : committed;
+    gains_path[i] =
+        opt.retune ? opt.out + "/gains/" + fs::path(rows[i].gains).filename().string() : committed;
   }
   auto row_config = [&](std::size_t i, const std::vector<std::string>& extra) {
     std::vector<std::string> files;
@@ -312,19 +318,18 @@ std::string Reproduce(const ReproduceOptions& opt) {
     const RowSpec& r = rows[i];
     const RowResult& o = res[i];
     const auto& m = o.m;
-    csv += r.name + "," + r.what + "," + (r.gains.empty() ? "hand" : r.gains) + "," +
-           g17(r.paper1) + "," + g17(r.paper2) + "," + g17(m.joint[0].rms) + "," +
-           g17(m.joint[1].rms) + "," + g17(m.joint[0].rms / r.paper1) + "," +
-           g17(m.joint[1].rms / r.paper2) + "," + g17(m.joint[0].rms_window) + "," +
-           g17(m.joint[1].rms_window) + "," + g17(m.joint[0].tv_per_s) + "," +
-           g17(m.joint[1].tv_per_s) + "," + g17(m.joint[0].hf_ratio) + "," +
-           g17(m.joint[1].hf_ratio) + "," + g17(m.joint[0].switch_rate) + "," +
-           g17(m.joint[1].switch_rate) + "," + g17(m.effort) + "," + g17(m.joint[0].peak_tau) +
-           "," + g17(m.joint[1].peak_tau) + "," + g17(m.joint[0].settling_time) + "," +
-           g17(m.joint[1].settling_time) + "," + g17(o.reach) + "," +
-           std::to_string(o.summary.stats.events) + "," + std::to_string(o.summary.stats.steps) +
-           "," + o.summary.status + "," + std::to_string(S) + "," +
-           std::to_string(o.robust_failures);
+    csv +=
+        r.name + "," + r.what + "," + (r.gains.empty() ? "hand" : r.gains) + "," + g17(r.paper1) +
+        "," + g17(r.paper2) + "," + g17(m.joint[0].rms) + "," + g17(m.joint[1].rms) + "," +
+        g17(m.joint[0].rms / r.paper1) + "," + g17(m.joint[1].rms / r.paper2) + "," +
+        g17(m.joint[0].rms_window) + "," + g17(m.joint[1].rms_window) + "," +
+        g17(m.joint[0].tv_per_s) + "," + g17(m.joint[1].tv_per_s) + "," + g17(m.joint[0].hf_ratio) +
+        "," + g17(m.joint[1].hf_ratio) + "," + g17(m.joint[0].switch_rate) + "," +
+        g17(m.joint[1].switch_rate) + "," + g17(m.effort) + "," + g17(m.joint[0].peak_tau) + "," +
+        g17(m.joint[1].peak_tau) + "," + g17(m.joint[0].settling_time) + "," +
+        g17(m.joint[1].settling_time) + "," + g17(o.reach) + "," +
+        std::to_string(o.summary.stats.events) + "," + std::to_string(o.summary.stats.steps) + "," +
+        o.summary.status + "," + std::to_string(S) + "," + std::to_string(o.robust_failures);
     for (const char* k : {"rms1", "rms2", "tv1", "tv2", "hf1", "hf2", "sw1", "sw2", "effort"}) {
       const auto it = o.robust.find(k);
       csv += "," + (it == o.robust.end() ? std::string() : g17(it->second.first)) + "," +
@@ -344,45 +349,50 @@ std::string Reproduce(const ReproduceOptions& opt) {
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& m = res[i].m;
     md += "| " + rows[i].name + " | " + F("%.4g", rows[i].paper1) + " | " +
-          F("%.4g", m.joint[0].rms) + " | " + F("%.2f", m.joint[0].rms / rows[i].paper1) +
-          " | " + F("%.4g", rows[i].paper2) + " | " + F("%.4g", m.joint[1].rms) + " | " +
+          F("%.4g", m.joint[0].rms) + " | " + F("%.2f", m.joint[0].rms / rows[i].paper1) + " | " +
+          F("%.4g", rows[i].paper2) + " | " + F("%.4g", m.joint[1].rms) + " | " +
           F("%.2f", m.joint[1].rms / rows[i].paper2) + " |\n";
   }
-  md += "\nRMS in rad over the whole run, the paper's definition. Rows without a paper value are "
-        "not in the paper.\n\n";
-  md += "### Tracking against chattering (same runs; chattering over t >= " + F("%g", w0) +
-        " s)\n\n";
-  md += "| row | TV(τ1)/s | TV(τ2)/s | HF ratio τ1 | HF ratio τ2 | flips/s 1 | flips/s 2 | "
-        "events | ∫τᵀτ dt | peak τ1 | peak τ2 | reach (s) | settle 1 (s) | settle 2 (s) |\n";
+  md +=
+      "\nRMS in rad over the whole run, the paper's definition. Rows without a paper value are "
+      "not in the paper.\n\n";
+  md +=
+      "### Tracking against chattering (same runs; chattering over t >= " + F("%g", w0) + " s)\n\n";
+  md +=
+      "| row | TV(τ1)/s | TV(τ2)/s | HF ratio τ1 | HF ratio τ2 | flips/s 1 | flips/s 2 | "
+      "events | ∫τᵀτ dt | peak τ1 | peak τ2 | reach (s) | settle 1 (s) | settle 2 (s) |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& m = res[i].m;
     md += "| " + rows[i].name + " | " + F("%.3g", m.joint[0].tv_per_s) + " | " +
           F("%.3g", m.joint[1].tv_per_s) + " | " + F("%.2g", m.joint[0].hf_ratio) + " | " +
           F("%.2g", m.joint[1].hf_ratio) + " | " + F("%.3g", m.joint[0].switch_rate) + " | " +
-          F("%.3g", m.joint[1].switch_rate) + " | " +
-          std::to_string(res[i].summary.stats.events) + " | " + F("%.4g", m.effort) + " | " +
-          F("%.3g", m.joint[0].peak_tau) + " | " + F("%.3g", m.joint[1].peak_tau) + " | " +
-          F("%.3g", res[i].reach) + " | " + F("%.3g", m.joint[0].settling_time) + " | " +
-          F("%.3g", m.joint[1].settling_time) + " |\n";
+          F("%.3g", m.joint[1].switch_rate) + " | " + std::to_string(res[i].summary.stats.events) +
+          " | " + F("%.4g", m.effort) + " | " + F("%.3g", m.joint[0].peak_tau) + " | " +
+          F("%.3g", m.joint[1].peak_tau) + " | " + F("%.3g", res[i].reach) + " | " +
+          F("%.3g", m.joint[0].settling_time) + " | " + F("%.3g", m.joint[1].settling_time) +
+          " |\n";
   }
-  md += "\nTV: total variation of τ per second [N·m/s]; HF ratio: share of the mean-removed τ's "
-        "energy above " + F("%g", res[0].m.options.hf_cutoff) +
-        " Hz; flips: sign changes of s on the 1 ms grid; events: sign flips located by the "
-        "solver (robust term and Coulomb stick–slip); reach: time after which |e_i| <= " +
-        F("%g", kReachTol) + " rad on both links for good; settle: |e_i| < " +
-        F("%g", res[0].m.options.settle_tol) + " rad for good ('–' = never).\n\n";
-  md += "### Robustness: mean ± standard deviation over " + std::to_string(S) +
-        " noise seeds (" + std::to_string(opt.first_seed) + "–" +
-        std::to_string(opt.first_seed + S - 1) + ", held out from tuning)\n\n";
-  md += "| row | RMS link 1 | RMS link 2 | TV(τ1)/s | TV(τ2)/s | HF τ1 | HF τ2 | ∫τᵀτ dt | "
-        "failed |\n|---|---|---|---|---|---|---|---|---|\n";
+  md +=
+      "\nTV: total variation of τ per second [N·m/s]; HF ratio: share of the mean-removed τ's "
+      "energy above " +
+      F("%g", res[0].m.options.hf_cutoff) +
+      " Hz; flips: sign changes of s on the 1 ms grid; events: sign flips located by the "
+      "solver (robust term and Coulomb stick–slip); reach: time after which |e_i| <= " +
+      F("%g", kReachTol) + " rad on both links for good; settle: |e_i| < " +
+      F("%g", res[0].m.options.settle_tol) + " rad for good ('–' = never).\n\n";
+  md += "### Robustness: mean ± standard deviation over " + std::to_string(S) + " noise seeds (" +
+        std::to_string(opt.first_seed) + "–" + std::to_string(opt.first_seed + S - 1) +
+        ", held out from tuning)\n\n";
+  md +=
+      "| row | RMS link 1 | RMS link 2 | TV(τ1)/s | TV(τ2)/s | HF τ1 | HF τ2 | ∫τᵀτ dt | "
+      "failed |\n|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     md += "| " + rows[i].name + " | " + PlusMinus(res[i], "rms1", "%.4g") + " | " +
           PlusMinus(res[i], "rms2", "%.4g") + " | " + PlusMinus(res[i], "tv1", "%.3g") + " | " +
           PlusMinus(res[i], "tv2", "%.3g") + " | " + PlusMinus(res[i], "hf1", "%.2g") + " | " +
-          PlusMinus(res[i], "hf2", "%.2g") + " | " + PlusMinus(res[i], "effort", "%.4g") +
-          " | " + std::to_string(res[i].robust_failures) + " |\n";
+          PlusMinus(res[i], "hf2", "%.2g") + " | " + PlusMinus(res[i], "effort", "%.4g") + " | " +
+          std::to_string(res[i].robust_failures) + " |\n";
   }
   core::WriteFileAtomic(opt.out + "/table3.md", md);
 
@@ -413,16 +423,19 @@ std::string Reproduce(const ReproduceOptions& opt) {
   };
   std::string rep;
   rep += "# smclab reproduction of the paper's Table 3 and Figures 3–9\n\n";
-  rep += "*Terminal and Backstepping Sliding Mode Control with Genetic Algorithms for Robot "
-         "Manipulators*: two-link arm, time-varying link masses, friction and bounded random "
-         "disturbance; RBF-network sliding-mode controllers tuned by a genetic algorithm.\n\n";
+  rep +=
+      "*Terminal and Backstepping Sliding Mode Control with Genetic Algorithms for Robot "
+      "Manipulators*: two-link arm, time-varying link masses, friction and bounded random "
+      "disturbance; RBF-network sliding-mode controllers tuned by a genetic algorithm.\n\n";
   rep += "## What was run\n\n";
   const core::Config base = row_config(0, {});
   rep += "- Scenario: T = " + base.GetString("sim.T") + " s, output grid " +
-         base.GetString("sim.dt_out") + " s, masses `" + base.GetString("mass.profile") +
-         "` (" + base.GetString("mass.table") + "; **our assumption**, the paper's Figure 3 is "
-         "lost), disturbance `" + base.GetString("noise.kind") + "` uniform |τ_d,i| <= " +
-         base.GetString("noise.bound") + " N·m at " + base.GetString("noise.rate") +
+         base.GetString("sim.dt_out") + " s, masses `" + base.GetString("mass.profile") + "` (" +
+         base.GetString("mass.table") +
+         "; **our assumption**, the paper's Figure 3 is "
+         "lost), disturbance `" +
+         base.GetString("noise.kind") + "` uniform |τ_d,i| <= " + base.GetString("noise.bound") +
+         " N·m at " + base.GetString("noise.rate") +
          " Hz (**our assumption**: the paper gives only the bound), friction F_v = " +
          base.GetString("plant.Fv") + ", F_c = " + base.GetString("plant.Fc") +
          " with stick–slip Coulomb (`plant.coulomb = " + base.GetString("plant.coulomb") +
@@ -434,7 +447,8 @@ std::string Reproduce(const ReproduceOptions& opt) {
   rep += "- Solver: CVODE " + base.GetString("solver.method") + ", rtol " +
          base.GetString("solver.rtol") + ", atol " + base.GetString("solver.atol") +
          "; exact signs held as modes with roots located by CVODE, hysteresis band " +
-         base.GetString("switch.hysteresis") + " rad/s on sgn(s); disturbance samples and "
+         base.GetString("switch.hysteresis") +
+         " rad/s on sgn(s); disturbance samples and "
          "mass breakpoints are stop times.\n";
   if (!opt.sets.empty()) {
     rep += "- Settings given on the command line for every row:";
@@ -442,11 +456,14 @@ std::string Reproduce(const ReproduceOptions& opt) {
     rep += "\n";
   }
   if (opt.retune) {
-    rep += "- Gains were **retuned** for this run (the commands recorded in data/gains/, output "
-           "in gains/), which took " + F("%.0f", retune_seconds) + " s.\n";
+    rep +=
+        "- Gains were **retuned** for this run (the commands recorded in data/gains/, output "
+        "in gains/), which took " +
+        F("%.0f", retune_seconds) + " s.\n";
   }
-  rep += "\nGains of each row:\n\n| row | preset | gains | what | solver (steps, RHS, events, "
-         "status) |\n|---|---|---|---|---|\n";
+  rep +=
+      "\nGains of each row:\n\n| row | preset | gains | what | solver (steps, RHS, events, "
+      "status) |\n|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& st = res[i].summary.stats;
     rep += "| " + rows[i].name + " | " + rows[i].preset + " | " +
@@ -475,7 +492,8 @@ std::string Reproduce(const ReproduceOptions& opt) {
       {"fig7_errors", "Fig. 7 — tracking errors"},
       {"fig8_torques", "Fig. 8 — control torques of the smooth controllers"},
       {"fig9_nnbtsmcwga_torques", "Fig. 9 — NNBTSMCWGA's torques (exact sign)"},
-      {"fig10_rms_vs_chattering", "Fig. 10 (not in the paper) — RMS against chattering, every row"}};
+      {"fig10_rms_vs_chattering",
+       "Fig. 10 (not in the paper) — RMS against chattering, every row"}};
   for (const auto& [f, cap] : figs) {
     rep += "![" + cap + "](" + f + ".png)\n\n*" + cap + "* (" + f + ".pdf)\n\n";
   }
@@ -492,7 +510,9 @@ std::string Reproduce(const ReproduceOptions& opt) {
       best2 = best2 && rms("NNBTSMCWGA", 1) < rms(r, 1);
     }
     rep += "1. **\"NNBTSMCWGA tracks best\"** (lowest RMS in Table 3): ";
-    rep += (best1 && best2) ? "**confirmed** on both links" : (best1 || best2) ? "**partly**" : "**not confirmed**";
+    rep += (best1 && best2)   ? "**confirmed** on both links"
+           : (best1 || best2) ? "**partly**"
+                              : "**not confirmed**";
     rep += " — our RMS link 1 / link 2: NNBTSMCWGA " + F("%.4g", rms("NNBTSMCWGA", 0)) + " / " +
            F("%.4g", rms("NNBTSMCWGA", 1)) + ", NNBSMCWGA " + F("%.4g", rms("NNBSMCWGA", 0)) +
            " / " + F("%.4g", rms("NNBSMCWGA", 1)) + ", NNBBTSMCWGA " +
@@ -507,14 +527,19 @@ std::string Reproduce(const ReproduceOptions& opt) {
     rep += " — total variation of τ per second (both links) " + F("%.4g", tv("NNBTSMCWGA")) +
            " against " + F("%.4g", tv("NNBBTSMCWGA")) + " N·m/s, " + F("%.1f", ratio) +
            "×; NNBTSMCWGA's solver located " +
-           std::to_string(idx("NNBTSMCWGA") >= 0 ? res[idx("NNBTSMCWGA")].summary.stats.events_robust : 0) +
+           std::to_string(
+               idx("NNBTSMCWGA") >= 0 ? res[idx("NNBTSMCWGA")].summary.stats.events_robust : 0) +
            " flips of sgn(s). The chattering's amplitude and frequency depend on the hysteresis "
-           "band of the exact sign (" + base.GetString("switch.hysteresis") +
+           "band of the exact sign (" +
+           base.GetString("switch.hysteresis") +
            " rad/s), a modelling choice the paper does not make explicit (its Simulink solver "
            "made one implicitly).\n";
-    const bool ga1 = rms("NNBSMCWGA", 0) < rms("NNBSMC", 0) && rms("NNBSMCWGA", 1) < rms("NNBSMC", 1);
-    const bool ga2 = rms("NNBTSMCWGA", 0) + rms("NNBTSMCWGA", 1) < rms("NNBTSMC", 0) + rms("NNBTSMC", 1);
-    const bool ga3 = rms("NNBBTSMCWGA", 0) + rms("NNBBTSMCWGA", 1) < rms("NNBBTSMC", 0) + rms("NNBBTSMC", 1);
+    const bool ga1 =
+        rms("NNBSMCWGA", 0) < rms("NNBSMC", 0) && rms("NNBSMCWGA", 1) < rms("NNBSMC", 1);
+    const bool ga2 =
+        rms("NNBTSMCWGA", 0) + rms("NNBTSMCWGA", 1) < rms("NNBTSMC", 0) + rms("NNBTSMC", 1);
+    const bool ga3 =
+        rms("NNBBTSMCWGA", 0) + rms("NNBBTSMCWGA", 1) < rms("NNBBTSMC", 0) + rms("NNBBTSMC", 1);
     rep += "3. **\"The GA improves on hand gains\"**: ";
     rep += (ga1 && ga2 && ga3) ? "**confirmed** for all three surfaces" : "**partly**";
     rep += " — RMS1 + RMS2, hand → GA: linear " + F("%.4g", rms("NNBSMC", 0) + rms("NNBSMC", 1)) +
@@ -528,29 +553,39 @@ std::string Reproduce(const ReproduceOptions& opt) {
     const double r1 = idx("NNBTSMCWGA") >= 0 ? res[idx("NNBTSMCWGA")].reach : kNaN;
     const double r2 = idx("NNBBTSMCWGA") >= 0 ? res[idx("NNBBTSMCWGA")].reach : kNaN;
     const double r0 = idx("NNBSMC") >= 0 ? res[idx("NNBSMC")].reach : kNaN;
-    rep += "4. **\"The proposed controllers reach the trajectory in less than 1 second\"** "
-           "(|e_i| <= " + F("%g", kReachTol) + " rad for good, our tolerance): ";
-    rep += (r1 < 1.0 && r2 < 1.0) ? "**confirmed**" : (r1 < 1.0 || r2 < 1.0) ? "**partly**" : "**not confirmed**";
+    rep +=
+        "4. **\"The proposed controllers reach the trajectory in less than 1 second\"** "
+        "(|e_i| <= " +
+        F("%g", kReachTol) + " rad for good, our tolerance): ";
+    rep += (r1 < 1.0 && r2 < 1.0)   ? "**confirmed**"
+           : (r1 < 1.0 || r2 < 1.0) ? "**partly**"
+                                    : "**not confirmed**";
     rep += " — NNBTSMCWGA " + F("%.3g", r1) + " s, NNBBTSMCWGA " + F("%.3g", r2) +
            " s (NNBSMC with hand gains: " + F("%.3g", r0) + " s).\n\n";
   }
   rep += "## Where our numbers and the paper's differ, and why\n\n";
-  rep += "- **The mass profile is lost** (Figure 3): ours is an assumption (Lewis's masses plus "
-         "a carried payload). The payload's timing and size change the error the network must "
-         "absorb, so no RMS of ours can be expected to match the paper's digits.\n";
-  rep += "- **The GA settings, neuron count, centres, widths and gain bounds are unstated** "
-         "(E5). Ours: population 40, 50 generations, tournament selection, BLX-0.5 crossover, "
-         "Gaussian mutation, elitism 2, then 200 BOBYQA evaluations; 7 neurons. A tuned gain "
-         "set is the optimum of *our* objective on *our* scenario.\n";
-  rep += "- **E1** — (20)'s V_m term: irrelevant to the control law (22), which never evaluates "
-         "f(X); the network learns the true f.\n";
-  rep += "- **E2** — (27) as printed lacks sgn(e); the literal surface has a second stable "
-         "equilibrium e* = −[(1+λ)Λ]^{−1/(1−φ)}. NNBBTSMCWGA (literal) against "
-         "NNBBTSMCWGA-odd: RMS link 1 " + F("%.4g", rms("NNBBTSMCWGA", 0)) + " vs " +
-         F("%.4g", rms("NNBBTSMCWGA-odd", 0)) + ", link 2 " + F("%.4g", rms("NNBBTSMCWGA", 1)) +
-         " vs " + F("%.4g", rms("NNBBTSMCWGA-odd", 1)) + ". With tuned gains (large (1+λ)Λ) "
-         "the offset |e*| is small, so the two surfaces perform alike; the offset is real and "
-         "shown by the tests with smaller gains.\n";
+  rep +=
+      "- **The mass profile is lost** (Figure 3): ours is an assumption (Lewis's masses plus "
+      "a carried payload). The payload's timing and size change the error the network must "
+      "absorb, so no RMS of ours can be expected to match the paper's digits.\n";
+  rep +=
+      "- **The GA settings, neuron count, centres, widths and gain bounds are unstated** "
+      "(E5). Ours: population 40, 50 generations, tournament selection, BLX-0.5 crossover, "
+      "Gaussian mutation, elitism 2, then 200 BOBYQA evaluations; 7 neurons. A tuned gain "
+      "set is the optimum of *our* objective on *our* scenario.\n";
+  rep +=
+      "- **E1** — (20)'s V_m term: irrelevant to the control law (22), which never evaluates "
+      "f(X); the network learns the true f.\n";
+  rep +=
+      "- **E2** — (27) as printed lacks sgn(e); the literal surface has a second stable "
+      "equilibrium e* = −[(1+λ)Λ]^{−1/(1−φ)}. NNBBTSMCWGA (literal) against "
+      "NNBBTSMCWGA-odd: RMS link 1 " +
+      F("%.4g", rms("NNBBTSMCWGA", 0)) + " vs " + F("%.4g", rms("NNBBTSMCWGA-odd", 0)) +
+      ", link 2 " + F("%.4g", rms("NNBBTSMCWGA", 1)) + " vs " +
+      F("%.4g", rms("NNBBTSMCWGA-odd", 1)) +
+      ". With tuned gains (large (1+λ)Λ) "
+      "the offset |e*| is small, so the two surfaces perform alike; the offset is real and "
+      "shown by the tests with smaller gains.\n";
   {
     // Ideal sliding on (16) from e(0) = e0 with s = 0 from t = 0: e(t) = (e0^{1−φ} −
     // Λ(1−φ)t)^{1/(1−φ)} until it reaches 0, so ∫e² dt = e0^{3−φ}/(Λ(3−φ)) and
@@ -559,22 +594,30 @@ std::string Reproduce(const ReproduceOptions& opt) {
     const double Tn = T > 0 ? T : 20.0;
     const double floor0 = std::sqrt(std::pow(e0, 3.0) / (Tn * 3.0));
     const double floor1 = std::sqrt(std::pow(e0, 2.0) / (Tn * 2.0));
-    rep += "- **E3** — with the paper's bounds Λ, φ ∈ (0, 1), ideal sliding on (16) from "
-           "e1(0) = π/4 gives RMS_1 = sqrt(e0^{3−φ}/(TΛ(3−φ))) >= " + F("%.4f", floor0) +
-           " rad (Λ → 1, φ → 0; " + F("%.4f", floor1) + " rad for φ → 1) over T = " +
-           F("%g", Tn) + " s, before any reaching phase: the paper's 0.0133 rad is out of reach "
-           "under its own bounds. Our GA within those bounds (row NNBTSMCWGA-paper-bounds) "
-           "reaches RMS_1 = " + F("%.4g", rms("NNBTSMCWGA-paper-bounds", 0)) +
-           " rad; with our wider bounds (Λ up to 20) NNBTSMCWGA reaches " +
-           F("%.4g", rms("NNBTSMCWGA", 0)) + " rad. Neither reaches 0.0133: the transient from "
-           "π/4 alone costs more than that.\n";
+    rep +=
+        "- **E3** — with the paper's bounds Λ, φ ∈ (0, 1), ideal sliding on (16) from "
+        "e1(0) = π/4 gives RMS_1 = sqrt(e0^{3−φ}/(TΛ(3−φ))) >= " +
+        F("%.4f", floor0) + " rad (Λ → 1, φ → 0; " + F("%.4f", floor1) +
+        " rad for φ → 1) over T = " + F("%g", Tn) +
+        " s, before any reaching phase: the paper's 0.0133 rad is out of reach "
+        "under its own bounds. Our GA within those bounds (row NNBTSMCWGA-paper-bounds) "
+        "reaches RMS_1 = " +
+        F("%.4g", rms("NNBTSMCWGA-paper-bounds", 0)) +
+        " rad; with our wider bounds (Λ up to 20) NNBTSMCWGA reaches " +
+        F("%.4g", rms("NNBTSMCWGA", 0)) +
+        " rad. Neither reaches 0.0133: the transient from "
+        "π/4 alone costs more than that.\n";
   }
-  rep += "- **E4** — the singular term φΛ|e|^{φ−1}ė is never evaluated by the controllers; the "
-         "surfaces are finite at e = 0.\n";
-  rep += "- The paper's link-2 RMS for NNBTSMCWGA (5.7·10⁻⁴ rad) is far below what the 10 Hz "
-         "±1 N·m disturbance lets any of our controllers reach, including the exact-model oracle "
-         "(computed-torque: " + F("%.3g", rms("computed-torque", 1)) + " rad); with another "
-         "disturbance spectrum the numbers would differ.\n";
+  rep +=
+      "- **E4** — the singular term φΛ|e|^{φ−1}ė is never evaluated by the controllers; the "
+      "surfaces are finite at e = 0.\n";
+  rep +=
+      "- The paper's link-2 RMS for NNBTSMCWGA (5.7·10⁻⁴ rad) is far below what the 10 Hz "
+      "±1 N·m disturbance lets any of our controllers reach, including the exact-model oracle "
+      "(computed-torque: " +
+      F("%.3g", rms("computed-torque", 1)) +
+      " rad); with another "
+      "disturbance spectrum the numbers would differ.\n";
   core::WriteFileAtomic(opt.out + "/report.md", rep);
 
   // --- figures -------------------------------------------------------------------------------

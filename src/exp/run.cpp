@@ -68,7 +68,8 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
   if (result.has_metrics) {
     const metrics::Metrics& m = result.metrics;
     ordered_json mj;
-    mj["window"] = {{"start", m.window_start}, {"end", m.window_start + m.window_length},
+    mj["window"] = {{"start", m.window_start},
+                    {"end", m.window_start + m.window_length},
                     {"length", m.window_length}};
     mj["hf_cutoff_hz"] = m.options.hf_cutoff;
     mj["settle_tol_rad"] = m.options.settle_tol;

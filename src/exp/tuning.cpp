@@ -140,8 +140,8 @@ tune::Evaluation TuningProblem::Evaluate(const std::vector<double>& u) const {
   return e;
 }
 
-Score TuningProblem::ScoreOn(const std::vector<double>& u,
-                             const std::vector<std::uint64_t>& seeds, int threads) const {
+Score TuningProblem::ScoreOn(const std::vector<double>& u, const std::vector<std::uint64_t>& seeds,
+                             int threads) const {
   Score s;
   s.per_scenario.resize(seeds.size());
   std::vector<char> failed(seeds.size(), 0);
@@ -171,10 +171,21 @@ std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
   j["weights"] = {spec_.w_chatter, spec_.w_effort, spec_.penalty};
   // Not the generation count, the refinement or the held-out seeds: they do not change the
   // generations already run, so a checkpoint can be resumed with more generations.
-  j["ga"] = {ga.population, ga.stall, static_cast<int>(ga.selection), ga.tournament_size,
-             ga.threshold_fraction, static_cast<int>(ga.crossover), ga.crossover_prob,
-             ga.blend_alpha, ga.sbx_eta, static_cast<int>(ga.mutation), ga.mutation_prob,
-             ga.mutation_scale, ga.poly_eta, ga.elitism, ga.seed};
+  j["ga"] = {ga.population,
+             ga.stall,
+             static_cast<int>(ga.selection),
+             ga.tournament_size,
+             ga.threshold_fraction,
+             static_cast<int>(ga.crossover),
+             ga.crossover_prob,
+             ga.blend_alpha,
+             ga.sbx_eta,
+             static_cast<int>(ga.mutation),
+             ga.mutation_prob,
+             ga.mutation_scale,
+             ga.poly_eta,
+             ga.elitism,
+             ga.seed};
   const std::string text = j.dump();
   std::uint64_t h = 0x243F6A8885A308D3ULL;
   for (unsigned char c : text) h = core::Mix64(h ^ c);
@@ -214,8 +225,12 @@ std::string CheckpointJson(const tune::GaState& s, const std::string& fingerprin
   j["evaluations"] = s.evaluations;
   nlohmann::ordered_json h = nlohmann::ordered_json::array();
   for (const auto& g : s.history) {
-    h.push_back({{"generation", g.generation}, {"best", g.best}, {"mean", g.mean},
-                 {"worst", g.worst}, {"failures", g.failures}, {"evaluations", g.evaluations},
+    h.push_back({{"generation", g.generation},
+                 {"best", g.best},
+                 {"mean", g.mean},
+                 {"worst", g.worst},
+                 {"failures", g.failures},
+                 {"evaluations", g.evaluations},
                  {"wall_seconds", g.wall_seconds}});
   }
   j["history"] = h;
@@ -235,8 +250,8 @@ tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerp
       throw core::InputError("checkpoint '" + path +
                              "': written by a tuning with another configuration, genes, seed or "
                              "GA settings (fingerprint " +
-                             j.at("fingerprint").get<std::string>() + ", this run " +
-                             fingerprint + ")");
+                             j.at("fingerprint").get<std::string>() + ", this run " + fingerprint +
+                             ")");
     }
     s.generation = j.at("generation").get<int>();
     s.population = j.at("population").get<std::vector<std::vector<double>>>();
@@ -267,8 +282,12 @@ std::string HistoryJson(const tune::GaState& s, const std::string& extra_json) {
   nlohmann::ordered_json j;
   nlohmann::ordered_json h = nlohmann::ordered_json::array();
   for (const auto& g : s.history) {
-    h.push_back({{"generation", g.generation}, {"best", g.best}, {"mean", g.mean},
-                 {"worst", g.worst}, {"failures", g.failures}, {"evaluations", g.evaluations},
+    h.push_back({{"generation", g.generation},
+                 {"best", g.best},
+                 {"mean", g.mean},
+                 {"worst", g.worst},
+                 {"failures", g.failures},
+                 {"evaluations", g.evaluations},
                  {"wall_seconds", g.wall_seconds}});
   }
   j["generations"] = h;
@@ -356,13 +375,17 @@ TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
   res["ga_best"] = o.state.best_cost;
   res["generations_run"] = o.state.generation + 1;
   res["stalled"] = o.stalled;
-  res["refine"] = {{"method", tune::ToString(opt.refine)}, {"evaluations", o.refine.evaluations},
-                   {"status", o.refine.status}, {"improved", o.refine.improved},
+  res["refine"] = {{"method", tune::ToString(opt.refine)},
+                   {"evaluations", o.refine.evaluations},
+                   {"status", o.refine.status},
+                   {"improved", o.refine.improved},
                    {"cost", o.refine.cost}};
   res["training_seeds"] = spec.train_seeds;
   res["training_score"] = o.refine.cost;
-  res["holdout"] = {{"seeds", spec.holdout_seeds}, {"mean", o.holdout.mean},
-                    {"stddev", o.holdout.stddev}, {"failures", o.holdout.failures},
+  res["holdout"] = {{"seeds", spec.holdout_seeds},
+                    {"mean", o.holdout.mean},
+                    {"stddev", o.holdout.stddev},
+                    {"failures", o.holdout.failures},
                     {"per_seed", o.holdout.per_scenario}};
   long failures = 0;
   for (const auto& h : o.state.history) failures += h.failures;
@@ -382,8 +405,8 @@ TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
   };
   if (!o.interrupted && !spec.holdout_seeds.empty()) {
     char held[128];
-    std::snprintf(held, sizeof held, "%.6g +- %.3g (%d failed)", o.holdout.mean,
-                  o.holdout.stddev, o.holdout.failures);
+    std::snprintf(held, sizeof held, "%.6g +- %.3g (%d failed)", o.holdout.mean, o.holdout.stddev,
+                  o.holdout.failures);
     comments.push_back("held-out score over " + std::to_string(spec.holdout_seeds.size()) +
                        " seeds from " + std::to_string(spec.holdout_seeds.front()) + ": " + held);
   }

@@ -1,10 +1,10 @@
 #include "smclab/metrics/metrics.hpp"
 
-#include <unsupported/Eigen/FFT>
 #include <cmath>
 #include <complex>
 #include <limits>
 #include <stdexcept>
+#include <unsupported/Eigen/FFT>
 #include <vector>
 
 namespace smclab::metrics {

@@ -16,9 +16,12 @@ DisturbanceKind ParseDisturbanceKind(const std::string& key, const std::string& 
 
 const char* ToString(DisturbanceKind kind) {
   switch (kind) {
-    case DisturbanceKind::kOff: return "off";
-    case DisturbanceKind::kHeld: return "held";
-    case DisturbanceKind::kLinear: return "linear";
+    case DisturbanceKind::kOff:
+      return "off";
+    case DisturbanceKind::kHeld:
+      return "held";
+    case DisturbanceKind::kLinear:
+      return "linear";
   }
   return "?";
 }
@@ -32,9 +35,7 @@ void DisturbanceParams::Validate() const {
   }
 }
 
-Disturbance::Disturbance(const DisturbanceParams& params) : params_(params) {
-  params_.Validate();
-}
+Disturbance::Disturbance(const DisturbanceParams& params) : params_(params) { params_.Validate(); }
 
 Vec2 Disturbance::Sample(long k) const {
   const auto kk = static_cast<std::uint64_t>(k);
@@ -45,8 +46,10 @@ Vec2 Disturbance::Sample(long k) const {
 
 Vec2 Disturbance::At(double t, long k) const {
   switch (params_.kind) {
-    case DisturbanceKind::kOff: return Vec2::Zero();
-    case DisturbanceKind::kHeld: return Sample(k);
+    case DisturbanceKind::kOff:
+      return Vec2::Zero();
+    case DisturbanceKind::kHeld:
+      return Sample(k);
     case DisturbanceKind::kLinear: {
       const double w = (t - BreakTime(k)) * params_.rate;
       const Vec2 a = Sample(k);

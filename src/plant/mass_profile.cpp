@@ -36,8 +36,8 @@ double SinusoidalMassProfile::MinMass() const {
 }
 std::string SinusoidalMassProfile::Describe() const {
   std::ostringstream os;
-  os << "sinusoidal m1=" << mean_.m1 << "+" << amp1_ << "sin(2pi " << freq_hz_ << " t), m2="
-     << mean_.m2 << "+" << amp2_ << "sin(2pi " << freq_hz_ << " t)";
+  os << "sinusoidal m1=" << mean_.m1 << "+" << amp1_ << "sin(2pi " << freq_hz_
+     << " t), m2=" << mean_.m2 << "+" << amp2_ << "sin(2pi " << freq_hz_ << " t)";
   return os.str();
 }
 
@@ -73,8 +73,7 @@ std::string StepMassProfile::Describe() const {
   return os.str();
 }
 
-TableMassProfile::TableMassProfile(std::vector<double> t, std::vector<Masses> m,
-                                   std::string source)
+TableMassProfile::TableMassProfile(std::vector<double> t, std::vector<Masses> m, std::string source)
     : t_(std::move(t)), m_(std::move(m)), source_(std::move(source)) {
   if (t_.size() != m_.size() || t_.size() < 2) {
     throw core::InputError("mass table '" + source_ + "': needs at least 2 rows, has " +

@@ -15,8 +15,6 @@ RefSample PaperReference::Eval(double t) const {
   return r;
 }
 
-RefSample SetpointReference::Eval(double) const {
-  return {q_, Vec2::Zero(), Vec2::Zero()};
-}
+RefSample SetpointReference::Eval(double) const { return {q_, Vec2::Zero(), Vec2::Zero()}; }
 
 }  // namespace smclab::plant

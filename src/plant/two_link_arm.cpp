@@ -11,7 +11,7 @@ Mat2 TwoLinkArm::MassMatrix(const Vec2& q, const Masses& m) const {
   const double c2 = std::cos(q[1]);
   Mat2 M;
   M(0, 0) = (m.m1 + m.m2) * a1 * a1 + m.m2 * a2 * a2 + 2.0 * m.m2 * a1 * a2 * c2;  // (5)
-  M(0, 1) = m.m2 * a2 * a2 + m.m2 * a1 * a2 * c2;                                   // (6)
+  M(0, 1) = m.m2 * a2 * a2 + m.m2 * a1 * a2 * c2;                                  // (6)
   M(1, 0) = M(0, 1);
   M(1, 1) = m.m2 * a2 * a2;  // (7)
   return M;
@@ -20,10 +20,10 @@ Mat2 TwoLinkArm::MassMatrix(const Vec2& q, const Masses& m) const {
 Mat2 TwoLinkArm::CoriolisMatrix(const Vec2& q, const Vec2& qdot, const Masses& m) const {
   const double h = m.m2 * params_.a1 * params_.a2 * std::sin(q[1]);
   Mat2 V;
-  V(0, 0) = -h * qdot[1];               // (8)
-  V(0, 1) = -h * (qdot[0] + qdot[1]);   // (9)
-  V(1, 0) = h * qdot[0];                // (10)
-  V(1, 1) = 0.0;                        // (10)
+  V(0, 0) = -h * qdot[1];              // (8)
+  V(0, 1) = -h * (qdot[0] + qdot[1]);  // (9)
+  V(1, 0) = h * qdot[0];               // (10)
+  V(1, 1) = 0.0;                       // (10)
   return V;
 }
 
@@ -46,9 +46,8 @@ Vec2 TwoLinkArm::Friction(const Vec2& qdot, const Vec2& coulomb_switch) const {
   return params_.Fv * qdot + params_.Fc * coulomb_switch;  // (12)
 }
 
-Vec2 TwoLinkArm::CalcAcceleration(const Vec2& q, const Vec2& qdot, const Masses& m,
-                                  const Vec2& tau, const Vec2& friction,
-                                  const Vec2& tau_d) const {
+Vec2 TwoLinkArm::CalcAcceleration(const Vec2& q, const Vec2& qdot, const Masses& m, const Vec2& tau,
+                                  const Vec2& friction, const Vec2& tau_d) const {
   const Mat2 M = MassMatrix(q, m);
   const Vec2 rhs = tau - CoriolisMatrix(q, qdot, m) * qdot - Gravity(q, m) - friction - tau_d;
   // (2), with the 2×2 inverse in closed form; det M = m1 m2 a1² a2² + m2² a1² a2² sin² q2 > 0.
@@ -70,8 +69,8 @@ Vec2 TwoLinkArm::CalcAccelerationStickSlip(const Vec2& q, const Vec2& qdot, cons
   }
   const Mat2 M = MassMatrix(q, m);
   // r = M q̈ + (Coulomb torque of the stuck joints).
-  const Vec2 r = tau - CoriolisMatrix(q, qdot, m) * qdot - Gravity(q, m) - Friction(qdot, c) -
-                 tau_d;
+  const Vec2 r =
+      tau - CoriolisMatrix(q, qdot, m) * qdot - Gravity(q, m) - Friction(qdot, c) - tau_d;
   Vec2 qdd = Vec2::Zero();
   Vec2 f = Vec2::Zero();
   if (stuck[0] && stuck[1]) {

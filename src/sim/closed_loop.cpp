@@ -44,8 +44,7 @@ control::ControlInput ClosedLoop::MakeInput(double t, const double* z,
   return in;
 }
 
-bool ClosedLoop::CalcRhs(double t, const double* z, const SegmentState& seg,
-                         double* zdot) const {
+bool ClosedLoop::CalcRhs(double t, const double* z, const SegmentState& seg, double* zdot) const {
   const control::ControlInput in = MakeInput(t, z, seg);
   const auto nx = static_cast<std::size_t>(controller_->num_states());
   Vec2 tau;
@@ -63,8 +62,8 @@ bool ClosedLoop::CalcRhs(double t, const double* z, const SegmentState& seg,
     // Stick-slip: a joint whose Coulomb mode is 0 is held (Filippov solution of sgn at q̇ = 0).
     const std::array<bool, 2> stuck{seg.mode[kCoulomb1] == 0.0, seg.mode[kCoulomb2] == 0.0};
     const Vec2 c(seg.mode[kCoulomb1], seg.mode[kCoulomb2]);
-    qdd = scenario_->arm.CalcAccelerationStickSlip(in.q, in.qdot, in.masses, tau, c, stuck,
-                                                   tau_d, nullptr);
+    qdd = scenario_->arm.CalcAccelerationStickSlip(in.q, in.qdot, in.masses, tau, c, stuck, tau_d,
+                                                   nullptr);
   } else {
     qdd = scenario_->arm.CalcAcceleration(in.q, in.qdot, in.masses, tau, in.friction, tau_d);
   }

@@ -53,9 +53,8 @@ SerialVector::~SerialVector() { N_VDestroy(v_); }
 void CvodeSolver::ErrHandler(int code, const char* module, const char* function, char* msg,
                              void* self) {
   auto* solver = static_cast<CvodeSolver*>(self);
-  solver->last_error_ = std::string(module ? module : "CVODE") + "/" +
-                        (function ? function : "?") + " (" + CvodeFlagName(code) + "): " +
-                        (msg ? msg : "");
+  solver->last_error_ = std::string(module ? module : "CVODE") + "/" + (function ? function : "?") +
+                        " (" + CvodeFlagName(code) + "): " + (msg ? msg : "");
 }
 
 CvodeSolver::CvodeSolver(SUNContext ctx, const CvodeOptions& o, CVRhsFn rhs, void* user_data,

@@ -55,7 +55,8 @@ bool SimOptions::IsValid(std::string* why) const {
     return Fail(why, "sim.dt_out", Str(dt_out), "must be in (0, sim.T]");
   }
   if (t_final / dt_out > 2e7) {
-    return Fail(why, "sim.dt_out", Str(dt_out), "gives more than 2e7 output rows; use a coarser grid");
+    return Fail(why, "sim.dt_out", Str(dt_out),
+                "gives more than 2e7 output rows; use a coarser grid");
   }
   if (mode == Mode::kSampled && (!(Ts > 0.0) || !(Ts <= t_final))) {
     return Fail(why, "sim.Ts", Str(Ts), "must be in (0, sim.T]");

@@ -64,8 +64,7 @@ class Runner {
     if (!SettleStick(0.0, &sum)) return result;
 
     solver_ = std::make_unique<CvodeSolver>(ctx_, opt_.cvode, &Runner::Rhs, this, 0.0, y_.get(),
-                                            static_cast<int>(root_channel_.size()),
-                                            &Runner::Roots);
+                                            static_cast<int>(root_channel_.size()), &Runner::Roots);
     SetRootDirections();
 
     double t = 0.0;
@@ -112,8 +111,7 @@ class Runner {
     auto* r = static_cast<Runner*>(self);
     // A non-finite derivative is a recoverable failure: CVODE retries with a smaller step and
     // reports CV_REPTD_RHSERR if it keeps happening.
-    return r->loop_.CalcRhs(t, N_VGetArrayPointer(y), r->seg_, N_VGetArrayPointer(ydot)) ? 0
-                                                                                          : 1;
+    return r->loop_.CalcRhs(t, N_VGetArrayPointer(y), r->seg_, N_VGetArrayPointer(ydot)) ? 0 : 1;
   }
 
   static int Roots(double t, N_Vector y, double* g, void* self) {
@@ -128,9 +126,9 @@ class Runner {
         // Coulomb stick-slip: a sliding joint stops where q̇_i = 0; a stuck one breaks away where
         // the torque needed to hold it reaches F_c. No band is needed: sticking is a state.
         const int joint = c - kCoulomb1;
-        g[i] = mode == 0.0 ? r->loop_.coulomb_limit() -
-                                 std::abs(r->loop_.StickTorque(joint, t, z, r->seg_))
-                           : z[2 + joint];
+        g[i] = mode == 0.0
+                   ? r->loop_.coulomb_limit() - std::abs(r->loop_.StickTorque(joint, t, z, r->seg_))
+                   : z[2 + joint];
         continue;
       }
       g[i] = r->seg_.locked[c] ? mode
@@ -152,7 +150,8 @@ class Runner {
   double NextBreak(double T) const {
     double tb = T;
     const plant::Scenario& sc = loop_.scenario();
-    if (sc.disturbance.has_breakpoints()) tb = std::min(tb, sc.disturbance.BreakTime(seg_.noise_k + 1));
+    if (sc.disturbance.has_breakpoints())
+      tb = std::min(tb, sc.disturbance.BreakTime(seg_.noise_k + 1));
     const auto& bps = sc.masses->breakpoints();
     if (mass_idx_ < bps.size()) tb = std::min(tb, bps[mass_idx_]);
     for (double u : unlock_at_) tb = std::min(tb, u);

@@ -97,8 +97,10 @@ void Crossover(const GaOptions& o, Stream* rng, const std::vector<double>& a,
   for (std::size_t j = 0; j < d; ++j) {
     if (o.crossover == GaOptions::Crossover::kBlend) {
       const double lo = std::min(a[j], b[j]), hi = std::max(a[j], b[j]), span = hi - lo;
-      (*c1)[j] = Reflect(lo - o.blend_alpha * span + rng->Uniform() * (1 + 2 * o.blend_alpha) * span);
-      (*c2)[j] = Reflect(lo - o.blend_alpha * span + rng->Uniform() * (1 + 2 * o.blend_alpha) * span);
+      (*c1)[j] =
+          Reflect(lo - o.blend_alpha * span + rng->Uniform() * (1 + 2 * o.blend_alpha) * span);
+      (*c2)[j] =
+          Reflect(lo - o.blend_alpha * span + rng->Uniform() * (1 + 2 * o.blend_alpha) * span);
     } else {
       const double u = rng->Uniform();
       const double beta = u <= 0.5 ? std::pow(2 * u, 1 / (o.sbx_eta + 1))
@@ -172,15 +174,17 @@ std::vector<std::vector<double>> Breed(const GaOptions& o, const GaState& s, int
 
 }  // namespace
 
-GaResult RunGa(const Objective& objective, int dims, const GaOptions& o,
-               const GaCallbacks& cb, const std::optional<GaState>& resume,
+GaResult RunGa(const Objective& objective, int dims, const GaOptions& o, const GaCallbacks& cb,
+               const std::optional<GaState>& resume,
                const std::vector<std::vector<double>>& initial) {
   o.Validate();
   if (dims < 1) throw std::invalid_argument("the GA needs at least one gene");
   const auto t0 = std::chrono::steady_clock::now();
-  const double wall_before = resume && !resume->history.empty() ? resume->history.back().wall_seconds : 0.0;
+  const double wall_before =
+      resume && !resume->history.empty() ? resume->history.back().wall_seconds : 0.0;
   auto wall = [&] {
-    return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return wall_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
   GaResult result;
   GaState s;

@@ -18,11 +18,16 @@ RefineMethod ParseRefineMethod(const std::string& n) {
 
 const char* ToString(RefineMethod m) {
   switch (m) {
-    case RefineMethod::kNone: return "none";
-    case RefineMethod::kBobyqa: return "bobyqa";
-    case RefineMethod::kSbplx: return "sbplx";
-    case RefineMethod::kNelderMead: return "neldermead";
-    case RefineMethod::kCobyla: return "cobyla";
+    case RefineMethod::kNone:
+      return "none";
+    case RefineMethod::kBobyqa:
+      return "bobyqa";
+    case RefineMethod::kSbplx:
+      return "sbplx";
+    case RefineMethod::kNelderMead:
+      return "neldermead";
+    case RefineMethod::kCobyla:
+      return "cobyla";
   }
   return "?";
 }
@@ -53,17 +58,28 @@ double Trampoline(unsigned n, const double* x, double* grad, void* data) {
 
 const char* ResultName(nlopt_result r) {
   switch (r) {
-    case NLOPT_SUCCESS: return "NLOPT_SUCCESS";
-    case NLOPT_STOPVAL_REACHED: return "NLOPT_STOPVAL_REACHED";
-    case NLOPT_FTOL_REACHED: return "NLOPT_FTOL_REACHED";
-    case NLOPT_XTOL_REACHED: return "NLOPT_XTOL_REACHED";
-    case NLOPT_MAXEVAL_REACHED: return "NLOPT_MAXEVAL_REACHED";
-    case NLOPT_MAXTIME_REACHED: return "NLOPT_MAXTIME_REACHED";
-    case NLOPT_FORCED_STOP: return "NLOPT_FORCED_STOP";
-    case NLOPT_ROUNDOFF_LIMITED: return "NLOPT_ROUNDOFF_LIMITED";
-    case NLOPT_OUT_OF_MEMORY: return "NLOPT_OUT_OF_MEMORY";
-    case NLOPT_INVALID_ARGS: return "NLOPT_INVALID_ARGS";
-    default: return "NLOPT_FAILURE";
+    case NLOPT_SUCCESS:
+      return "NLOPT_SUCCESS";
+    case NLOPT_STOPVAL_REACHED:
+      return "NLOPT_STOPVAL_REACHED";
+    case NLOPT_FTOL_REACHED:
+      return "NLOPT_FTOL_REACHED";
+    case NLOPT_XTOL_REACHED:
+      return "NLOPT_XTOL_REACHED";
+    case NLOPT_MAXEVAL_REACHED:
+      return "NLOPT_MAXEVAL_REACHED";
+    case NLOPT_MAXTIME_REACHED:
+      return "NLOPT_MAXTIME_REACHED";
+    case NLOPT_FORCED_STOP:
+      return "NLOPT_FORCED_STOP";
+    case NLOPT_ROUNDOFF_LIMITED:
+      return "NLOPT_ROUNDOFF_LIMITED";
+    case NLOPT_OUT_OF_MEMORY:
+      return "NLOPT_OUT_OF_MEMORY";
+    case NLOPT_INVALID_ARGS:
+      return "NLOPT_INVALID_ARGS";
+    default:
+      return "NLOPT_FAILURE";
   }
 }
 

@@ -27,7 +27,8 @@ Outcome RunSmclab(const std::string& args) {
   static int counter = 0;
   const fs::path dir = fs::temp_directory_path() / ("smclab_cli_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const fs::path o = dir / ("o" + std::to_string(counter)), e = dir / ("e" + std::to_string(counter));
+  const fs::path o = dir / ("o" + std::to_string(counter)),
+                 e = dir / ("e" + std::to_string(counter));
   ++counter;
   const std::string cmd = std::string(SMCLAB_BINARY) + " " + args + " >" + o.string() + " 2>" +
                           e.string() + " </dev/null";
@@ -87,9 +88,9 @@ TEST(Cli, ConfigFilesMergeInOrderAndSetWins) {
   fs::create_directories(dir);
   std::ofstream(dir / "a.ini") << "[sim]\nT = 1\n[noise]\nseed = 3\n";
   std::ofstream(dir / "b.ini") << "[noise]\nseed = 4\n";
-  const Outcome r = RunSmclab("simulate --controller pd-gravity --config " + (dir / "a.ini").string() +
-                        " --config " + (dir / "b.ini").string() +
-                        " --set noise.seed=9 --quiet --out " + (dir / "out").string());
+  const Outcome r = RunSmclab("simulate --controller pd-gravity --config " +
+                              (dir / "a.ini").string() + " --config " + (dir / "b.ini").string() +
+                              " --set noise.seed=9 --quiet --out " + (dir / "out").string());
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string j = Slurp(dir / "out" / "metrics.json");
   EXPECT_NE(j.find("\"seed\": \"9\""), std::string::npos);
@@ -128,15 +129,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"--controller nnbsmc --set solver.rtol=0", "'solver.rtol' = '0'"},
         BadCase{"--controller nnbsmc --set solver.atol=-1", "'solver.atol'"},
         BadCase{"--controller nnbsmc --set sim.T=0", "'sim.T' = '0'"},
-        BadCase{"--controller nnbsmc --set mass.table=/nonexistent/m.csv",
-                "cannot be opened"},
+        BadCase{"--controller nnbsmc --set mass.table=/nonexistent/m.csv", "cannot be opened"},
         BadCase{"--controller nnbsmc --set mass.table=" SMCLAB_SOURCE_DIR "/CMakeLists.txt",
                 "header must be 't,m1,m2'"},
         BadCase{"--controller nnbsmc --config /nonexistent.ini", "cannot be opened"},
         BadCase{"--controller nnbsmc --set noise.seed=-3", "'noise.seed' = '-3'"},
         BadCase{"--controller nnbsmc --set sim.mode=discrete", "'sim.mode'"},
         BadCase{"--set sim.T=1", "--controller is required"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) { return "case" + std::to_string(info.index); });
+    [](const ::testing::TestParamInfo<BadCase>& info) {
+      return "case" + std::to_string(info.index);
+    });
 
 TEST(Cli, UnwritableOutputFolder) {
   for (const std::string out : {"/proc/smclab_out", "/dev/null/out"}) {
@@ -156,7 +158,8 @@ TEST(Cli, UnwritableOutputFolder) {
 
 TEST(Cli, FailedRunExitsThreeAndSaysSoInMetrics) {
   const fs::path out = FreshDir("fail");
-  const Outcome r = RunSmclab("simulate --controller nnbsmc --set sim.blowup=1 --out " + out.string());
+  const Outcome r =
+      RunSmclab("simulate --controller nnbsmc --set sim.blowup=1 --out " + out.string());
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.out.find("blow-up"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("at t = "), std::string::npos) << r.out;
@@ -205,14 +208,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"--controller nnbtsmc --set controller.nope=1", "'controller.nope'"},
         BadCase{"--controller nnbtsmc --threads -1", "--threads -1"},
         BadCase{"--controller nope", "'--controller' = 'nope'"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) { return "case" + std::to_string(info.index); });
+    [](const ::testing::TestParamInfo<BadCase>& info) {
+      return "case" + std::to_string(info.index);
+    });
 
 TEST(Cli, TuneUnreadableCheckpoint) {
   const fs::path dir = FreshDir("tune_ckpt");
   fs::create_directories(dir);
   std::ofstream(dir / "g.checkpoint.json") << "\x01\x02 not json";
-  const Outcome r = RunSmclab("tune --controller nnbsmc --resume --quiet --out " +
-                              (dir / "g.ini").string());
+  const Outcome r =
+      RunSmclab("tune --controller nnbsmc --resume --quiet --out " + (dir / "g.ini").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("unreadable"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "g.ini"));
@@ -220,8 +225,9 @@ TEST(Cli, TuneUnreadableCheckpoint) {
 
 TEST(Cli, TuneWritesGainsThatSimulateTakesAndResumeExtends) {
   const fs::path dir = FreshDir("tune_ok");
-  const std::string common = "tune --controller nnbsmc --set sim.T=2 --population 6 --seed 4 "
-                             "--refine-evals 5 --holdout-seeds 2 --quiet ";
+  const std::string common =
+      "tune --controller nnbsmc --set sim.T=2 --population 6 --seed 4 "
+      "--refine-evals 5 --holdout-seeds 2 --quiet ";
   Outcome r = RunSmclab(common + "--generations 3 --out " + (dir / "full.ini").string());
   ASSERT_EQ(r.code, 0) << r.err;
   r = RunSmclab(common + "--generations 1 --out " + (dir / "part.ini").string());
@@ -267,7 +273,8 @@ std::pair<int, int> PngSize(const std::string& bytes) {
   auto be = [&](std::size_t at) {
     return (static_cast<unsigned char>(bytes[at]) << 24) |
            (static_cast<unsigned char>(bytes[at + 1]) << 16) |
-           (static_cast<unsigned char>(bytes[at + 2]) << 8) | static_cast<unsigned char>(bytes[at + 3]);
+           (static_cast<unsigned char>(bytes[at + 2]) << 8) |
+           static_cast<unsigned char>(bytes[at + 3]);
   };
   return {static_cast<int>(be(16)), static_cast<int>(be(20))};
 }
@@ -280,9 +287,9 @@ TEST(Cli, ReproduceShortHorizonWritesEverythingAndRerunsIdentically) {
   for (const char* f : {"table3.md", "table3.csv", "report.md", "series/NNBTSMCWGA.csv"}) {
     EXPECT_TRUE(fs::exists(a / f)) << f;
   }
-  const std::vector<std::string> figs = {"fig3_masses", "fig4_tracking", "fig5_transient",
-                                         "fig6_velocity", "fig7_errors", "fig8_torques",
-                                         "fig9_nnbtsmcwga_torques", "fig10_rms_vs_chattering"};
+  const std::vector<std::string> figs = {
+      "fig3_masses", "fig4_tracking", "fig5_transient",          "fig6_velocity",
+      "fig7_errors", "fig8_torques",  "fig9_nnbtsmcwga_torques", "fig10_rms_vs_chattering"};
   for (const auto& f : figs) {
     const auto [w, h] = PngSize(Slurp(a / (f + ".png")));
     EXPECT_GE(w, 600) << f;
@@ -292,10 +299,9 @@ TEST(Cli, ReproduceShortHorizonWritesEverythingAndRerunsIdentically) {
   }
   // Every row, with the paper's values as printed in the paper.
   const std::string csv = Slurp(a / "table3.csv");
-  for (const char* row :
-       {"\nNNBSMC,", "\nNNBSMCWGA,", "\nNNBTSMCWGA,", "\nNNBBTSMCWGA,", "\nNNBTSMC,",
-        "\nNNBBTSMC,", "\nNNBBTSMCWGA-odd,", "\nNNBTSMCWGA-paper-bounds,", "\npd-gravity,",
-        "\ncomputed-torque,"}) {
+  for (const char* row : {"\nNNBSMC,", "\nNNBSMCWGA,", "\nNNBTSMCWGA,", "\nNNBBTSMCWGA,",
+                          "\nNNBTSMC,", "\nNNBBTSMC,", "\nNNBBTSMCWGA-odd,",
+                          "\nNNBTSMCWGA-paper-bounds,", "\npd-gravity,", "\ncomputed-torque,"}) {
     EXPECT_NE(csv.find(row), std::string::npos) << row;
   }
   const std::string md = Slurp(a / "table3.md");

@@ -82,8 +82,8 @@ TEST(NnSmcController, TorqueIsNetworkPlusKvSPlusRobustTerm) {
   const NeuronVector phi = c.rbf().Eval(NnSmcController::NetworkInput(in));
   for (int j = 0; j < 2; ++j) {
     const double nn = x[2 * j] * phi[0] + x[2 * j + 1] * phi[1];
-    const double tau = nn + c.params().Kv[j] * s[j] +
-                       c.params().b[j] * std::tanh(s[j] / c.params().eps);
+    const double tau =
+        nn + c.params().Kv[j] * s[j] + c.params().b[j] * std::tanh(s[j] / c.params().eps);
     EXPECT_NEAR(out.tau[j], tau, 1e-12);
     EXPECT_NEAR(xd[2 * j], c.params().Fw[j] * phi[0] * s[j], 1e-12);  // Ŵ̇ = F_w φ sᵀ
   }

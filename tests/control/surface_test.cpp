@@ -53,8 +53,7 @@ double SlideTo(const SlidingSurface& s, double e0, double T) {
   double e = e0;
   auto f = [&](double x) { return -s.Shift(Vec2::Constant(x))[0]; };
   for (double t = 0; t < T; t += h) {
-    const double k1 = f(e), k2 = f(e + 0.5 * h * k1), k3 = f(e + 0.5 * h * k2),
-                 k4 = f(e + h * k3);
+    const double k1 = f(e), k2 = f(e + 0.5 * h * k1), k3 = f(e + 0.5 * h * k2), k4 = f(e + h * k3);
     e += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
   }
   return e;

@@ -44,9 +44,9 @@ TEST(TuningProblem, AFewGenerationsBeatTheHandDefaultsOfNnbtsmc) {
   o.population = 8;
   o.generations = 3;
   o.threads = 2;
-  const tune::GaResult r = tune::RunGa(
-      [&](const std::vector<double>& u) { return p.Evaluate(u); },
-      static_cast<int>(p.genes().size()), o, {}, {}, {p.BaseGenes()});
+  const tune::GaResult r =
+      tune::RunGa([&](const std::vector<double>& u) { return p.Evaluate(u); },
+                  static_cast<int>(p.genes().size()), o, {}, {}, {p.BaseGenes()});
   EXPECT_LT(r.state.best_cost, hand);
 }
 

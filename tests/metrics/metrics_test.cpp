@@ -31,8 +31,9 @@ sim::Trajectory Make(double T, E e_fn, Tau tau_fn) {
 
 TEST(Metrics, RmsOfKnownSignals) {
   // e1 = 0.1 constant: RMS 0.1. e2 = sin(2π t) over whole periods: RMS 1/√2.
-  const auto tr = Make(10.0, [](double t) { return Vec2(0.1, std::sin(2 * M_PI * t)); },
-                       [](double) { return Vec2::Zero(); });
+  const auto tr = Make(
+      10.0, [](double t) { return Vec2(0.1, std::sin(2 * M_PI * t)); },
+      [](double) { return Vec2::Zero(); });
   const Metrics m = ComputeMetrics(tr, MetricsOptions{});
   EXPECT_NEAR(m.joint[0].rms, 0.1, 1e-12);
   EXPECT_NEAR(m.joint[1].rms, 1 / std::sqrt(2.0), 1e-4);
@@ -42,8 +43,9 @@ TEST(Metrics, RmsOfKnownSignals) {
 TEST(Metrics, SettlingTime) {
   MetricsOptions opt;
   opt.settle_tol = 0.01;
-  const auto tr = Make(5.0, [](double t) { return Vec2(std::exp(-t), t < 4.0 ? 0.0 : 1.0); },
-                       [](double) { return Vec2::Zero(); });
+  const auto tr = Make(
+      5.0, [](double t) { return Vec2(std::exp(-t), t < 4.0 ? 0.0 : 1.0); },
+      [](double) { return Vec2::Zero(); });
   const Metrics m = ComputeMetrics(tr, opt);
   EXPECT_NEAR(m.joint[0].settling_time, std::log(100.0), 1.5e-3);
   EXPECT_TRUE(std::isnan(m.joint[1].settling_time));  // never settles for good
@@ -72,8 +74,8 @@ TEST(Metrics, ChatteringSeparatesASquareWaveFromASlowSine) {
 }
 
 TEST(Metrics, EffortIsTheIntegralOfTauSquared) {
-  const auto tr = Make(2.0, [](double) { return Vec2::Zero(); },
-                       [](double) { return Vec2(3.0, 4.0); });
+  const auto tr = Make(
+      2.0, [](double) { return Vec2::Zero(); }, [](double) { return Vec2(3.0, 4.0); });
   const Metrics m = ComputeMetrics(tr, MetricsOptions{});
   EXPECT_NEAR(m.effort, 25.0 * 2.0, 1e-9);
   EXPECT_DOUBLE_EQ(m.joint[1].peak_tau, 4.0);

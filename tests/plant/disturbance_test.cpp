@@ -21,8 +21,8 @@ TEST(Disturbance, BoundedAndRoughlyUniform) {
   }
   mean /= n;
   EXPECT_LE(maxabs, 1.0);
-  EXPECT_GT(maxabs, 0.99);         // fills the band
-  EXPECT_NEAR(mean, 0.0, 0.02);    // 4σ of the mean of 40000 U(−1, 1) samples is 0.012
+  EXPECT_GT(maxabs, 0.99);       // fills the band
+  EXPECT_NEAR(mean, 0.0, 0.02);  // 4σ of the mean of 40000 U(−1, 1) samples is 0.012
 }
 
 TEST(Disturbance, SeedDeterministicAndSeedsDiffer) {

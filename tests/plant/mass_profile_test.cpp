@@ -19,7 +19,7 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 TEST(TableMassProfile, DefaultTableInterpolatesAndHolds) {
   const auto p = TableMassProfile::FromCsv(SMCLAB_SOURCE_DIR "/data/mass_profile_default.csv");
   EXPECT_DOUBLE_EQ(p->At(0.0).m2, 2.3);
-  EXPECT_DOUBLE_EQ(p->At(5.25).m2, 2.8);   // halfway up the payload ramp
+  EXPECT_DOUBLE_EQ(p->At(5.25).m2, 2.8);  // halfway up the payload ramp
   EXPECT_DOUBLE_EQ(p->At(5.25).m1, 0.9);
   EXPECT_DOUBLE_EQ(p->At(8.0).m2, 3.3);
   EXPECT_DOUBLE_EQ(p->At(30.0).m2, 2.3);  // held after the last row

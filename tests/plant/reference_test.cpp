@@ -8,7 +8,7 @@ namespace {
 TEST(PaperReference, InitialValuesAndDerivativesMatchFiniteDifferences) {
   const PaperReference ref;
   const RefSample r0 = ref.Eval(0.0);
-  EXPECT_NEAR(r0.q[0], M_PI / 4, 1e-15);   // so e1(0) = π/4 from q(0) = 0
+  EXPECT_NEAR(r0.q[0], M_PI / 4, 1e-15);  // so e1(0) = π/4 from q(0) = 0
   EXPECT_NEAR(r0.q[1], 0.0, 1e-15);
   EXPECT_NEAR(r0.qd[1], M_PI / 6, 1e-15);  // ė2(0) = π/6
   const double h = 1e-5;

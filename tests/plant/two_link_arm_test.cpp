@@ -48,8 +48,8 @@ TEST(TwoLinkArm, MassMatrixDotMatchesFiniteDifference) {
   const TwoLinkArm arm(ArmParams{});
   for (const auto& s : States(50)) {
     const double h = 1e-6;
-    const Mat2 fd = (arm.MassMatrix(s.q + h * s.qd, s.m) - arm.MassMatrix(s.q - h * s.qd, s.m)) /
-                    (2 * h);
+    const Mat2 fd =
+        (arm.MassMatrix(s.q + h * s.qd, s.m) - arm.MassMatrix(s.q - h * s.qd, s.m)) / (2 * h);
     EXPECT_NEAR((fd - arm.MassMatrixDot(s.q, s.qd, s.m)).norm(), 0.0, 1e-7);
   }
 }

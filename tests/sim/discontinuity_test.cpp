@@ -49,9 +49,9 @@ TEST(Discontinuities, NoEvaluationCrossesAMassBreakpoint) {
 TEST(Discontinuities, HeldNoiseMatchesRk4AlignedWithTheSamples) {
   // Independent route: RK4 whose steps divide the noise intervals never straddles a sample.
   const exp::RunSetup setup = smclab::testing::MakeSetup(
-      "nnbsmc", {"plant.coulomb=tanh", "plant.coulomb_eps=0.05", "noise.rate=50", "sim.T=1",
-                 "solver.rtol=1e-10", "solver.atol=1e-12", "sim.dt_out=0.02",
-                 "mass.profile=constant"});
+      "nnbsmc",
+      {"plant.coulomb=tanh", "plant.coulomb_eps=0.05", "noise.rate=50", "sim.T=1",
+       "solver.rtol=1e-10", "solver.atol=1e-12", "sim.dt_out=0.02", "mass.profile=constant"});
   const SimulationResult r = Simulate(setup.scenario, *setup.controller, setup.sim);
   ASSERT_TRUE(r.summary.ok);
   EXPECT_GE(r.summary.stats.restarts, 49);

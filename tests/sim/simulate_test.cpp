@@ -42,8 +42,8 @@ TEST_P(PresetTracks, TracksWithDefaultsAndReportsStatistics) {
   const SolverStats& st = r.sim.summary.stats;
   EXPECT_GT(st.steps, 0);
   EXPECT_GT(st.rhs_evals, st.steps / 2);
-  EXPECT_GT(st.jac_evals, 0);     // BDF + Newton by default
-  EXPECT_GE(st.restarts, 199);    // at least every disturbance sample (10 Hz over 20 s)
+  EXPECT_GT(st.jac_evals, 0);   // BDF + Newton by default
+  EXPECT_GE(st.restarts, 199);  // at least every disturbance sample (10 Hz over 20 s)
 }
 
 INSTANTIATE_TEST_SUITE_P(AllControllers, PresetTracks,
@@ -55,9 +55,9 @@ INSTANTIATE_TEST_SUITE_P(AllControllers, PresetTracks,
 TEST(Simulate, CvodeMatchesFixedStepRk4) {
   // Smooth closed loop (tanh robust term and Coulomb), held noise: RK4 with steps that divide
   // the noise intervals versus CVODE BDF at tight tolerances.
-  const exp::RunSetup setup = MakeSetup("nnbsmc", {"plant.coulomb=tanh", "plant.coulomb_eps=0.05",
-                                               "sim.T=2", "solver.rtol=1e-10",
-                                               "solver.atol=1e-12", "sim.dt_out=0.01"});
+  const exp::RunSetup setup =
+      MakeSetup("nnbsmc", {"plant.coulomb=tanh", "plant.coulomb_eps=0.05", "sim.T=2",
+                           "solver.rtol=1e-10", "solver.atol=1e-12", "sim.dt_out=0.01"});
   const SimulationResult r = Simulate(setup.scenario, *setup.controller, setup.sim);
   ASSERT_TRUE(r.summary.ok) << r.summary.message;
   const ClosedLoop loop(setup.scenario, *setup.controller, false);
@@ -74,10 +74,9 @@ TEST(Simulate, CvodeMatchesFixedStepRk4) {
 TEST(Simulate, ComputedTorqueMatchesAnalyticErrorDynamics) {
   // With the exact model (smooth Coulomb so the oracle cancels it exactly) and no disturbance,
   // ë + K_d ė + K_p e = 0; with K_p = ω², K_d = 2ω: e(t) = (e0 + (ė0 + ω e0) t) e^{−ωt}.
-  const exp::RunSetup setup =
-      MakeSetup("computed-torque", {"noise.kind=off", "plant.coulomb=tanh", "controller.Kp=100",
-                                "controller.Kd=20", "sim.T=3", "solver.rtol=1e-10",
-                                "solver.atol=1e-12"});
+  const exp::RunSetup setup = MakeSetup(
+      "computed-torque", {"noise.kind=off", "plant.coulomb=tanh", "controller.Kp=100",
+                          "controller.Kd=20", "sim.T=3", "solver.rtol=1e-10", "solver.atol=1e-12"});
   const SimulationResult r = Simulate(setup.scenario, *setup.controller, setup.sim);
   ASSERT_TRUE(r.summary.ok) << r.summary.message;
   const double w = 10.0;
@@ -128,7 +127,7 @@ TEST(Simulate, EnergyConservedForUnforcedFrictionlessArm) {
 TEST(Simulate, GravityCompensationHoldsTheArmAtRest) {
   const exp::RunSetup setup =
       MakeSetup("pd-gravity", {"noise.kind=off", "ref.kind=setpoint", "ref.setpoint=0.4,-0.3",
-                           "plant.q0=0.4,-0.3", "sim.T=5"});
+                               "plant.q0=0.4,-0.3", "sim.T=5"});
   const SimulationResult r = Simulate(setup.scenario, *setup.controller, setup.sim);
   ASSERT_TRUE(r.summary.ok);
   for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
@@ -151,7 +150,8 @@ TEST(Simulate, SmoothSwitchApproachesEventLocatedSign) {
   EXPECT_GT(sign.summary.stats.events_robust, 10);
   double prev = 1e9;
   for (const char* eps : {"0.1", "0.01", "0.001"}) {
-    const SimulationResult sm = run({"controller.switching=tanh", std::string("controller.eps=") + eps});
+    const SimulationResult sm =
+        run({"controller.switching=tanh", std::string("controller.eps=") + eps});
     double dev = 0.0;
     for (std::size_t k = 0; k < sm.trajectory.size(); ++k) {
       dev = std::max(dev, (sm.trajectory.q[k] - sign.trajectory.q[k]).cwiseAbs().maxCoeff());

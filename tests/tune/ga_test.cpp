@@ -50,8 +50,8 @@ TEST(Ga, FindsTheRastriginBasinAndRefinementFinishesIt) {
   o.seed = 5;
   const GaResult r = RunGa(Rastrigin, 3, o);
   EXPECT_LT(r.state.best_cost, 0.5);  // below every local minimum (>= 1): the global basin
-  const RefineResult ref = Refine(Rastrigin, r.state.best_x, r.state.best_cost,
-                                  RefineMethod::kBobyqa, 300);
+  const RefineResult ref =
+      Refine(Rastrigin, r.state.best_x, r.state.best_cost, RefineMethod::kBobyqa, 300);
   EXPECT_LT(ref.cost, 1e-8);
   for (double u : ref.x) EXPECT_NEAR(u, 0.63, 1e-4);
 }
@@ -82,16 +82,17 @@ TEST(Ga, EveryOperatorKeepsGenesInsideTheirBounds) {
         o.selection = sel;
         o.crossover = cx;
         o.mutation = mu;
-        o.mutation_prob = 0.8;     // hammer the walls
+        o.mutation_prob = 0.8;  // hammer the walls
         o.mutation_scale = 1.0;
         o.blend_alpha = 2.0;
         int outside = 0;
         // A minimum on the corner pulls the population to the walls.
-        RunGa([&](const std::vector<double>& u) {
-                for (double v : u) outside += (v < 0.0 || v > 1.0);
-                return Evaluation{u[0] + u[1], false};
-              },
-              2, o);
+        RunGa(
+            [&](const std::vector<double>& u) {
+              for (double v : u) outside += (v < 0.0 || v > 1.0);
+              return Evaluation{u[0] + u[1], false};
+            },
+            2, o);
         EXPECT_EQ(outside, 0);
       }
     }

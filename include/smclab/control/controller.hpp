@@ -17,8 +17,8 @@ struct ControlInput {
   Vec2 q{Vec2::Zero()};
   Vec2 qdot{Vec2::Zero()};
   plant::RefSample ref;
-  plant::Masses masses;            ///< True m(t) (oracles only).
-  Vec2 friction{Vec2::Zero()};     ///< True F(q̇) the plant applies now (oracles only).
+  plant::Masses masses;         ///< True m(t) (oracles only).
+  Vec2 friction{Vec2::Zero()};  ///< True F(q̇) the plant applies now (oracles only).
   /// sgn(s_i) held as a mode by the simulator, used when the robust switch is kSign.
   Vec2 robust_sign{Vec2::Ones()};
 };

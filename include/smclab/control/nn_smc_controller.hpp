@@ -10,13 +10,13 @@ namespace smclab::control {
 /// surface; for the terminal ones Λ carries rad^(1−φ)/s.
 struct NnSmcParams {
   SurfaceParams surface;
-  Vec2 Kv{20.0, 20.0};    ///< K_v of (22) [N·m·s/rad], > 0 (Theorem 1).
-  Vec2 b{2.0, 2.0};       ///< b of (23) [N·m], >= 0.
+  Vec2 Kv{20.0, 20.0};  ///< K_v of (22) [N·m·s/rad], > 0 (Theorem 1).
+  Vec2 b{2.0, 2.0};     ///< b of (23) [N·m], >= 0.
   core::SwitchKind robust{core::SwitchKind::kTanh};  ///< sw in v = b·sw(s).
-  double eps{0.05};       ///< Width ε of a smooth switch [rad/s].
-  Vec2 Fw{10.0, 10.0};    ///< Adaptation gain F_w (F_w·I per joint) [N·m/rad].
-  double leak{0.0};       ///< σ-modification κ: Ŵ̇ = F_w φ sᵀ − κŴ [1/s]; 0 = the paper's law.
-  double W0{0.0};         ///< Initial weights Ŵ(0) (every entry) [N·m]; the paper's is 0.
+  double eps{0.05};                                  ///< Width ε of a smooth switch [rad/s].
+  Vec2 Fw{10.0, 10.0};  ///< Adaptation gain F_w (F_w·I per joint) [N·m/rad].
+  double leak{0.0};  ///< σ-modification κ: Ŵ̇ = F_w φ sᵀ − κŴ [1/s]; 0 = the paper's law.
+  double W0{0.0};    ///< Initial weights Ŵ(0) (every entry) [N·m]; the paper's is 0.
   void Validate() const;  ///< Throws core::ConfigError naming the key.
 };
 

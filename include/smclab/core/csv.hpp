@@ -14,6 +14,7 @@ struct NumericTable {
 /// Reads a CSV file whose first line is exactly `expected_header` (comma-separated names) and
 /// whose other lines hold that many finite numbers. Blank lines and lines starting with '#' are
 /// skipped. Throws InputError naming the file, the line and what is wrong.
-NumericTable ReadNumericCsv(const std::string& path, const std::vector<std::string>& expected_header);
+NumericTable ReadNumericCsv(const std::string& path,
+                            const std::vector<std::string>& expected_header);
 
 }  // namespace smclab::core

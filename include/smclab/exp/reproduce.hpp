@@ -9,11 +9,11 @@ namespace smclab::exp {
 
 /// One row of the reproduction's table (data/reproduce_rows.csv).
 struct RowSpec {
-  std::string name;       ///< "NNBTSMCWGA"
-  std::string preset;     ///< "nnbtsmc"
-  std::string gains;      ///< Gains INI, empty for the preset's hand gains.
+  std::string name;    ///< "NNBTSMCWGA"
+  std::string preset;  ///< "nnbtsmc"
+  std::string gains;   ///< Gains INI, empty for the preset's hand gains.
   std::vector<std::string> sets;
-  std::string what;       ///< One line on what the row is.
+  std::string what;                                         ///< One line on what the row is.
   double paper1{std::numeric_limits<double>::quiet_NaN()};  ///< Paper's Table 3 RMS, link 1.
   double paper2{std::numeric_limits<double>::quiet_NaN()};
 };
@@ -23,13 +23,13 @@ std::vector<RowSpec> LoadRows(const std::string& rows_csv, const std::string& pa
 
 struct ReproduceOptions {
   std::string out{"results/paper"};
-  bool retune{false};          ///< Rerun every tuning (commands recorded in the gains files).
-  int seeds{20};               ///< Robustness: noise seeds per row.
+  bool retune{false};              ///< Rerun every tuning (commands recorded in the gains files).
+  int seeds{20};                   ///< Robustness: noise seeds per row.
   std::uint64_t first_seed{2001};  ///< Held out from tuning (training 1, held-out 1001–1010).
   bool plots{true};
-  std::vector<std::string> sets;   ///< Applied to every row (e.g. sim.T=3 for a quick look).
+  std::vector<std::string> sets;  ///< Applied to every row (e.g. sim.T=3 for a quick look).
   int threads{1};
-  std::string self_exe;        ///< The smclab binary, for --retune.
+  std::string self_exe;  ///< The smclab binary, for --retune.
   bool progress{true};
 };
 

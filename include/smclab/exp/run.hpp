@@ -44,7 +44,6 @@ RunResult Execute(const RunSetup& setup);
 /// metrics.json: status, metrics with their window and cut-off, solver statistics, the resolved
 /// configuration (every key with its value and origin) and the seed. Deterministic: no wall
 /// times, keys sorted.
-std::string MetricsJson(const core::Config& config, const RunSetup& setup,
-                        const RunResult& result);
+std::string MetricsJson(const core::Config& config, const RunSetup& setup, const RunResult& result);
 
 }  // namespace smclab::exp

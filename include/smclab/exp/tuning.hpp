@@ -16,12 +16,12 @@ struct TuneSpec {
   std::string preset;
   std::vector<std::string> config_files;
   std::vector<std::string> sets;
-  std::vector<std::string> bounds;       ///< --bound name=lo:hi ("Kv" sets Kv1 and Kv2)
+  std::vector<std::string> bounds;  ///< --bound name=lo:hi ("Kv" sets Kv1 and Kv2)
   std::vector<std::uint64_t> train_seeds{1};
   std::vector<std::uint64_t> holdout_seeds;
-  double w_chatter{0.0};   ///< Weight on TV(τ1) + TV(τ2) per second [rad per N·m/s].
-  double w_effort{0.0};    ///< Weight on ∫τᵀτ dt.
-  double penalty{10.0};    ///< Cost of a failed run: penalty·(1 + unfinished fraction).
+  double w_chatter{0.0};  ///< Weight on TV(τ1) + TV(τ2) per second [rad per N·m/s].
+  double w_effort{0.0};   ///< Weight on ∫τᵀτ dt.
+  double penalty{10.0};   ///< Cost of a failed run: penalty·(1 + unfinished fraction).
 };
 
 /// Score of one candidate over a scenario set.
@@ -88,10 +88,10 @@ struct TuneRunOptions {
   tune::GaOptions ga;
   tune::RefineMethod refine{tune::RefineMethod::kBobyqa};
   int refine_evals{200};
-  std::string out;               ///< Gains INI; .history.json and .checkpoint.json beside it.
-  bool resume{false};            ///< Continue from the checkpoint beside `out`.
-  bool progress{true};           ///< Progress lines on stderr (\r-updated on a terminal).
-  std::string command_line;      ///< Recorded in the gains file's comments.
+  std::string out;           ///< Gains INI; .history.json and .checkpoint.json beside it.
+  bool resume{false};        ///< Continue from the checkpoint beside `out`.
+  bool progress{true};       ///< Progress lines on stderr (\r-updated on a terminal).
+  std::string command_line;  ///< Recorded in the gains file's comments.
   const std::atomic<bool>* stop{nullptr};  ///< SIGINT: stop after the evaluations in flight.
 };
 

@@ -29,11 +29,11 @@ struct JointMetrics {
 
 struct Metrics {
   std::array<JointMetrics, 2> joint;
-  double effort{0};          ///< ∫ τᵀτ dt over the run (trapezoid) [N²·m²·s].
-  double duration{0};        ///< T covered by the trajectory [s].
-  double window_start{0};    ///< Effective window start [s].
-  double window_length{0};   ///< [s]
-  double dt{0};              ///< Grid spacing [s]; switch_rate can't see above 1/(2 dt).
+  double effort{0};         ///< ∫ τᵀτ dt over the run (trapezoid) [N²·m²·s].
+  double duration{0};       ///< T covered by the trajectory [s].
+  double window_start{0};   ///< Effective window start [s].
+  double window_length{0};  ///< [s]
+  double dt{0};             ///< Grid spacing [s]; switch_rate can't see above 1/(2 dt).
   MetricsOptions options;
 };
 

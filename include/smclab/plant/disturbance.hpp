@@ -17,10 +17,10 @@ enum class DisturbanceKind {
 
 struct DisturbanceParams {
   DisturbanceKind kind{DisturbanceKind::kHeld};
-  double bound{1.0};       ///< |τ_d,i| <= bound [N·m], Table 2.
-  double rate{10.0};       ///< Samples per second [Hz]; 10 Hz is Simulink's 0.1 s default.
-  std::uint64_t seed{1};   ///< Seed of the counter-based generator.
-  void Validate() const;   ///< Throws core::ConfigError naming the key.
+  double bound{1.0};      ///< |τ_d,i| <= bound [N·m], Table 2.
+  double rate{10.0};      ///< Samples per second [Hz]; 10 Hz is Simulink's 0.1 s default.
+  std::uint64_t seed{1};  ///< Seed of the counter-based generator.
+  void Validate() const;  ///< Throws core::ConfigError naming the key.
 };
 
 DisturbanceKind ParseDisturbanceKind(const std::string& key, const std::string& value);

@@ -8,9 +8,9 @@ namespace smclab::plant {
 
 /// Desired joint trajectory and its analytic derivatives at one instant.
 struct RefSample {
-  Vec2 q;     ///< q_d [rad]
-  Vec2 qd;    ///< q̇_d [rad/s]
-  Vec2 qdd;   ///< q̈_d [rad/s²]
+  Vec2 q;    ///< q_d [rad]
+  Vec2 qd;   ///< q̇_d [rad/s]
+  Vec2 qdd;  ///< q̈_d [rad/s²]
 };
 
 /// A reference trajectory with analytic derivatives. Immutable.

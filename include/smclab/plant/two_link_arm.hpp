@@ -36,10 +36,9 @@ class TwoLinkArm {
   /// there, returned in stick_torque[i] (the joint breaks away once |stick_torque_i| > F_c). For a
   /// sliding joint coulomb_switch[i] is ±1 (or a smooth value). Viscous friction F_v q̇ acts on
   /// both. With no joint stuck this is CalcAcceleration().
-  Vec2 CalcAccelerationStickSlip(const Vec2& q, const Vec2& qdot, const Masses& m,
-                                 const Vec2& tau, const Vec2& coulomb_switch,
-                                 const std::array<bool, 2>& stuck, const Vec2& tau_d,
-                                 Vec2* stick_torque) const;
+  Vec2 CalcAccelerationStickSlip(const Vec2& q, const Vec2& qdot, const Masses& m, const Vec2& tau,
+                                 const Vec2& coulomb_switch, const std::array<bool, 2>& stuck,
+                                 const Vec2& tau_d, Vec2* stick_torque) const;
 
   /// Kinetic energy ½ q̇ᵀM q̇ [J].
   double KineticEnergy(const Vec2& q, const Vec2& qdot, const Masses& m) const;

@@ -20,8 +20,8 @@ struct SegmentState {
   int mass_piece{0};
   /// Held sgn values: ±1; a Coulomb switch is 0 while its joint sticks (q̇_i ≡ 0).
   std::array<double, kNumChannels> mode{1.0, 1.0, 1.0, 1.0};
-  std::array<bool, kNumChannels> locked{};                     ///< Within a minimum dwell.
-  Vec2 tau_held{Vec2::Zero()};                                 ///< Sampled-data torque.
+  std::array<bool, kNumChannels> locked{};  ///< Within a minimum dwell.
+  Vec2 tau_held{Vec2::Zero()};              ///< Sampled-data torque.
 };
 
 /// One instant of the closed loop, as recorded on the output grid.
@@ -38,8 +38,7 @@ struct LoopSample {
 /// comes in a SegmentState. Allocation-free.
 class ClosedLoop {
  public:
-  ClosedLoop(const plant::Scenario& scenario, const control::Controller& controller,
-             bool sampled);
+  ClosedLoop(const plant::Scenario& scenario, const control::Controller& controller, bool sampled);
 
   int num_states() const { return 4 + controller_->num_states(); }
   const plant::Scenario& scenario() const { return *scenario_; }
@@ -61,8 +60,7 @@ class ClosedLoop {
   double StickTorque(int joint, double t, const double* z, const SegmentState& seg) const;
   double coulomb_limit() const { return scenario_->arm.params().Fc; }
   /// Controller output and what goes with it, at one instant (recording, sampling).
-  LoopSample CalcSample(double t, const double* z, const SegmentState& seg,
-                        double* xdot_out) const;
+  LoopSample CalcSample(double t, const double* z, const SegmentState& seg, double* xdot_out) const;
 
  private:
   const plant::Scenario* scenario_;

@@ -66,8 +66,8 @@ class SerialVector {
 /// CVODE reports is captured (not printed) and available through last_error().
 class CvodeSolver {
  public:
-  CvodeSolver(SUNContext ctx, const CvodeOptions& options, CVRhsFn rhs, void* user_data,
-              double t0, N_Vector y0, int num_roots, CVRootFn roots);
+  CvodeSolver(SUNContext ctx, const CvodeOptions& options, CVRhsFn rhs, void* user_data, double t0,
+              N_Vector y0, int num_roots, CVRootFn roots);
   ~CvodeSolver();
   CvodeSolver(const CvodeSolver&) = delete;
   CvodeSolver& operator=(const CvodeSolver&) = delete;
@@ -87,8 +87,7 @@ class CvodeSolver {
 
  private:
   void Release();
-  static void ErrHandler(int code, const char* module, const char* function, char* msg,
-                         void* self);
+  static void ErrHandler(int code, const char* module, const char* function, char* msg, void* self);
   void* mem_{nullptr};
   SUNMatrix A_{nullptr};
   SUNLinearSolver LS_{nullptr};

@@ -33,8 +33,8 @@ struct SimOptions {
   double t_final{20.0};  ///< T [s]; the paper's 20 s.
   double dt_out{1e-3};   ///< Output grid spacing [s]; metrics use this grid only.
   Mode mode{Mode::kContinuous};
-  double Ts{1e-3};       ///< Controller sample time for Mode::kSampled [s].
-  double blowup{1e6};    ///< A state entry beyond ±blowup ends the run as failed.
+  double Ts{1e-3};     ///< Controller sample time for Mode::kSampled [s].
+  double blowup{1e6};  ///< A state entry beyond ±blowup ends the run as failed.
   CvodeOptions cvode;
   SwitchGuard guard;
   bool IsValid(std::string* why) const;

@@ -15,9 +15,9 @@ struct IntegrationSummary {
   bool ok{false};
   /// "ok", "cvode-failure", "non-finite", "blow-up", "zeno", "event-budget".
   std::string status;
-  int flag{0};           ///< CVODE's last return flag.
-  std::string message;   ///< Why it failed, with the time; empty when ok.
-  double t_end{0.0};     ///< Time reached [s].
+  int flag{0};          ///< CVODE's last return flag.
+  std::string message;  ///< Why it failed, with the time; empty when ok.
+  double t_end{0.0};    ///< Time reached [s].
   SolverStats stats;
 };
 

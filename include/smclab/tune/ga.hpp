@@ -18,19 +18,19 @@ struct GaOptions {
   enum class Mutation { kGaussian, kPolynomial };
   int population{40};
   int generations{50};
-  int stall{0};                 ///< Stop after this many generations without improvement (0 = off).
+  int stall{0};  ///< Stop after this many generations without improvement (0 = off).
   Selection selection{Selection::kTournament};
   int tournament_size{3};
   double threshold_fraction{0.5};  ///< Threshold selection: the best fraction mates (paper).
   Crossover crossover{Crossover::kBlend};
   double crossover_prob{0.9};
-  double blend_alpha{0.5};      ///< BLX-α.
-  double sbx_eta{15.0};         ///< SBX distribution index.
+  double blend_alpha{0.5};  ///< BLX-α.
+  double sbx_eta{15.0};     ///< SBX distribution index.
   Mutation mutation{Mutation::kGaussian};
-  double mutation_prob{0.1};    ///< Per gene.
-  double mutation_scale{0.1};   ///< Gaussian σ in unit space.
-  double poly_eta{20.0};        ///< Polynomial mutation distribution index.
-  int elitism{2};               ///< Best individuals carried over unchanged.
+  double mutation_prob{0.1};   ///< Per gene.
+  double mutation_scale{0.1};  ///< Gaussian σ in unit space.
+  double poly_eta{20.0};       ///< Polynomial mutation distribution index.
+  int elitism{2};              ///< Best individuals carried over unchanged.
   std::uint64_t seed{1};
   int threads{1};
   /// Throws std::invalid_argument naming the option (population < 4, generations < 1, ...).
@@ -48,7 +48,7 @@ struct GenerationStats {
 
 /// Everything needed to continue a run exactly: the last complete generation.
 struct GaState {
-  int generation{-1};                        ///< Last complete generation (−1: none yet).
+  int generation{-1};  ///< Last complete generation (−1: none yet).
   std::vector<std::vector<double>> population;
   std::vector<double> cost;
   std::vector<char> failed;
@@ -93,6 +93,6 @@ GaResult RunGa(const Objective& objective, int dims, const GaOptions& options,
 /// Evaluates f(0..n−1) on `threads` threads (1 = the calling thread). Stops handing out new
 /// indices once *stop is true; returns false when it stopped before evaluating every index.
 bool ParallelFor(int n, int threads, const std::function<void(int)>& f,
-                const std::atomic<bool>* stop = nullptr);
+                 const std::atomic<bool>* stop = nullptr);
 
 }  // namespace smclab::tune

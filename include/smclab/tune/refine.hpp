@@ -16,11 +16,11 @@ RefineMethod ParseRefineMethod(const std::string& name);
 const char* ToString(RefineMethod method);
 
 struct RefineResult {
-  std::vector<double> x;   ///< Best point seen (unit space); the start if nothing was better.
-  double cost{0};          ///< Its cost: never above the start's.
+  std::vector<double> x;  ///< Best point seen (unit space); the start if nothing was better.
+  double cost{0};         ///< Its cost: never above the start's.
   long evaluations{0};
   bool improved{false};
-  std::string status;      ///< NLopt's outcome, e.g. "NLOPT_MAXEVAL_REACHED".
+  std::string status;  ///< NLopt's outcome, e.g. "NLOPT_MAXEVAL_REACHED".
 };
 
 /// Minimises `objective` over [0, 1]^d from x0 (whose cost is cost0) with at most max_evals
