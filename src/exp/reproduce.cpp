@@ -615,7 +615,8 @@ std::string Reproduce(const ReproduceOptions& opt) {
     };
     const int pb = idx("NNBTSMCWGA-paper-bounds");
     rep += "- **The paper's objective is RMS alone, and the GA exploits it**: the tuned gains sit "
-           "at the edges of their bounds (K_v near its upper bound of 500 in every tuned file) "
+           "at the edges of their bounds (K_v at or near its upper bound of 500 for NNBSMCWGA, "
+           "NNBTSMCWGA, NNBBTSMCWGA and NNBBTSMCWGA-odd) "
            "and buy their RMS with peak torques of " + F("%.3g", peak("NNBSMCWGA")) +
            " (NNBSMCWGA), " + F("%.3g", peak("NNBTSMCWGA")) + " (NNBTSMCWGA) and " +
            F("%.3g", peak("NNBBTSMCWGA")) + " N·m (NNBBTSMCWGA) in the first tenth of a second, "
