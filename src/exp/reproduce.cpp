@@ -614,17 +614,22 @@ std::string Reproduce(const ReproduceOptions& opt) {
       return i < 0 ? kNaN : std::max(res[i].m.joint[0].peak_tau, res[i].m.joint[1].peak_tau);
     };
     const int pb = idx("NNBTSMCWGA-paper-bounds");
-    rep += "- **The paper's objective is RMS alone, and the GA exploits it**: the tuned gains sit "
-           "at the edges of their bounds (K_v at or near its upper bound of 500 for NNBSMCWGA, "
-           "NNBTSMCWGA, NNBBTSMCWGA and NNBBTSMCWGA-odd) "
-           "and buy their RMS with peak torques of " + F("%.3g", peak("NNBSMCWGA")) +
-           " (NNBSMCWGA), " + F("%.3g", peak("NNBTSMCWGA")) + " (NNBTSMCWGA) and " +
-           F("%.3g", peak("NNBBTSMCWGA")) + " N·m (NNBBTSMCWGA) in the first tenth of a second, "
-           "against " + F("%.3g", peak("NNBSMC")) + " N·m with hand gains. The paper reports no "
-           "torque magnitudes; `smclab tune --w-effort` and `--w-chatter` put a price on them.\n";
+    rep +=
+        "- **The paper's objective is RMS alone, and the GA exploits it**: the tuned gains sit "
+        "at the edges of their bounds (K_v at or near its upper bound of 500 for NNBSMCWGA, "
+        "NNBTSMCWGA, NNBBTSMCWGA and NNBBTSMCWGA-odd) "
+        "and buy their RMS with peak torques of " +
+        F("%.3g", peak("NNBSMCWGA")) + " (NNBSMCWGA), " + F("%.3g", peak("NNBTSMCWGA")) +
+        " (NNBTSMCWGA) and " + F("%.3g", peak("NNBBTSMCWGA")) +
+        " N·m (NNBBTSMCWGA) in the first tenth of a second, "
+        "against " +
+        F("%.3g", peak("NNBSMC")) +
+        " N·m with hand gains. The paper reports no "
+        "torque magnitudes; `smclab tune --w-effort` and `--w-chatter` put a price on them.\n";
     if (pb >= 0 && res[pb].robust_failures > 0) {
       rep += "- NNBTSMCWGA-paper-bounds failed on " + std::to_string(res[pb].robust_failures) +
-             " of " + std::to_string(S) + " held-out seeds: its gains chatter so fast that the "
+             " of " + std::to_string(S) +
+             " held-out seeds: its gains chatter so fast that the "
              "run exceeds the event budget (switch.max_events) before the end; a tuned gain "
              "that only works on its training noise shows up here, as it should.\n";
     }

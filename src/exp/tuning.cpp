@@ -210,6 +210,23 @@ std::string GainsIni(const TuningProblem& problem, const std::vector<double>& u,
   return out;
 }
 
+namespace {
+/// Per-generation statistics, shared by the checkpoint and the history file.
+nlohmann::ordered_json GenerationsJson(const tune::GaState& s) {
+  nlohmann::ordered_json h = nlohmann::ordered_json::array();
+  for (const auto& g : s.history) {
+    h.push_back({{"generation", g.generation},
+                 {"best", g.best},
+                 {"mean", g.mean},
+                 {"worst", g.worst},
+                 {"failures", g.failures},
+                 {"evaluations", g.evaluations},
+                 {"wall_seconds", g.wall_seconds}});
+  }
+  return h;
+}
+}  // namespace
+
 std::string CheckpointJson(const tune::GaState& s, const std::string& fingerprint) {
   nlohmann::ordered_json j;
   j["format"] = "smclab-tune-checkpoint-1";
@@ -223,17 +240,7 @@ std::string CheckpointJson(const tune::GaState& s, const std::string& fingerprin
   j["best_cost"] = s.best_cost;
   j["stall_count"] = s.stall_count;
   j["evaluations"] = s.evaluations;
-  nlohmann::ordered_json h = nlohmann::ordered_json::array();
-  for (const auto& g : s.history) {
-    h.push_back({{"generation", g.generation},
-                 {"best", g.best},
-                 {"mean", g.mean},
-                 {"worst", g.worst},
-                 {"failures", g.failures},
-                 {"evaluations", g.evaluations},
-                 {"wall_seconds", g.wall_seconds}});
-  }
-  j["history"] = h;
+  j["history"] = GenerationsJson(s);
   return j.dump(1) + "\n";
 }
 
@@ -280,17 +287,7 @@ tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerp
 
 std::string HistoryJson(const tune::GaState& s, const std::string& extra_json) {
   nlohmann::ordered_json j;
-  nlohmann::ordered_json h = nlohmann::ordered_json::array();
-  for (const auto& g : s.history) {
-    h.push_back({{"generation", g.generation},
-                 {"best", g.best},
-                 {"mean", g.mean},
-                 {"worst", g.worst},
-                 {"failures", g.failures},
-                 {"evaluations", g.evaluations},
-                 {"wall_seconds", g.wall_seconds}});
-  }
-  j["generations"] = h;
+  j["generations"] = GenerationsJson(s);
   j["result"] = nlohmann::ordered_json::parse(extra_json);
   return j.dump(2) + "\n";
 }
