@@ -1,6 +1,9 @@
 // The smclab binary end to end: exit codes, one-line messages, and what is (not) written.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
 
 #include <filesystem>
 #include <fstream>
@@ -349,6 +352,71 @@ TEST(Cli, ReproduceMissingGainsFile) {
   EXPECT_EQ(Slurp(dir / "rc.txt"), "2\n");
   EXPECT_NE(Slurp(dir / "err.txt").find("gains file 'data/gains/absent.ini'"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+}  // namespace
+
+namespace {
+
+// SIGINT during `smclab tune`: the evaluations in flight finish, the best so far is written and
+// marked, the exit code is 130, and --resume then ends where an uninterrupted run ends.
+TEST(Cli, TuneSigintWritesBestSoFarAndResumeFinishes) {
+  const fs::path dir = FreshDir("tune_sigint");
+  fs::create_directories(dir);
+  const std::vector<std::string> common = {"tune",         "--controller", "nnbsmc",
+                                           "--set",        "sim.T=2",      "--population",
+                                           "8",            "--generations", "40",
+                                           "--refine",     "none",         "--holdout-seeds",
+                                           "0",            "--threads",    "2",
+                                           "--quiet"};
+  auto spawn = [&](const std::string& out, bool resume) {
+    std::vector<std::string> args = common;
+    args.insert(args.begin(), SMCLAB_BINARY);
+    args.push_back("--out");
+    args.push_back(out);
+    if (resume) args.push_back("--resume");
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::freopen("/dev/null", "w", stdout);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    return pid;
+  };
+  auto wait_code = [](pid_t pid) {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  const std::string part = (dir / "part.ini").string();
+  const pid_t pid = spawn(part, false);
+  // Interrupt once the third generation's checkpoint is on disk.
+  for (int i = 0; i < 600; ++i) {
+    const std::string ck = Slurp(dir / "part.checkpoint.json");
+    if (ck.find("\"generation\": 2,") != std::string::npos) break;
+    ::usleep(20000);
+  }
+  ::kill(pid, SIGINT);
+  EXPECT_EQ(wait_code(pid), 130);
+  const std::string gains = Slurp(dir / "part.ini");
+  EXPECT_NE(gains.find("INTERRUPTED: best so far"), std::string::npos) << gains.substr(0, 200);
+  EXPECT_NE(gains.find("[controller]"), std::string::npos);
+  // The checkpoint is a complete one (it parses as the last complete generation).
+  EXPECT_EQ(wait_code(spawn(part, true)), 0);
+  EXPECT_EQ(wait_code(spawn((dir / "full.ini").string(), false)), 0);
+  auto body = [](const std::string& s) {
+    std::string out, line;
+    std::istringstream is(s);
+    while (std::getline(is, line)) {
+      if (line.empty() || line[0] != '#') out += line + "\n";
+    }
+    return out;
+  };
+  EXPECT_EQ(body(Slurp(dir / "part.ini")), body(Slurp(dir / "full.ini")));
+  EXPECT_EQ(Slurp(dir / "part.ini").find("INTERRUPTED"), std::string::npos);
 }
 
 }  // namespace
