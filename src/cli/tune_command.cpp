@@ -36,6 +36,7 @@ int TuneCommand(int argc, char** argv) {
   std::string controller, out, refine = "bobyqa", selection = "tournament", crossover = "blend",
                                mutation = "gaussian";
   std::vector<std::string> configs, sets, bounds;
+  std::string profiles;
   int population = 40, generations = 50, threads = 0, refine_evals = 200, stall = 0, elitism = 2,
       train = 1, holdout = 10;
   std::uint64_t seed = 1, train_first = 1, holdout_first = 1001;
@@ -68,6 +69,9 @@ int TuneCommand(int argc, char** argv) {
       "train-seeds", po::value(&train)->default_value(1),
       "training scenarios: noise seeds train-first ...")(
       "train-first", po::value(&train_first)->default_value(1), "first training noise seed")(
+      "train-profiles", po::value(&profiles),
+      "mass profiles each seed runs with, comma-separated (e.g. table,constant,sinusoid); "
+      "default: the configured one")(
       "holdout-seeds", po::value(&holdout)->default_value(10),
       "held-out scenarios scored after tuning")(
       "holdout-first", po::value(&holdout_first)->default_value(1001), "first held-out noise seed")(
@@ -152,6 +156,15 @@ int TuneCommand(int argc, char** argv) {
       for (auto t : spec.train_seeds) {
         if (s == t) return fail("held-out seed " + std::to_string(s) + " is also a training seed");
       }
+    }
+    std::size_t start = 0;
+    while (!profiles.empty()) {
+      const auto comma = profiles.find(',', start);
+      const std::string p = profiles.substr(start, comma == std::string::npos ? comma : comma - start);
+      if (p.empty()) return fail("--train-profiles '" + profiles + "': an empty profile name");
+      spec.profiles.push_back(p);
+      if (comma == std::string::npos) break;
+      start = comma + 1;
     }
     spec.w_chatter = w_chatter;
     spec.w_effort = w_effort;

@@ -77,6 +77,11 @@ TuningProblem::TuningProblem(TuneSpec spec)
     return s;
   }()));
   BuildRun(base_);
+  for (const auto& p : spec_.profiles) {
+    auto sets = spec_.sets;
+    sets.push_back("mass.profile=" + p);
+    BuildRun(ResolveConfig(spec_.preset, spec_.config_files, sets));
+  }
 }
 
 std::vector<std::string> TuningProblem::Assignments(const std::vector<double>& u) const {
@@ -105,9 +110,10 @@ std::vector<double> TuningProblem::BaseGenes() const {
 }
 
 double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t seed,
-                                   bool* failed) const {
+                                   bool* failed, const std::string& profile) const {
   std::vector<std::string> sets = spec_.sets;
   sets.push_back("noise.seed=" + std::to_string(seed));
+  if (!profile.empty()) sets.push_back("mass.profile=" + profile);
   for (const auto& a : Assignments(u)) sets.push_back(a);
   const RunSetup setup = BuildRun(ResolveConfig(spec_.preset, spec_.config_files, sets));
   const RunResult r = Execute(setup);
@@ -131,32 +137,39 @@ double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t s
 
 tune::Evaluation TuningProblem::Evaluate(const std::vector<double>& u) const {
   tune::Evaluation e;
-  for (std::uint64_t seed : spec_.train_seeds) {
-    bool failed = false;
-    e.cost += ScenarioCost(u, seed, &failed);
-    e.failed = e.failed || failed;
+  const std::vector<std::string> profiles =
+      spec_.profiles.empty() ? std::vector<std::string>{""} : spec_.profiles;
+  for (const std::string& profile : profiles) {
+    for (std::uint64_t seed : spec_.train_seeds) {
+      bool failed = false;
+      e.cost += ScenarioCost(u, seed, &failed, profile);
+      e.failed = e.failed || failed;
+    }
   }
-  e.cost /= static_cast<double>(spec_.train_seeds.size());
+  e.cost /= static_cast<double>(spec_.train_seeds.size() * profiles.size());
   return e;
 }
 
 Score TuningProblem::ScoreOn(const std::vector<double>& u, const std::vector<std::uint64_t>& seeds,
                              int threads) const {
   Score s;
-  s.per_scenario.resize(seeds.size());
-  std::vector<char> failed(seeds.size(), 0);
-  tune::ParallelFor(static_cast<int>(seeds.size()), threads, [&](int i) {
+  const std::vector<std::string> profiles =
+      spec_.profiles.empty() ? std::vector<std::string>{""} : spec_.profiles;
+  const std::size_t n = seeds.size() * profiles.size();
+  s.per_scenario.resize(n);
+  std::vector<char> failed(n, 0);
+  tune::ParallelFor(static_cast<int>(n), threads, [&](int i) {
     bool f = false;
-    s.per_scenario[i] = ScenarioCost(u, seeds[i], &f);
+    s.per_scenario[i] = ScenarioCost(u, seeds[i % seeds.size()], &f, profiles[i / seeds.size()]);
     failed[i] = f;
   });
-  for (std::size_t i = 0; i < seeds.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     s.mean += s.per_scenario[i];
     s.failures += failed[i];
   }
-  if (!seeds.empty()) s.mean /= static_cast<double>(seeds.size());
+  if (n > 0) s.mean /= static_cast<double>(n);
   for (double v : s.per_scenario) s.stddev += (v - s.mean) * (v - s.mean);
-  if (seeds.size() > 1) s.stddev = std::sqrt(s.stddev / static_cast<double>(seeds.size() - 1));
+  if (n > 1) s.stddev = std::sqrt(s.stddev / static_cast<double>(n - 1));
   return s;
 }
 
@@ -168,6 +181,7 @@ std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
   for (const auto& g : genes_) genes.push_back({g.name, g.key, g.component, g.lo, g.hi, g.log});
   j["genes"] = genes;
   j["train"] = spec_.train_seeds;
+  if (!spec_.profiles.empty()) j["profiles"] = spec_.profiles;  // absent: old fingerprints hold
   j["weights"] = {spec_.w_chatter, spec_.w_effort, spec_.penalty};
   // Not the generation count, the refinement or the held-out seeds: they do not change the
   // generations already run, so a checkpoint can be resumed with more generations.
@@ -310,6 +324,15 @@ std::string HistoryPathFor(const std::string& gains) {
   return std::filesystem::path(gains).replace_extension(".history.json").string();
 }
 
+namespace {
+std::string Profiles(const TuneSpec& spec) {
+  if (spec.profiles.empty()) return "";
+  std::string out = " x mass profiles";
+  for (const auto& p : spec.profiles) out += " " + p;
+  return out;
+}
+}  // namespace
+
 TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
   TuneOutcome o;
   o.gains_path = opt.out;
@@ -398,14 +421,15 @@ TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
       "command: " + opt.command_line,
       "training score (mean RMS1+RMS2" + std::string(weighted ? " + weights" : "") + " over " +
           std::to_string(spec.train_seeds.size()) + " seed(s) from " +
-          std::to_string(spec.train_seeds.front()) + "): " + score,
+          std::to_string(spec.train_seeds.front()) + Profiles(spec) + "): " + score,
   };
   if (!o.interrupted && !spec.holdout_seeds.empty()) {
     char held[128];
     std::snprintf(held, sizeof held, "%.6g +- %.3g (%d failed)", o.holdout.mean, o.holdout.stddev,
                   o.holdout.failures);
     comments.push_back("held-out score over " + std::to_string(spec.holdout_seeds.size()) +
-                       " seeds from " + std::to_string(spec.holdout_seeds.front()) + ": " + held);
+                       " seeds from " + std::to_string(spec.holdout_seeds.front()) +
+                       Profiles(spec) + ": " + held);
   }
   comments.push_back("use: smclab simulate --controller " + spec.preset + " --config " + opt.out);
   core::WriteFileAtomic(opt.out, GainsIni(problem, o.refine.x, comments));

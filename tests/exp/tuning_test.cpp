@@ -91,3 +91,28 @@ TEST(Checkpoint, RoundTripsAndRefusesAnotherConfiguration) {
 
 }  // namespace
 }  // namespace smclab::exp
+
+namespace smclab::exp {
+namespace {
+
+TEST(TuningProblem, TrainingSetIsSeedsTimesMassProfiles) {
+  TuneSpec s = Spec("nnbsmc", {"sim.T=6"});  // the default table's payload arrives at 5 s
+  s.train_seeds = {1, 2};
+  s.profiles = {"table", "constant"};
+  const TuningProblem p(s);
+  const std::vector<double> u = p.BaseGenes();
+  double sum = 0.0;
+  bool failed = false;
+  for (const char* prof : {"table", "constant"}) {
+    for (std::uint64_t seed : {1, 2}) sum += p.ScenarioCost(u, seed, &failed, prof);
+  }
+  EXPECT_NEAR(p.Evaluate(u).cost, sum / 4.0, 1e-15);
+  // The constant profile is a different scenario from the table.
+  EXPECT_NE(p.ScenarioCost(u, 1, &failed, "table"), p.ScenarioCost(u, 1, &failed, "constant"));
+  EXPECT_EQ(p.ScoreOn(u, {7, 8, 9}).per_scenario.size(), 6u);
+  s.profiles = {"fig3"};
+  EXPECT_THROW(TuningProblem{s}, core::ConfigError);
+}
+
+}  // namespace
+}  // namespace smclab::exp

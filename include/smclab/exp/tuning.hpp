@@ -19,6 +19,9 @@ struct TuneSpec {
   std::vector<std::string> bounds;  ///< --bound name=lo:hi ("Kv" sets Kv1 and Kv2)
   std::vector<std::uint64_t> train_seeds{1};
   std::vector<std::uint64_t> holdout_seeds;
+  /// Mass profiles (values of mass.profile) each seed is run with; empty = the configured one.
+  /// Training and held-out scenarios are seeds × profiles.
+  std::vector<std::string> profiles;
   double w_chatter{0.0};  ///< Weight on TV(τ1) + TV(τ2) per second [rad per N·m/s].
   double w_effort{0.0};   ///< Weight on ∫τᵀτ dt.
   double penalty{10.0};   ///< Cost of a failed run: penalty·(1 + unfinished fraction).
@@ -49,11 +52,14 @@ class TuningProblem {
   std::vector<double> BaseGenes() const;
   /// Cost over the training scenarios (their mean). A failed run is penalised, never thrown.
   tune::Evaluation Evaluate(const std::vector<double>& u) const;
-  /// Scores per seed (in parallel on `threads`), their mean and sample standard deviation.
+  /// Scores per scenario, seeds × profiles (in parallel on `threads`), their mean and sample
+  /// standard deviation.
   Score ScoreOn(const std::vector<double>& u, const std::vector<std::uint64_t>& seeds,
                 int threads = 1) const;
-  /// Cost of one scenario: RMS1 + RMS2 (+ weights); sets *failed.
-  double ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed) const;
+  /// Cost of one scenario (a noise seed, and a mass profile unless empty): RMS1 + RMS2
+  /// (+ weights); sets *failed.
+  double ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed,
+                      const std::string& profile = "") const;
 
   /// A stable digest of everything that determines the GA's generations: configuration, genes
   /// and bounds, training seeds, cost weights, GA operators and seed (not the thread count, not
