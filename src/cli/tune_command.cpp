@@ -71,9 +71,8 @@ int TuneCommand(int argc, char** argv) {
       "train-first", po::value(&train_first)->default_value(1), "first training noise seed")(
       "train-profiles", po::value(&profiles),
       "mass profiles each seed runs with, comma-separated (e.g. table,constant,sinusoid); "
-      "default: the configured one")(
-      "holdout-seeds", po::value(&holdout)->default_value(10),
-      "held-out scenarios scored after tuning")(
+      "default: the configured one")("holdout-seeds", po::value(&holdout)->default_value(10),
+                                     "held-out scenarios scored after tuning")(
       "holdout-first", po::value(&holdout_first)->default_value(1001), "first held-out noise seed")(
       "w-chatter", po::value(&w_chatter)->default_value(0.0),
       "cost weight on TV(tau1)+TV(tau2) per second")("w-effort",
@@ -160,7 +159,8 @@ int TuneCommand(int argc, char** argv) {
     std::size_t start = 0;
     while (!profiles.empty()) {
       const auto comma = profiles.find(',', start);
-      const std::string p = profiles.substr(start, comma == std::string::npos ? comma : comma - start);
+      const std::string p =
+          profiles.substr(start, comma == std::string::npos ? comma : comma - start);
       if (p.empty()) return fail("--train-profiles '" + profiles + "': an empty profile name");
       spec.profiles.push_back(p);
       if (comma == std::string::npos) break;

@@ -255,7 +255,6 @@ std::string Reproduce(const ReproduceOptions& opt) {
   // Main runs: the paper scenario (the configured seed, 1 by default, the tuning's training
   // seed), one per row, kept whole for the figures.
   std::vector<RowResult> res(rows.size());
-  const auto t_runs = std::chrono::steady_clock::now();
   tune::ParallelFor(static_cast<int>(rows.size()), opt.threads, [&](int i) {
     const RunResult r = Execute(BuildRun(row_config(i, {})));
     res[i].traj = r.sim.trajectory;
@@ -295,9 +294,6 @@ std::string Reproduce(const ReproduceOptions& opt) {
       res[i].robust[name] = {mean, v.size() > 1 ? std::sqrt(var / (v.size() - 1)) : 0.0};
     }
   }
-  const double runs_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_runs).count();
-  (void)runs_seconds;  // wall time is not written: outputs must be byte-identical on a rerun
 
   // --- series for the figures ---------------------------------------------------------------
   for (std::size_t i = 0; i < rows.size(); ++i) {

@@ -109,8 +109,8 @@ std::vector<double> TuningProblem::BaseGenes() const {
   return u;
 }
 
-double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t seed,
-                                   bool* failed, const std::string& profile) const {
+double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed,
+                                   const std::string& profile) const {
   std::vector<std::string> sets = spec_.sets;
   sets.push_back("noise.seed=" + std::to_string(seed));
   if (!profile.empty()) sets.push_back("mass.profile=" + profile);

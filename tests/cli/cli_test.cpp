@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <csignal>
-
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -363,12 +362,10 @@ namespace {
 TEST(Cli, TuneSigintWritesBestSoFarAndResumeFinishes) {
   const fs::path dir = FreshDir("tune_sigint");
   fs::create_directories(dir);
-  const std::vector<std::string> common = {"tune",         "--controller", "nnbsmc",
-                                           "--set",        "sim.T=2",      "--population",
-                                           "8",            "--generations", "40",
-                                           "--refine",     "none",         "--holdout-seeds",
-                                           "0",            "--threads",    "2",
-                                           "--quiet"};
+  const std::vector<std::string> common = {"tune",    "--controller", "nnbsmc", "--set",
+                                           "sim.T=2", "--population", "8",      "--generations",
+                                           "40",      "--refine",     "none",   "--holdout-seeds",
+                                           "0",       "--threads",    "2",      "--quiet"};
   auto spawn = [&](const std::string& out, bool resume) {
     std::vector<std::string> args = common;
     args.insert(args.begin(), SMCLAB_BINARY);
