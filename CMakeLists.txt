@@ -39,10 +39,14 @@ smclab_module(control
           src/control/nn_smc_controller.cpp src/control/baselines.cpp src/control/presets.cpp
   DEPS smclab_plant)
 smclab_module(sim
-  SOURCES src/sim/cvode_handles.cpp src/sim/closed_loop.cpp src/sim/simulate.cpp
+  SOURCES src/sim/cvode_handles.cpp src/sim/integrator_cvode.cpp src/sim/integrator_odeint.cpp
+          src/sim/closed_loop.cpp src/sim/simulate.cpp
           src/sim/sim_config.cpp src/sim/trajectory.cpp
   DEPS smclab_control SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
        SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+# Boost 1.74's uBLAS (rosenbrock4's state type) uses std::allocator::construct, removed in C++20;
+# this one translation unit is compiled as C++17 (fixed upstream in Boost 1.75).
+set_source_files_properties(src/sim/integrator_odeint.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 smclab_module(metrics
   SOURCES src/metrics/metrics.cpp
   DEPS smclab_sim)

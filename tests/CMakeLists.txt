@@ -7,7 +7,7 @@ add_executable(smclab_tests
   plant/two_link_arm_test.cpp plant/mass_profile_test.cpp plant/disturbance_test.cpp
   plant/reference_test.cpp
   control/rbf_network_test.cpp control/surface_test.cpp control/controller_contract_test.cpp
-  sim/simulate_test.cpp sim/discontinuity_test.cpp
+  sim/simulate_test.cpp sim/discontinuity_test.cpp sim/integrator_test.cpp
   metrics/metrics_test.cpp
   tune/ga_test.cpp
   exp/run_test.cpp exp/tuning_test.cpp exp/reproduction_test.cpp)

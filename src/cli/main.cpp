@@ -139,7 +139,7 @@ int Simulate(int argc, char** argv) {
     std::printf(
         "  solver %s/%s: %ld steps, %ld RHS (+%ld Jacobian DQ), %ld Jacobians, %ld "
         "error-test and %ld Newton failures, %ld events, %ld restarts\n",
-        sim::ToString(setup.sim.cvode.method), sim::ToString(setup.sim.mode), st.steps,
+        sim::ToString(setup.sim.solver.method), sim::ToString(setup.sim.mode), st.steps,
         st.rhs_evals, st.jac_rhs_evals, st.jac_evals, st.err_test_fails, st.nonlin_conv_fails,
         st.events, st.restarts);
     std::printf("  wrote %s/timeseries.csv, %s/metrics.json\n", out.c_str(), out.c_str());

@@ -95,7 +95,7 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
     j["metrics"] = nullptr;
   }
   const sim::SolverStats& st = s.stats;
-  j["solver"] = {{"method", sim::ToString(setup.sim.cvode.method)},
+  j["solver"] = {{"method", sim::ToString(setup.sim.solver.method)},
                  {"mode", sim::ToString(setup.sim.mode)},
                  {"steps", st.steps},
                  {"rhs_evals", st.rhs_evals},

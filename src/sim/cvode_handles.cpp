@@ -57,9 +57,9 @@ void CvodeSolver::ErrHandler(int code, const char* module, const char* function,
                         " (" + CvodeFlagName(code) + "): " + (msg ? msg : "");
 }
 
-CvodeSolver::CvodeSolver(SUNContext ctx, const CvodeOptions& o, CVRhsFn rhs, void* user_data,
+CvodeSolver::CvodeSolver(SUNContext ctx, const SolverOptions& o, CVRhsFn rhs, void* user_data,
                          double t0, N_Vector y0, int num_roots, CVRootFn roots)
-    : num_roots_(num_roots), bdf_(o.method == CvodeOptions::Method::kBdf) {
+    : num_roots_(num_roots), bdf_(o.method == SolverOptions::Method::kBdf) {
   std::string why;
   if (!o.IsValid(&why)) throw std::invalid_argument(why);
   mem_ = CVodeCreate(bdf_ ? CV_BDF : CV_ADAMS, ctx);
@@ -121,7 +121,7 @@ void CvodeSolver::SetRootDirection(int* dirs) {
   CheckCvodeFlag(CVodeSetRootDirection(mem_, dirs), "CVodeSetRootDirection");
 }
 
-void CvodeSolver::GetRootInfo(int* found) {
+void CvodeSolver::GetRootInfo(int* found) const {
   CheckCvodeFlag(CVodeGetRootInfo(mem_, found), "CVodeGetRootInfo");
 }
 

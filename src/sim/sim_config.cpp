@@ -9,8 +9,20 @@ namespace smclab::sim {
 using core::ConfigError;
 using core::Range;
 
-const char* ToString(CvodeOptions::Method m) {
-  return m == CvodeOptions::Method::kBdf ? "bdf" : "adams";
+const char* ToString(SolverOptions::Method m) {
+  switch (m) {
+    case SolverOptions::Method::kBdf:
+      return "bdf";
+    case SolverOptions::Method::kAdams:
+      return "adams";
+    case SolverOptions::Method::kDopri5:
+      return "dopri5";
+    case SolverOptions::Method::kRosenbrock4:
+      return "rosenbrock4";
+    case SolverOptions::Method::kRk4:
+      return "rk4";
+  }
+  return "?";
 }
 const char* ToString(SimOptions::Mode m) {
   return m == SimOptions::Mode::kContinuous ? "continuous" : "sampled";
@@ -30,7 +42,7 @@ bool Fail(std::string* why, const std::string& key, const std::string& value,
 }
 }  // namespace
 
-bool CvodeOptions::IsValid(std::string* why) const {
+bool SolverOptions::IsValid(std::string* why) const {
   if (!(rtol > 0.0 && rtol < 1.0)) return Fail(why, "solver.rtol", Str(rtol), "must be in (0, 1)");
   if (!(atol > 0.0) || !std::isfinite(atol)) {
     return Fail(why, "solver.atol", Str(atol), "must be a finite number > 0");
@@ -39,8 +51,15 @@ bool CvodeOptions::IsValid(std::string* why) const {
     return Fail(why, "solver.max_step", Str(max_step), "must be >= 0 (0 = no limit)");
   }
   if (max_steps < 1) return Fail(why, "solver.max_steps", Str(max_steps), "must be >= 1");
-  const int cap = method == Method::kBdf ? 5 : 12;
+  if (!(fixed_step > 0.0) || !std::isfinite(fixed_step)) {
+    return Fail(why, "solver.h", Str(fixed_step), "must be a finite number > 0");
+  }
+  const int cap = method == Method::kBdf ? 5 : (method == Method::kAdams ? 12 : 0);
   if (max_order < 0 || max_order > cap) {
+    if (!is_cvode()) {
+      return Fail(why, "solver.max_order", Str(max_order),
+                  std::string("is a CVODE option; must be 0 for ") + ToString(method));
+    }
     return Fail(why, "solver.max_order", Str(max_order),
                 "must be in [0, " + Str(cap) + "] for " + ToString(method) + " (0 = default)");
   }
@@ -76,7 +95,7 @@ bool SimOptions::IsValid(std::string* why) const {
   if (guard.max_events < 0) {
     return Fail(why, "switch.max_events", Str(guard.max_events), "must be >= 0");
   }
-  return cvode.IsValid(why);
+  return solver.IsValid(why);
 }
 
 void RegisterSimParams(core::ParamRegistry* r) {
@@ -87,9 +106,12 @@ void RegisterSimParams(core::ParamRegistry* r) {
           "hold, discrete adaptation)"});
   r->Add({"sim.Ts", "1e-3", "s", "controller sample time for sim.mode=sampled"});
   r->Add({"sim.blowup", "1e6", "-", "a state entry beyond +-blowup ends the run as failed"});
-  r->Add({"solver.method", "bdf", "-", "bdf (stiff: Newton, dense LU) | adams (non-stiff)"});
-  r->Add({"solver.rtol", "1e-6", "-", "CVODE relative tolerance"});
-  r->Add({"solver.atol", "1e-8", "-", "CVODE absolute tolerance (every state)"});
+  r->Add({"solver.method", "bdf", "-",
+          "CVODE: bdf (stiff: Newton, dense LU) | adams (non-stiff); Boost.Odeint peers for "
+          "comparison: dopri5 | rosenbrock4 (stiff) | rk4 (fixed step solver.h)"});
+  r->Add({"solver.rtol", "1e-6", "-", "relative tolerance (not used by rk4)"});
+  r->Add({"solver.atol", "1e-8", "-", "absolute tolerance, every state (not used by rk4)"});
+  r->Add({"solver.h", "1e-4", "s", "fixed step of solver.method=rk4"});
   r->Add({"solver.max_step", "0", "s", "largest internal step (0 = no limit)"});
   r->Add({"solver.max_steps", "5000", "-", "largest number of steps between two outputs"});
   r->Add({"solver.max_order", "0", "-", "largest method order (0 = CVODE default)"});
@@ -115,17 +137,25 @@ SimOptions SimOptionsFromConfig(const core::Config& c) {
   o.blowup = c.GetDouble("sim.blowup", Range::Positive());
   const std::string& method = c.GetString("solver.method");
   if (method == "bdf") {
-    o.cvode.method = CvodeOptions::Method::kBdf;
+    o.solver.method = SolverOptions::Method::kBdf;
   } else if (method == "adams") {
-    o.cvode.method = CvodeOptions::Method::kAdams;
+    o.solver.method = SolverOptions::Method::kAdams;
+  } else if (method == "dopri5") {
+    o.solver.method = SolverOptions::Method::kDopri5;
+  } else if (method == "rosenbrock4") {
+    o.solver.method = SolverOptions::Method::kRosenbrock4;
+  } else if (method == "rk4") {
+    o.solver.method = SolverOptions::Method::kRk4;
   } else {
-    throw ConfigError("solver.method", method, "must be one of bdf, adams");
+    throw ConfigError("solver.method", method,
+                      "must be one of bdf, adams, dopri5, rosenbrock4, rk4");
   }
-  o.cvode.rtol = c.GetDouble("solver.rtol", Range{0.0, 1.0, true, true});
-  o.cvode.atol = c.GetDouble("solver.atol", Range::Positive());
-  o.cvode.max_step = c.GetDouble("solver.max_step", Range::NonNegative());
-  o.cvode.max_steps = c.GetInt("solver.max_steps", 1, 100000000);
-  o.cvode.max_order = c.GetInt("solver.max_order", 0, 12);
+  o.solver.fixed_step = c.GetDouble("solver.h", Range::Positive());
+  o.solver.rtol = c.GetDouble("solver.rtol", Range{0.0, 1.0, true, true});
+  o.solver.atol = c.GetDouble("solver.atol", Range::Positive());
+  o.solver.max_step = c.GetDouble("solver.max_step", Range::NonNegative());
+  o.solver.max_steps = c.GetInt("solver.max_steps", 1, 100000000);
+  o.solver.max_order = c.GetInt("solver.max_order", 0, 12);
   o.guard.hysteresis = c.GetDouble("switch.hysteresis", Range::NonNegative());
   o.guard.dwell = c.GetDouble("switch.dwell", Range::NonNegative());
   o.guard.max_events = c.GetInt("switch.max_events", 0, 2000000000);

@@ -10,20 +10,18 @@
 
 #include "smclab/control/rbf_network.hpp"
 #include "smclab/sim/closed_loop.hpp"
+#include "smclab/sim/integrator.hpp"
 
 namespace smclab::sim {
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-/// Two instants closer than this (relative to max(1, |t|)) are the same instant: grid points,
-/// breakpoints and sample times computed by different formulas meet within a few ulps.
-constexpr double kTimeTol = 1e-10;
 /// Consecutive events this close in time (relative) with no progress count towards Zeno.
 constexpr double kZenoTol = 1e-12;
 constexpr int kZenoCount = 100;
 
-double Tol(double t) { return kTimeTol * std::max(1.0, std::abs(t)); }
+double Tol(double t) { return TimeTolerance(t); }
 
 std::string At(double t) {
   std::ostringstream os;
@@ -32,10 +30,10 @@ std::string At(double t) {
   return os.str();
 }
 
-class Runner {
+class Runner final : public OdeSystem {
  public:
   Runner(const ClosedLoop& loop, const SimOptions& opt)
-      : loop_(loop), opt_(opt), n_(loop.num_states()), y_(n_, ctx_) {
+      : loop_(loop), opt_(opt), n_(loop.num_states()), z_(static_cast<std::size_t>(n_)) {
     for (int c = 0; c < kNumChannels; ++c) {
       if (loop.IsHeld(c)) root_channel_.push_back(c);
     }
@@ -50,7 +48,7 @@ class Runner {
     const long N = static_cast<long>(std::floor(T / opt_.dt_out + 1e-9));
     traj.Reserve(static_cast<std::size_t>(N + 1));
 
-    double* z = y_.data();
+    double* z = z_.data();
     loop_.SetInitialState(z);
     const plant::Scenario& sc = loop_.scenario();
     seg_.noise_k = 0;
@@ -63,8 +61,7 @@ class Runner {
     if (loop_.sampled()) TakeSample(0.0);
     if (!SettleStick(0.0, &sum)) return result;
 
-    solver_ = std::make_unique<CvodeSolver>(ctx_, opt_.cvode, &Runner::Rhs, this, 0.0, y_.get(),
-                                            static_cast<int>(root_channel_.size()), &Runner::Roots);
+    solver_ = MakeIntegrator(opt_.solver, this, n_, static_cast<int>(root_channel_.size()), 0.0, z);
     SetRootDirections();
 
     double t = 0.0;
@@ -80,15 +77,16 @@ class Runner {
       double tout = std::min(tg, tb);
       if (std::abs(tg - tb) <= Tol(tb)) tout = tb;
       solver_->SetStopTime(tb);
-      const int flag = solver_->Advance(tout, y_.get(), &t);
-      sum.flag = flag;
-      if (flag < 0) {
-        sum.status = "cvode-failure";
-        sum.message = "CVODE " + CvodeFlagName(flag) + At(t) + ": " + solver_->last_error();
+      const AdvanceResult res = solver_->Advance(tout, z, &t);
+      if (res == AdvanceResult::kFailure) {
+        const IntegratorFailure& f = solver_->failure();
+        sum.flag = f.flag;
+        sum.status = opt_.solver.is_cvode() ? "cvode-failure" : "solver-failure";
+        sum.message = f.head + At(t) + ": " + f.detail;
         break;
       }
       if (!CheckState(t, &sum)) break;
-      if (flag == CV_ROOT_RETURN) {
+      if (res == AdvanceResult::kRoot) {
         if (!HandleRoots(t, &sum)) break;
         continue;
       }
@@ -107,16 +105,12 @@ class Runner {
   }
 
  private:
-  static int Rhs(double t, N_Vector y, N_Vector ydot, void* self) {
-    auto* r = static_cast<Runner*>(self);
-    // A non-finite derivative is a recoverable failure: CVODE retries with a smaller step and
-    // reports CV_REPTD_RHSERR if it keeps happening.
-    return r->loop_.CalcRhs(t, N_VGetArrayPointer(y), r->seg_, N_VGetArrayPointer(ydot)) ? 0 : 1;
+  bool Rhs(double t, const double* z, double* zdot) override {
+    return loop_.CalcRhs(t, z, seg_, zdot);
   }
 
-  static int Roots(double t, N_Vector y, double* g, void* self) {
-    auto* r = static_cast<Runner*>(self);
-    const double* z = N_VGetArrayPointer(y);
+  void Roots(double t, const double* z, double* g) override {
+    Runner* r = this;
     for (std::size_t i = 0; i < r->root_channel_.size(); ++i) {
       const int c = r->root_channel_[i];
       const double mode = r->seg_.mode[c];
@@ -134,7 +128,6 @@ class Runner {
       g[i] = r->seg_.locked[c] ? mode
                                : r->loop_.SwitchValue(c, t, z) + mode * r->opt_.guard.hysteresis;
     }
-    return 0;
   }
 
   void SetRootDirections() {
@@ -160,7 +153,7 @@ class Runner {
   }
 
   bool CheckState(double t, IntegrationSummary* sum) {
-    const double* z = y_.data();
+    const double* z = z_.data();
     for (int i = 0; i < n_; ++i) {
       if (!std::isfinite(z[i])) {
         sum->status = "non-finite";
@@ -221,7 +214,7 @@ class Runner {
       }
     }
     if (!SettleStick(t, sum)) return false;
-    solver_->ReInit(t, y_.get(), &stats_);
+    solver_->ReInit(t, z_.data(), &stats_);
     SetRootDirections();
     return true;
   }
@@ -230,9 +223,9 @@ class Runner {
   /// else slide the way the net torque pushes.
   bool ResolveCoulomb(int c, double t, IntegrationSummary* sum) {
     const int joint = c - kCoulomb1;
-    const double f = loop_.StickTorque(joint, t, y_.data(), seg_);
+    const double f = loop_.StickTorque(joint, t, z_.data(), seg_);
     if (seg_.mode[c] != 0.0 && std::abs(f) <= loop_.coulomb_limit()) {
-      y_.data()[2 + joint] = 0.0;  // |q̇_i| is within the root tolerance here; make it exact
+      z_.data()[2 + joint] = 0.0;  // |q̇_i| is within the root tolerance here; make it exact
       return SetMode(c, 0.0, t, sum);
     }
     return SetMode(c, f < 0.0 ? -1.0 : 1.0, t, sum);
@@ -244,7 +237,7 @@ class Runner {
     for (int pass = 0; pass < 2; ++pass) {
       for (int c = kCoulomb1; c <= kCoulomb2; ++c) {
         if (!loop_.IsHeld(c) || seg_.mode[c] != 0.0) continue;
-        const double f = loop_.StickTorque(c - kCoulomb1, t, y_.data(), seg_);
+        const double f = loop_.StickTorque(c - kCoulomb1, t, z_.data(), seg_);
         if (std::abs(f) > loop_.coulomb_limit() && !SetMode(c, f < 0.0 ? -1.0 : 1.0, t, sum)) {
           return false;
         }
@@ -268,7 +261,7 @@ class Runner {
       seg_.locked[c] = false;
       unlock_at_[c] = kInf;
       // The value may have left the band while the switch was held: flip now.
-      const double v = loop_.SwitchValue(c, t, y_.data());
+      const double v = loop_.SwitchValue(c, t, z_.data());
       const double d = opt_.guard.hysteresis;
       if ((seg_.mode[c] > 0.0 && v < -d) || (seg_.mode[c] < 0.0 && v > d)) {
         if (!SetMode(c, -seg_.mode[c], t, sum)) return false;
@@ -279,7 +272,7 @@ class Runner {
     }
     if (!SettleStick(t, sum)) return false;
     if (t < T - Tol(T)) {
-      solver_->ReInit(t, y_.get(), &stats_);
+      solver_->ReInit(t, z_.data(), &stats_);
       SetRootDirections();
     }
     return true;
@@ -288,15 +281,15 @@ class Runner {
   /// Sampled-data controller: τ held until the next sample, Ŵ ← Ŵ + T_s·Ŵ̇ (forward Euler).
   void TakeSample(double t) {
     std::array<double, 2 * control::kMaxNeurons> xdot{};
-    const LoopSample smp = loop_.CalcSample(t, y_.data(), seg_, xdot.data());
+    const LoopSample smp = loop_.CalcSample(t, z_.data(), seg_, xdot.data());
     seg_.tau_held = smp.control.tau;
-    double* x = y_.data() + 4;
+    double* x = z_.data() + 4;
     for (int i = 0; i < n_ - 4; ++i) x[i] += opt_.Ts * xdot[i];
     while (static_cast<double>(sample_next_) * opt_.Ts <= t + Tol(t)) ++sample_next_;
   }
 
   void Record(double t_grid, double t, Trajectory* traj) const {
-    const double* z = y_.data();
+    const double* z = z_.data();
     LoopSample smp = loop_.CalcSample(t, z, seg_, nullptr);
     if (loop_.sampled()) smp.control.tau = seg_.tau_held;
     traj->t.push_back(t_grid);
@@ -321,9 +314,8 @@ class Runner {
   const ClosedLoop& loop_;
   const SimOptions& opt_;
   int n_;
-  SunContext ctx_;
-  SerialVector y_;
-  std::unique_ptr<CvodeSolver> solver_;
+  std::vector<double> z_;
+  std::unique_ptr<Integrator> solver_;
   SegmentState seg_;
   std::vector<int> root_channel_;
   std::array<double, kNumChannels> unlock_at_{};

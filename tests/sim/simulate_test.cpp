@@ -105,8 +105,8 @@ TEST(Simulate, EnergyConservedForUnforcedFrictionlessArm) {
   SimOptions opt;
   opt.t_final = 5.0;
   opt.dt_out = 0.01;
-  opt.cvode.rtol = 1e-11;
-  opt.cvode.atol = 1e-12;
+  opt.solver.rtol = 1e-11;
+  opt.solver.atol = 1e-12;
   const SimulationResult r = Simulate(sc, zero, opt);
   ASSERT_TRUE(r.summary.ok) << r.summary.message;
   const plant::Masses m{0.8, 2.3};
@@ -264,7 +264,7 @@ TEST(Simulate, SameSeedSameBytesOtherSeedOtherBytes) {
 TEST(Simulate, InvalidOptionsThrow) {
   const exp::RunSetup setup = MakeSetup("nnbsmc", {});
   SimOptions bad = setup.sim;
-  bad.cvode.rtol = 0.0;
+  bad.solver.rtol = 0.0;
   EXPECT_THROW(Simulate(setup.scenario, *setup.controller, bad), std::invalid_argument);
   bad = setup.sim;
   bad.t_final = -1.0;

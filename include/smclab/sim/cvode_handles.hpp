@@ -66,7 +66,7 @@ class SerialVector {
 /// CVODE reports is captured (not printed) and available through last_error().
 class CvodeSolver {
  public:
-  CvodeSolver(SUNContext ctx, const CvodeOptions& options, CVRhsFn rhs, void* user_data, double t0,
+  CvodeSolver(SUNContext ctx, const SolverOptions& options, CVRhsFn rhs, void* user_data, double t0,
               N_Vector y0, int num_roots, CVRootFn roots);
   ~CvodeSolver();
   CvodeSolver(const CvodeSolver&) = delete;
@@ -76,7 +76,7 @@ class CvodeSolver {
   int Advance(double tout, N_Vector y, double* t_reached);
   void SetStopTime(double t_stop);
   void SetRootDirection(int* dirs);
-  void GetRootInfo(int* found);
+  void GetRootInfo(int* found) const;
   /// Adds the counters since the last (re)initialisation into *total, then re-initialises.
   void ReInit(double t0, N_Vector y0, SolverStats* total);
   /// Adds the counters since the last (re)initialisation into *total.

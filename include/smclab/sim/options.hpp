@@ -6,16 +6,22 @@
 
 namespace smclab::sim {
 
-/// CVODE settings (SUNDIALS 6). BDF is solved with Newton and a dense direct linear solver with a
-/// difference-quotient Jacobian; Adams with fixed-point iteration (non-stiff).
-struct CvodeOptions {
-  enum class Method { kBdf, kAdams };
+/// Integrator settings. The production integrator is CVODE (SUNDIALS 6): BDF solved with Newton
+/// and a dense direct linear solver with a difference-quotient Jacobian, or Adams with fixed-point
+/// iteration (non-stiff). The Boost.Odeint peers run the same hybrid loop (same right-hand side,
+/// stop times and event location) so that solvers can be compared side by side (bench/):
+/// controlled Dormand-Prince 5(4) with dense output, Rosenbrock 4(3) (stiff, difference-quotient
+/// Jacobian) with dense output, and classical RK4 at the fixed step `fixed_step`.
+struct SolverOptions {
+  enum class Method { kBdf, kAdams, kDopri5, kRosenbrock4, kRk4 };
   Method method{Method::kBdf};
   double rtol{1e-6};     ///< Relative tolerance.
   double atol{1e-8};     ///< Absolute tolerance, every state.
   double max_step{0.0};  ///< Largest step [s]; 0 = no limit.
   long max_steps{5000};  ///< Largest number of steps between two outputs (CVODE's mxstep).
-  int max_order{0};      ///< 0 = CVODE's default (5 for BDF, 12 for Adams).
+  int max_order{0};      ///< 0 = CVODE's default (5 for BDF, 12 for Adams); CVODE only.
+  double fixed_step{1e-4};  ///< Step of Method::kRk4 [s]; shortened to land on stop times.
+  bool is_cvode() const { return method == Method::kBdf || method == Method::kAdams; }
   /// False with the reason (field, value, allowed) when a value is out of range.
   bool IsValid(std::string* why) const;
 };
@@ -35,7 +41,7 @@ struct SimOptions {
   Mode mode{Mode::kContinuous};
   double Ts{1e-3};     ///< Controller sample time for Mode::kSampled [s].
   double blowup{1e6};  ///< A state entry beyond ±blowup ends the run as failed.
-  CvodeOptions cvode;
+  SolverOptions solver;
   SwitchGuard guard;
   bool IsValid(std::string* why) const;
 };
@@ -44,7 +50,7 @@ void RegisterSimParams(core::ParamRegistry* registry);
 /// Throws ConfigError naming the key.
 SimOptions SimOptionsFromConfig(const core::Config& config);
 
-const char* ToString(CvodeOptions::Method method);
+const char* ToString(SolverOptions::Method method);
 const char* ToString(SimOptions::Mode mode);
 
 }  // namespace smclab::sim

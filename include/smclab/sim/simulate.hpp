@@ -15,7 +15,7 @@ struct IntegrationSummary {
   bool ok{false};
   /// "ok", "cvode-failure", "non-finite", "blow-up", "zeno", "event-budget".
   std::string status;
-  int flag{0};          ///< CVODE's last return flag.
+  int flag{0};          ///< The integrator's failure flag (CVODE's, when it failed); 0 when ok.
   std::string message;  ///< Why it failed, with the time; empty when ok.
   double t_end{0.0};    ///< Time reached [s].
   SolverStats stats;

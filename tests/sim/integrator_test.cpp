@@ -1,0 +1,152 @@
+// Every integrator behind sim::Integrator keeps the driver's contract: stop times are reached
+// exactly and not stepped across, roots are located where they are and only in the requested
+// direction, and on the closed loop the Boost.Odeint peers agree with CVODE.
+#include "smclab/sim/integrator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sim_test_util.hpp"
+#include "smclab/sim/simulate.hpp"
+
+namespace smclab::sim {
+namespace {
+
+using Method = SolverOptions::Method;
+
+/// x'' = −x from (1, 0); g = x. Downward zero crossings at π/2 + 2kπ, upward at 3π/2 + 2kπ.
+class Oscillator final : public OdeSystem {
+ public:
+  bool Rhs(double, const double* z, double* zd) override {
+    zd[0] = z[1];
+    zd[1] = -z[0];
+    ++rhs;
+    return true;
+  }
+  void Roots(double, const double* z, double* g) override { g[0] = z[0]; }
+  long rhs{0};
+};
+
+SolverOptions Options(Method m) {
+  SolverOptions o;
+  o.method = m;
+  o.rtol = 1e-10;
+  o.atol = 1e-12;
+  o.fixed_step = 1e-3;
+  o.max_steps = 100000;
+  return o;
+}
+
+class EveryMethod : public ::testing::TestWithParam<Method> {};
+
+TEST_P(EveryMethod, LocatesRootsInTheRequestedDirectionOnly) {
+  Oscillator sys;
+  const double z0[2] = {1.0, 0.0};
+  auto integ = MakeIntegrator(Options(GetParam()), &sys, 2, 1, 0.0, z0);
+  const int up = 1;
+  integ->SetRootDirection(&up);  // only upward crossings: the first is at 3π/2, not π/2
+  integ->SetStopTime(10.0);
+  double z[2];
+  double t = 0.0;
+  ASSERT_EQ(integ->Advance(10.0, z, &t), AdvanceResult::kRoot);
+  EXPECT_NEAR(t, 1.5 * std::numbers::pi, 1e-8);
+  EXPECT_NEAR(z[0], 0.0, 1e-8);
+  EXPECT_NEAR(z[1], 1.0, 1e-7);
+  int found = 0;
+  integ->GetRootInfo(&found);
+  EXPECT_EQ(found, 1);
+  SolverStats st;
+  integ->Collect(&st);
+  EXPECT_GT(st.steps, 0);
+  EXPECT_GT(st.rhs_evals, 0);
+}
+
+TEST_P(EveryMethod, StopsExactlyAtTheStopTimeAndRestarts) {
+  Oscillator sys;
+  const double z0[2] = {1.0, 0.0};
+  auto integ = MakeIntegrator(Options(GetParam()), &sys, 2, 0, 0.0, z0);
+  double z[2];
+  double t = 0.0;
+  // Two outputs before the stop time, then the stop time itself.
+  integ->SetStopTime(0.75);
+  EXPECT_EQ(integ->Advance(0.3, z, &t), AdvanceResult::kReachedOutput);
+  EXPECT_DOUBLE_EQ(t, 0.3);
+  EXPECT_NEAR(z[0], std::cos(0.3), 1e-8);
+  EXPECT_EQ(integ->Advance(0.75, z, &t), AdvanceResult::kReachedStop);
+  EXPECT_DOUBLE_EQ(t, 0.75);
+  EXPECT_NEAR(z[0], std::cos(0.75), 1e-8);
+  // A jump at the stop time: restart from a new state, as the driver does at a breakpoint.
+  const double jumped[2] = {z[0], z[1] + 1.0};
+  SolverStats st;
+  integ->ReInit(0.75, jumped, &st);
+  EXPECT_EQ(st.restarts, 1);
+  integ->SetStopTime(1.0);
+  EXPECT_EQ(integ->Advance(1.0, z, &t), AdvanceResult::kReachedStop);
+  // Exact solution from (x, v) at 0.75 over 0.25 s.
+  const double x = jumped[0] * std::cos(0.25) + jumped[1] * std::sin(0.25);
+  EXPECT_NEAR(z[0], x, 1e-8);
+}
+
+TEST_P(EveryMethod, StepBudgetIsAFailureWithAReason) {
+  Oscillator sys;
+  const double z0[2] = {1.0, 0.0};
+  SolverOptions o = Options(GetParam());
+  o.max_steps = 3;
+  auto integ = MakeIntegrator(o, &sys, 2, 0, 0.0, z0);
+  integ->SetStopTime(100.0);
+  double z[2];
+  double t = 0.0;
+  ASSERT_EQ(integ->Advance(100.0, z, &t), AdvanceResult::kFailure);
+  EXPECT_FALSE(integ->failure().head.empty());
+  EXPECT_LT(t, 100.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllMethods, EveryMethod,
+                         ::testing::Values(Method::kBdf, Method::kAdams, Method::kDopri5,
+                                           Method::kRosenbrock4, Method::kRk4),
+                         [](const ::testing::TestParamInfo<Method>& i) {
+                           return std::string(ToString(i.param));
+                         });
+
+// --- on the closed loop: the peers reproduce CVODE's trajectory -----------------------------
+
+class PeerAgrees : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PeerAgrees, WithCvodeOnThePaperScenarioSmoothAndWithEvents) {
+  for (const std::string sw : {"tanh", "sign"}) {
+    const std::vector<std::string> common = {"controller.switching=" + sw, "sim.T=2",
+                                             "solver.rtol=1e-9", "solver.atol=1e-11",
+                                             "solver.h=2e-5", "solver.max_steps=1000000"};
+    auto with = [&](const std::string& m) {
+      std::vector<std::string> sets = common;
+      sets.push_back("solver.method=" + m);
+      const exp::RunSetup setup = smclab::testing::MakeSetup("nnbtsmc", sets);
+      return Simulate(setup.scenario, *setup.controller, setup.sim);
+    };
+    const SimulationResult ref = with("bdf");
+    const SimulationResult peer = with(GetParam());
+    ASSERT_TRUE(ref.summary.ok) << ref.summary.message;
+    ASSERT_TRUE(peer.summary.ok) << peer.summary.message;
+    ASSERT_EQ(ref.trajectory.size(), peer.trajectory.size());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < ref.trajectory.size(); ++k) {
+      worst = std::max(worst, (ref.trajectory.q[k] - peer.trajectory.q[k]).cwiseAbs().maxCoeff());
+    }
+    // Events are located by each method to its own time tolerance; the trajectories agree to
+    // far better than the tracking errors (1e-2 rad) the metrics report.
+    EXPECT_LT(worst, sw == "tanh" ? 1e-6 : 1e-5) << sw << ": max |Δq| = " << worst;
+    if (sw == "sign") {
+      EXPECT_GT(peer.summary.stats.events, 100);
+      EXPECT_NEAR(static_cast<double>(peer.summary.stats.events),
+                  static_cast<double>(ref.summary.stats.events),
+                  0.02 * static_cast<double>(ref.summary.stats.events));
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Peers, PeerAgrees, ::testing::Values("adams", "dopri5", "rosenbrock4", "rk4"));
+
+}  // namespace
+}  // namespace smclab::sim
