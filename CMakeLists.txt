@@ -55,14 +55,16 @@ smclab_module(tune
   SOURCES src/tune/ga.cpp src/tune/refine.cpp
   DEPS smclab_metrics NLopt::nlopt Threads::Threads)
 smclab_module(exp
-  SOURCES src/exp/run.cpp src/exp/tuning.cpp src/exp/reproduce.cpp
+  SOURCES src/exp/run.cpp src/exp/tuning.cpp src/exp/reproduce.cpp src/exp/workprec.cpp
+          src/exp/bench.cpp
   DEPS smclab_tune nlohmann_json::nlohmann_json)
 
 # The library users link: every module.
 add_library(smclab INTERFACE)
 target_link_libraries(smclab INTERFACE smclab_exp)
 
-add_executable(smclab_cli src/cli/main.cpp src/cli/tune_command.cpp src/cli/reproduce_command.cpp)
+add_executable(smclab_cli src/cli/main.cpp src/cli/tune_command.cpp src/cli/reproduce_command.cpp
+                          src/cli/workprec_command.cpp src/cli/bench_command.cpp)
 set_target_properties(smclab_cli PROPERTIES OUTPUT_NAME smclab)
 target_link_libraries(smclab_cli PRIVATE smclab)
 

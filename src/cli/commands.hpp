@@ -14,4 +14,10 @@ int TuneCommand(int argc, char** argv);
 /// smclab reproduce: Table 3, Figures 3-9 and the report.
 int ReproduceCommand(int argc, char** argv);
 
+/// smclab workprec: work-precision diagram of the integrators.
+int WorkPrecCommand(int argc, char** argv);
+
+/// smclab bench: the controller benchmark over a scenario matrix.
+int BenchCommand(int argc, char** argv);
+
 }  // namespace smclab::cli

@@ -33,6 +33,8 @@ const char* kUsage =
     "  simulate   run one closed-loop simulation, write timeseries.csv and metrics.json\n"
     "  tune       tune a controller's gains: genetic algorithm, then NLopt refinement\n"
     "  reproduce  the paper's Table 3 and Figures 3-9 side by side with ours, and a report\n"
+    "  bench      the controller benchmark: presets and tuned gains over a scenario matrix\n"
+    "  workprec   work-precision diagram of the integrators (CVODE and Boost.Odeint peers)\n"
     "  list       list the controller presets and their defaults\n"
     "\n"
     "  smclab <command> --help   options of a command\n"
@@ -183,8 +185,10 @@ int main(int argc, char** argv) {
     if (cmd == "list") return List(argc - 1, argv + 1);
     if (cmd == "tune") return smclab::cli::TuneCommand(argc - 1, argv + 1);
     if (cmd == "reproduce") return smclab::cli::ReproduceCommand(argc - 1, argv + 1);
+    if (cmd == "bench") return smclab::cli::BenchCommand(argc - 1, argv + 1);
+    if (cmd == "workprec") return smclab::cli::WorkPrecCommand(argc - 1, argv + 1);
     std::cerr << "smclab: error: unknown command '" << cmd
-              << "' (one of simulate, tune, reproduce, list; smclab --help)\n";
+              << "' (one of simulate, tune, reproduce, bench, workprec, list; smclab --help)\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "smclab: internal error: " << e.what() << "\n";

@@ -145,7 +145,7 @@ void Retune(const std::string& self, const std::string& gains, const std::string
 
 std::vector<RowSpec> LoadRows(const std::string& rows_csv, const std::string& paper_csv) {
   std::map<std::string, std::pair<double, double>> paper;
-  {
+  if (!paper_csv.empty()) {
     // First column is text, so not core::ReadNumericCsv.
     std::ifstream pin(paper_csv);
     if (!pin) throw core::InputError("table '" + paper_csv + "': cannot be opened for reading");

@@ -361,15 +361,25 @@ struct Dopri5Policy {
   Stepper s;
 };
 
+/// Boost 1.74's rosenbrock4 coefficients have d4 = +0.0362; the method's (Hairer & Wanner's
+/// RODAS4 set, as in Numerical Recipes' StepperRoss and KPP) is d4 = −0.0362. d_i only weighs
+/// ∂f/∂t, so autonomous systems are unaffected, but on ours (the reference and the disturbance
+/// depend on t) the sign error made the method first order: measured on x'' = −x + sin t, the
+/// error fell 10x per 100x more steps; with the corrected sign it is fourth order again (tested
+/// in tests/sim/integrator_test.cpp). The derived member hides the base's d4.
+struct CorrectedRosenbrockCoefficients : odeint::default_rosenbrock_coefficients<double> {
+  const double d4{-0.3620000000000023e-01};
+};
+
 /// Rosenbrock 4(3) (L-stable, linearly implicit), difference-quotient Jacobian, dense output.
 struct Rosenbrock4Policy {
   using State = ublas::vector<double>;
-  using Stepper =
-      odeint::rosenbrock4_dense_output<odeint::rosenbrock4_controller<odeint::rosenbrock4<double>>>;
+  using Method = odeint::rosenbrock4<double, CorrectedRosenbrockCoefficients>;
+  using Stepper = odeint::rosenbrock4_dense_output<odeint::rosenbrock4_controller<Method>>;
   static constexpr const char* kName = "rosenbrock4";
   static constexpr double kFirstStep = 1e-5;
   explicit Rosenbrock4Policy(const SolverOptions& o)
-      : s(odeint::make_dense_output<odeint::rosenbrock4<double>>(o.atol, o.rtol)) {}
+      : s(odeint::rosenbrock4_controller<Method>(o.atol, o.rtol)) {}
   template <class F>
   void Init(const State& x, double t0, double dt0, F) {
     s.initialize(x, t0, dt0);

@@ -89,6 +89,38 @@ TEST_P(EveryMethod, StopsExactlyAtTheStopTimeAndRestarts) {
   EXPECT_NEAR(z[0], x, 1e-8);
 }
 
+/// x'' = −x + sin t from (1, 0): x = cos t + (sin t − t cos t)/2. Non-autonomous, so ∂f/∂t
+/// matters (Boost 1.74's rosenbrock4 has the wrong sign on it; see integrator_odeint.cpp).
+class ForcedOscillator final : public OdeSystem {
+ public:
+  bool Rhs(double t, const double* z, double* zd) override {
+    zd[0] = z[1];
+    zd[1] = -z[0] + std::sin(t);
+    return true;
+  }
+  void Roots(double, const double*, double*) override {}
+};
+
+TEST_P(EveryMethod, NonAutonomousErrorFollowsTheTolerance) {
+  ForcedOscillator sys;
+  const double z0[2] = {1.0, 0.0};
+  SolverOptions o = Options(GetParam());
+  o.rtol = 1e-8;
+  o.atol = 1e-10;
+  auto integ = MakeIntegrator(o, &sys, 2, 0, 0.0, z0);
+  integ->SetStopTime(10.0);
+  double z[2];
+  double t = 0.0;
+  double worst = 0.0;
+  for (int k = 1; k <= 100; ++k) {
+    ASSERT_NE(integ->Advance(0.1 * k, z, &t), AdvanceResult::kFailure);
+    worst = std::max(worst, std::abs(z[0] - (std::cos(t) + (std::sin(t) - t * std::cos(t)) / 2)));
+  }
+  // Global error within a few hundred tolerances over 10 s (with d4's sign wrong, rosenbrock4's
+  // was 1.2e-4 here).
+  EXPECT_LT(worst, 1e-6) << ToString(GetParam());
+}
+
 TEST_P(EveryMethod, StepBudgetIsAFailureWithAReason) {
   Oscillator sys;
   const double z0[2] = {1.0, 0.0};

@@ -18,7 +18,8 @@ struct RowSpec {
   double paper2{std::numeric_limits<double>::quiet_NaN()};
 };
 
-/// Reads the rows and the paper's Table 3 values. Throws core::InputError naming file and line.
+/// Reads the rows (name,preset,gains,sets,what) and, unless paper_csv is empty, the paper's
+/// Table 3 values. Throws core::InputError naming file and line.
 std::vector<RowSpec> LoadRows(const std::string& rows_csv, const std::string& paper_csv);
 
 struct ReproduceOptions {

@@ -1,0 +1,61 @@
+#!/usr/bin/python3
+"""Pareto plot of the controller benchmark: mean RMS over the links against chattering (TV/s),
+one point per configuration x switching option, the Pareto front joined.
+
+usage: experiments/plot_bench.py OUT_DIR
+
+Reads OUT_DIR/bench.csv written by `smclab bench`; writes OUT_DIR/pareto.png atomically.
+Deterministic: no dates in the file. Needs Debian's python3-matplotlib and python3-numpy.
+"""
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+MARK = {"exact": "o", "smooth": "s", "sat": "D", "sampled": "^", "none": "x"}
+
+
+def main(out):
+    with open(os.path.join(out, "bench.csv"), newline="") as f:
+        rows = [r for r in csv.DictReader(f) if int(r["failed"]) < int(r["runs"])]
+    fig, ax = plt.subplots(figsize=(10, 6.5))
+    names = sorted({r["config"] for r in rows})
+    cmap = plt.get_cmap("tab10" if len(names) <= 10 else "tab20")
+    color = {n: cmap(i % cmap.N) for i, n in enumerate(names)}
+    for r in rows:
+        x = float(r["tv"])
+        y = 0.5 * (float(r["rms1"]) + float(r["rms2"]))
+        ax.scatter(x, y, marker=MARK.get(r["switching"], "o"), color=color[r["config"]], s=46,
+                   zorder=3)
+        ax.annotate(f'{r["config"]} ({r["switching"]})', (x, y), fontsize=6.5,
+                    xytext=(4, 3), textcoords="offset points")
+    front = sorted(((float(r["tv"]), 0.5 * (float(r["rms1"]) + float(r["rms2"])))
+                    for r in rows if r["pareto"] == "1"))
+    if front:
+        ax.plot([p[0] for p in front], [p[1] for p in front], "k--", lw=0.8, zorder=2,
+                label="Pareto front")
+    for sw, m in MARK.items():
+        if any(r["switching"] == sw for r in rows):
+            ax.scatter([], [], marker=m, color="gray", label=sw)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("chattering: total variation of tau per second, links summed [N m/s]")
+    ax.set_ylabel("tracking: RMS error, mean of the links [rad]")
+    ax.set_title("Controller benchmark: tracking against chattering (lower left is better)")
+    ax.grid(True, which="both", lw=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    final = os.path.join(out, "pareto.png")
+    tmp = final + f".tmp.{os.getpid()}.png"
+    fig.savefig(tmp, dpi=110, metadata={"Software": None})
+    os.replace(tmp, final)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])

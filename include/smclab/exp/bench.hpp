@@ -1,0 +1,81 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace smclab::exp {
+
+/// The controller benchmark (README "Controller benchmark"): every configuration of a suite
+/// (data/bench_suite.csv: presets and tuned gains) over a scenario matrix
+///   noise seeds × mass profiles × switching options,
+/// scored on tracking (RMS per link), chattering (TV/s, HF energy ratio, sgn(s) flips/s), effort,
+/// settling time and solver cost (steps, RHS evaluations, events). Deterministic: the outputs
+/// depend on the suite, the matrix and --set only, never on the thread or rank count.
+struct BenchSpec {
+  std::string suite{"data/bench_suite.csv"};
+  std::vector<std::string> only;  ///< Configuration names to keep; empty = all.
+  int seeds{3};
+  std::uint64_t first_seed{3001};  ///< Held out from tuning (training 1, held-out 1001-1010).
+  /// constant | payload (the default table) | heavy (data/mass_profile_heavy.csv) | sinusoid.
+  std::vector<std::string> profiles{"constant", "payload", "heavy", "sinusoid"};
+  /// How the robust term's sign is treated: exact (event-located sign) | smooth (tanh, the
+  /// configuration's controller.eps) | sat | sampled (exact sign, sampled-data controller at
+  /// 1 ms with zero-order hold). A configuration without a robust term runs "none" once in
+  /// place of exact/smooth/sat.
+  std::vector<std::string> switching{"exact", "smooth", "sampled"};
+  std::vector<std::string> sets;  ///< key=value for every run (e.g. sim.T=5).
+  int threads{1};
+  std::function<void(const std::string&)> progress;
+};
+
+/// One run of the matrix.
+struct BenchRun {
+  std::string config, preset, switching, profile;
+  std::uint64_t seed{0};
+  bool ok{false};
+  std::string status;
+  double rms[2]{}, rms_window[2]{}, tv[2]{}, hf[2]{}, flips[2]{}, settle[2]{}, peak[2]{};
+  double effort{0.0};
+  long steps{0}, rhs{0}, events{0};
+};
+
+/// One configuration × switching option, over seeds × profiles (failed runs are counted and left
+/// out of the means).
+struct BenchSummary {
+  std::string config, switching, what;
+  int runs{0}, failed{0};
+  double rms[2]{}, rms_sd[2]{}, rms_worst_profile{0.0};
+  double tv{0.0};  ///< Mean over runs of TV/s summed over both links [N·m/s].
+  double hf{0.0}, flips{0.0}, effort{0.0}, settle{0.0}, peak{0.0};
+  double steps{0.0}, rhs{0.0}, events{0.0};
+  bool pareto{false};  ///< Not dominated in (mean RMS over links, TV/s).
+};
+
+struct BenchResult {
+  std::vector<BenchRun> runs;  ///< In matrix order: config, switching, profile, seed.
+  std::vector<BenchSummary> summary;
+};
+
+/// The runs of the matrix in order, each as (config name, preset, gains file, sets), for
+/// distributing the work (MPI) and for --dry-run.
+struct BenchTask {
+  std::string config, preset, gains, switching, profile, what;
+  std::uint64_t seed{0};
+  std::vector<std::string> sets;
+};
+/// Throws ConfigError/InputError (bad suite, name, profile, option or key) before any run.
+std::vector<BenchTask> PlanBench(const BenchSpec& spec);
+BenchRun RunBenchTask(const BenchTask& task);
+BenchResult Summarize(const std::vector<BenchTask>& tasks, std::vector<BenchRun> runs);
+
+BenchResult RunBench(const BenchSpec& spec);
+
+/// bench_runs.csv (every run), bench.csv (the summary), bench.md and, with plots, pareto.png
+/// via experiments/plot_bench.py; each atomically under out.
+void WriteBench(const BenchSpec& spec, const BenchResult& result, const std::string& out,
+                bool plots);
+std::string BenchMarkdown(const BenchSpec& spec, const BenchResult& result);
+
+}  // namespace smclab::exp

@@ -1,0 +1,68 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "smclab/sim/trajectory.hpp"
+
+namespace smclab::exp {
+
+/// Largest |q − q_ref| over the output grid and both links [rad]; +inf when the grids differ.
+double MaxJointError(const sim::Trajectory& run, const sim::Trajectory& reference);
+
+/// A work–precision study (README "Choosing a solver"): one scenario per case, each method swept
+/// over its tolerance (rtol, with atol = rtol · atol_ratio) or, for rk4, its fixed step, and
+/// every run compared with a tight-tolerance reference run on the same output grid.
+struct WorkPrecSpec {
+  std::string controller{"nnbtsmc"};
+  /// Applied to every run of every case (e.g. sim.T=5).
+  std::vector<std::string> sets;
+  /// "smooth": tanh robust term and tanh Coulomb friction (no events at all); "events": exact
+  /// signs of the robust term and of Coulomb friction, held as modes and event-located.
+  std::vector<std::string> cases{"smooth", "events"};
+  std::vector<std::string> methods{"bdf", "adams", "dopri5", "rosenbrock4", "rk4"};
+  std::vector<double> rtols{1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
+  double atol_ratio{1e-2};
+  std::vector<double> steps{1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5, 3.125e-5};  ///< rk4's h [s]
+  /// The reference: CVODE BDF at this rtol; dopri5 at the same rtol gives the floor (how far
+  /// two independent references disagree), below which errors are not resolved.
+  double ref_rtol{1e-11};
+  int repeats{3};  ///< Timed runs per point; the median is reported.
+  std::function<void(const std::string&)> progress;
+};
+
+struct WorkPrecRow {
+  std::string case_name;
+  std::string method;
+  double tol{0.0};  ///< rtol, or h for rk4.
+  bool ok{false};
+  std::string status;
+  double err_q{0.0};    ///< MaxJointError against the reference [rad].
+  double err_rms{0.0};  ///< max over links of |RMS_i − RMS_i,ref| [rad].
+  double time_ms{0.0};  ///< Median wall time of one run (simulation only, no metrics).
+  long steps{0};
+  long rhs{0};  ///< RHS evaluations, Jacobian difference quotients included.
+  long events{0};
+};
+
+struct WorkPrecResult {
+  std::vector<WorkPrecRow> rows;
+  std::vector<std::string> cases;
+  std::vector<double> floor;  ///< Per case: MaxJointError(dopri5 reference, BDF reference).
+  std::vector<double> ref_time_ms;
+};
+
+/// Runs the study. Throws ConfigError/InputError for a bad controller, case, method or key
+/// before any run.
+WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec);
+
+/// workprec.csv, workprec.md (the fastest setting per case and accuracy target) and, with
+/// plots, workprec.png via experiments/plot_workprec.py; atomically under out.
+void WriteWorkPrecision(const WorkPrecSpec& spec, const WorkPrecResult& result,
+                        const std::string& out, bool plots);
+
+/// The markdown summary alone (also the terminal's).
+std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult& result);
+
+}  // namespace smclab::exp

@@ -1,0 +1,85 @@
+// smclab bench: the controller benchmark over a scenario matrix (seeds x mass profiles x
+// switching options), written as CSV, markdown and a Pareto plot.
+#include <boost/program_options.hpp>
+#include <iostream>
+#include <thread>
+
+#include "commands.hpp"
+#include "list_args.hpp"
+#include "smclab/core/atomic_file.hpp"
+#include "smclab/exp/bench.hpp"
+
+namespace po = boost::program_options;
+
+namespace smclab::cli {
+
+int BenchCommand(int argc, char** argv) {
+  po::options_description opts("smclab bench options");
+  exp::BenchSpec spec;
+  std::string out = "results/bench", configs, profiles = "constant,payload,heavy,sinusoid",
+              switching = "exact,smooth,sampled";
+  int threads = 0;
+  opts.add_options()("help,h", "show this help")(
+      "out,o", po::value(&out)->default_value(out), "output folder")(
+      "suite", po::value(&spec.suite)->default_value(spec.suite),
+      "configurations: CSV name,preset,gains,sets,what")(
+      "configs", po::value(&configs), "comma list of suite names to run (default: all)")(
+      "seeds", po::value(&spec.seeds)->default_value(spec.seeds), "noise seeds per scenario")(
+      "first-seed", po::value(&spec.first_seed)->default_value(spec.first_seed),
+      "first noise seed (held out from tuning)")(
+      "profiles", po::value(&profiles)->default_value(profiles),
+      "comma list: constant | payload (default table) | heavy | sinusoid")(
+      "switching", po::value(&switching)->default_value(switching),
+      "comma list: exact (event-located sign) | smooth (tanh) | sat | sampled (1 ms ZOH)")(
+      "set", po::value(&spec.sets)->composing(), "key=value for every run (e.g. sim.T=5)")(
+      "threads", po::value(&threads)->default_value(0), "threads (0 = all cores)")(
+      "no-plots", "skip pareto.png (no matplotlib needed)")("quiet,q", "print nothing on success");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "smclab bench: error: " << e.what() << " (smclab bench --help)\n";
+    return kExitBadInput;
+  }
+  if (vm.count("help")) {
+    std::cout << "usage: smclab bench [--out results/bench] [--configs A,B] [--seeds N] "
+                 "[--profiles ...] [--switching ...]\n\n"
+              << opts
+              << "\nwrites bench_runs.csv (every run), bench.csv (per configuration and "
+                 "switching option), bench.md and pareto.png under --out.\n";
+    return kExitOk;
+  }
+  if (threads < 0) {
+    std::cerr << "smclab bench: error: --threads " << threads << ": must be >= 0\n";
+    return kExitBadInput;
+  }
+  spec.threads =
+      threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : threads;
+  const bool quiet = vm.count("quiet") != 0;
+  try {
+    if (!configs.empty()) spec.only = SplitList("--configs", configs);
+    spec.profiles = SplitList("--profiles", profiles);
+    spec.switching = SplitList("--switching", switching);
+    if (!quiet) spec.progress = [](const std::string& s) { std::cout << s << std::endl; };
+    (void)exp::PlanBench(spec);  // every bad input is reported here, before anything is written
+    core::PrepareOutputDir(out);
+    const exp::BenchResult r = exp::RunBench(spec);
+    exp::WriteBench(spec, r, out, vm.count("no-plots") == 0);
+    if (!quiet) {
+      std::cout << "\n"
+                << exp::BenchMarkdown(spec, r) << "\nwrote " << out
+                << "/bench_runs.csv, bench.csv, bench.md"
+                << (vm.count("no-plots") ? "" : ", pareto.png") << "\n";
+    }
+  } catch (const std::invalid_argument& e) {  // ConfigError, InputError: bad input
+    std::cerr << "smclab bench: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "smclab bench: error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  return kExitOk;
+}
+
+}  // namespace smclab::cli

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <charconv>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "smclab/core/error.hpp"
+
+namespace smclab::cli {
+
+/// "a,b,c" -> {a, b, c}. Throws ConfigError(option, value, ...) on an empty item or list.
+inline std::vector<std::string> SplitList(const std::string& option, const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    if (item.empty()) {
+      throw core::ConfigError(option, text, "must be a comma-separated list with no empty item");
+    }
+    out.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+/// "1e-3,1e-4" -> {1e-3, 1e-4}; every item a finite number, else ConfigError naming it.
+inline std::vector<double> ParseDoubles(const std::string& option, const std::string& text) {
+  std::vector<double> out;
+  for (const std::string& item : SplitList(option, text)) {
+    double x = 0.0;
+    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), x);
+    if (ec != std::errc() || end != item.data() + item.size() || !std::isfinite(x)) {
+      throw core::ConfigError(option, item, "must be a finite number");
+    }
+    out.push_back(x);
+  }
+  return out;
+}
+
+}  // namespace smclab::cli

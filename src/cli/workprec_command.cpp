@@ -1,0 +1,76 @@
+// smclab workprec: the work-precision diagram of every integrator on the paper scenario.
+#include <boost/program_options.hpp>
+#include <iostream>
+
+#include "commands.hpp"
+#include "list_args.hpp"
+#include "smclab/core/atomic_file.hpp"
+#include "smclab/core/error.hpp"
+#include "smclab/exp/workprec.hpp"
+
+namespace po = boost::program_options;
+
+namespace smclab::cli {
+
+int WorkPrecCommand(int argc, char** argv) {
+  po::options_description opts("smclab workprec options");
+  exp::WorkPrecSpec spec;
+  std::string out = "results/workprec", cases = "smooth,events",
+              methods = "bdf,adams,dopri5,rosenbrock4,rk4", rtols = "1e-3,1e-4,1e-5,1e-6,1e-7,1e-8",
+              steps = "1e-3,5e-4,2.5e-4,1.25e-4,6.25e-5,3.125e-5";
+  opts.add_options()("help,h", "show this help")(
+      "controller,c", po::value(&spec.controller)->default_value("nnbtsmc"), "preset name")(
+      "out,o", po::value(&out)->default_value(out), "output folder")(
+      "cases", po::value(&cases)->default_value(cases),
+      "comma list: smooth (tanh robust term and Coulomb) | events (exact signs, event-located)")(
+      "methods", po::value(&methods)->default_value(methods), "comma list of solver.method values")(
+      "rtols", po::value(&rtols)->default_value(rtols), "relative tolerances (atol = rtol/100)")(
+      "steps", po::value(&steps)->default_value(steps), "rk4 fixed steps h [s]")(
+      "ref-rtol", po::value(&spec.ref_rtol)->default_value(1e-11),
+      "reference: CVODE BDF at this rtol")(
+      "repeats", po::value(&spec.repeats)->default_value(3), "timed runs per point (median)")(
+      "set", po::value(&spec.sets)->composing(), "key=value for every run (e.g. sim.T=5)")(
+      "no-plots", "skip workprec.png (no matplotlib needed)")("quiet,q", "print nothing on success");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "smclab workprec: error: " << e.what() << " (smclab workprec --help)\n";
+    return kExitBadInput;
+  }
+  if (vm.count("help")) {
+    std::cout << "usage: smclab workprec [--out results/workprec] [--cases smooth,events] "
+                 "[--methods ...]\n\n"
+              << opts << "\nwrites workprec.csv, workprec.md and workprec.png under --out.\n";
+    return kExitOk;
+  }
+  const bool quiet = vm.count("quiet") != 0;
+  try {
+    spec.cases = SplitList("--cases", cases);
+    spec.methods = SplitList("--methods", methods);
+    spec.rtols = ParseDoubles("--rtols", rtols);
+    spec.steps = ParseDoubles("--steps", steps);
+    if (!(spec.ref_rtol > 0.0 && spec.ref_rtol < 1e-6)) {
+      throw core::ConfigError("--ref-rtol", std::to_string(spec.ref_rtol), "must be in (0, 1e-6)");
+    }
+    if (!quiet) spec.progress = [](const std::string& s) { std::cout << s << std::endl; };
+    core::PrepareOutputDir(out);
+    const exp::WorkPrecResult r = exp::RunWorkPrecision(spec);
+    exp::WriteWorkPrecision(spec, r, out, vm.count("no-plots") == 0);
+    if (!quiet) {
+      std::cout << "\n" << exp::WorkPrecisionMarkdown(spec, r) << "wrote " << out
+                << "/workprec.csv, workprec.md" << (vm.count("no-plots") ? "" : ", workprec.png")
+                << "\n";
+    }
+  } catch (const std::invalid_argument& e) {  // ConfigError, InputError: bad input
+    std::cerr << "smclab workprec: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "smclab workprec: error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  return kExitOk;
+}
+
+}  // namespace smclab::cli

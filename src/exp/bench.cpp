@@ -1,0 +1,341 @@
+#include "smclab/exp/bench.hpp"
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "smclab/core/atomic_file.hpp"
+#include "smclab/core/error.hpp"
+#include "smclab/exp/reproduce.hpp"
+#include "smclab/exp/run.hpp"
+#include "smclab/tune/ga.hpp"
+
+namespace smclab::exp {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string F(const char* fmt, double x) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, fmt, x);
+  return buf;
+}
+
+/// The mass-profile axis. "payload" is the default table (our assumption; paper Fig. 3 lost).
+std::vector<std::string> ProfileSets(const std::string& p) {
+  if (p == "constant") return {"mass.profile=constant"};
+  if (p == "payload") return {"mass.profile=table", "mass.table=data/mass_profile_default.csv"};
+  if (p == "heavy") return {"mass.profile=table", "mass.table=data/mass_profile_heavy.csv"};
+  if (p == "sinusoid") return {"mass.profile=sinusoid"};
+  throw core::ConfigError("--profiles", p, "must be a list of constant, payload, heavy, sinusoid");
+}
+
+/// The switching axis, for a configuration whose robust term is `robust` (its own
+/// controller.switching). Returns the label and the settings; a configuration without a robust
+/// term has nothing to switch and runs as "none".
+std::pair<std::string, std::vector<std::string>> SwitchingSets(const std::string& option,
+                                                               const std::string& robust) {
+  const bool none = robust == "none";
+  if (option == "exact") {
+    if (none) return {"none", {}};
+    return {"exact", {"controller.switching=sign", "sim.mode=continuous"}};
+  }
+  if (option == "smooth") {
+    if (none) return {"none", {}};
+    return {"smooth", {"controller.switching=tanh", "sim.mode=continuous"}};
+  }
+  if (option == "sat") {
+    if (none) return {"none", {}};
+    return {"sat", {"controller.switching=sat", "sim.mode=continuous"}};
+  }
+  if (option == "sampled") {
+    std::vector<std::string> s = {"sim.mode=sampled", "sim.Ts=1e-3"};
+    if (!none) s.insert(s.begin(), "controller.switching=sign");
+    return {"sampled", s};
+  }
+  throw core::ConfigError("--switching", option, "must be a list of exact, smooth, sat, sampled");
+}
+
+std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+core::Config TaskConfig(const BenchTask& t) {
+  std::vector<std::string> files;
+  if (!t.gains.empty()) files.push_back(t.gains);
+  return ResolveConfig(t.preset, files, t.sets);
+}
+
+double Mean(const std::vector<double>& v) {
+  if (v.empty()) return kNaN;
+  double s = 0.0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+double Sd(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  const double m = Mean(v);
+  double s = 0.0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+}  // namespace
+
+std::vector<BenchTask> PlanBench(const BenchSpec& spec) {
+  if (spec.seeds < 1) throw core::ConfigError("--seeds", std::to_string(spec.seeds), "must be >= 1");
+  if (spec.profiles.empty()) throw core::ConfigError("--profiles", "", "must name a profile");
+  if (spec.switching.empty()) throw core::ConfigError("--switching", "", "must name an option");
+  for (const std::string& p : spec.profiles) (void)ProfileSets(p);
+  for (const std::string& s : spec.switching) (void)SwitchingSets(s, "sign");
+  const std::vector<RowSpec> rows = LoadRows(plant::ResolveDataPath(spec.suite), "");
+  std::string names;
+  for (const RowSpec& r : rows) names += (names.empty() ? "" : ", ") + r.name;
+  for (const std::string& n : spec.only) {
+    if (std::none_of(rows.begin(), rows.end(), [&](const RowSpec& r) { return r.name == n; })) {
+      throw core::ConfigError("--configs", n, "must be one of " + names);
+    }
+  }
+  std::vector<BenchTask> tasks;
+  for (const RowSpec& row : rows) {
+    if (!spec.only.empty() &&
+        std::find(spec.only.begin(), spec.only.end(), row.name) == spec.only.end()) {
+      continue;
+    }
+    std::string gains;
+    if (!row.gains.empty()) {
+      gains = plant::ResolveDataPath(row.gains);
+      if (!fs::exists(gains)) {
+        throw core::InputError("gains file '" + row.gains + "' of configuration " + row.name +
+                               " in " + spec.suite + " is missing");
+      }
+    }
+    const std::vector<std::string> base = Concat(row.sets, spec.sets);
+    BenchTask probe{row.name, row.preset, gains, "", "", row.what, 0, base};
+    const core::Config probe_config = TaskConfig(probe);
+    // Baselines (pd-gravity, computed-torque) have no robust term whatever controller.switching
+    // says; neither has an NN-SMC with switching none.
+    const std::string robust = probe_config.GetString("controller.kind") == "nn-smc"
+                                   ? probe_config.GetString("controller.switching")
+                                   : "none";
+    std::vector<std::string> done;  // options that collapse to one label run once
+    for (const std::string& option : spec.switching) {
+      const auto [label, sw_sets] = SwitchingSets(option, robust);
+      if (std::find(done.begin(), done.end(), label) != done.end()) continue;
+      done.push_back(label);
+      for (const std::string& profile : spec.profiles) {
+        for (int k = 0; k < spec.seeds; ++k) {
+          BenchTask t = probe;
+          t.switching = label;
+          t.profile = profile;
+          t.seed = spec.first_seed + static_cast<std::uint64_t>(k);
+          t.sets = Concat(Concat(Concat(base, ProfileSets(profile)), sw_sets),
+                          {"noise.seed=" + std::to_string(t.seed)});
+          if (k == 0) (void)BuildRun(TaskConfig(t));  // bad keys fail here, before any run
+          tasks.push_back(std::move(t));
+        }
+      }
+    }
+  }
+  return tasks;
+}
+
+BenchRun RunBenchTask(const BenchTask& t) {
+  const RunSetup setup = BuildRun(TaskConfig(t));
+  const RunResult r = Execute(setup);
+  BenchRun b;
+  b.config = t.config;
+  b.preset = t.preset;
+  b.switching = t.switching;
+  b.profile = t.profile;
+  b.seed = t.seed;
+  b.ok = r.sim.summary.ok && r.has_metrics;
+  b.status = r.sim.summary.status;
+  const sim::SolverStats& st = r.sim.summary.stats;
+  b.steps = st.steps;
+  b.rhs = st.rhs_evals + st.jac_rhs_evals;
+  b.events = st.events;
+  for (int i = 0; i < 2; ++i) {
+    const metrics::JointMetrics* j = b.ok ? &r.metrics.joint[i] : nullptr;
+    b.rms[i] = j ? j->rms : kNaN;
+    b.rms_window[i] = j ? j->rms_window : kNaN;
+    b.tv[i] = j ? j->tv_per_s : kNaN;
+    b.hf[i] = j ? j->hf_ratio : kNaN;
+    b.flips[i] = j ? j->switch_rate : kNaN;
+    // Never settled counts as the whole run (stated in bench.md).
+    b.settle[i] = j ? (std::isnan(j->settling_time) ? r.metrics.duration : j->settling_time) : kNaN;
+    b.peak[i] = j ? j->peak_tau : kNaN;
+  }
+  b.effort = b.ok ? r.metrics.effort : kNaN;
+  return b;
+}
+
+BenchResult Summarize(const std::vector<BenchTask>& tasks, std::vector<BenchRun> runs) {
+  BenchResult out;
+  std::map<std::pair<std::string, std::string>, std::size_t> index;
+  std::vector<std::vector<const BenchRun*>> groups;
+  out.runs = std::move(runs);
+  for (std::size_t i = 0; i < out.runs.size(); ++i) {
+    const BenchRun& r = out.runs[i];
+    const auto key = std::make_pair(r.config, r.switching);
+    auto it = index.find(key);
+    if (it == index.end()) {
+      it = index.emplace(key, groups.size()).first;
+      groups.emplace_back();
+      BenchSummary s;
+      s.config = r.config;
+      s.switching = r.switching;
+      s.what = tasks[i].what;
+      out.summary.push_back(s);
+    }
+    groups[it->second].push_back(&r);
+  }
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    BenchSummary& s = out.summary[g];
+    std::vector<double> rms[2], tv, hf, flips, effort, settle, steps, rhs, events;
+    std::map<std::string, std::vector<double>> by_profile;
+    s.peak = 0.0;
+    for (const BenchRun* r : groups[g]) {
+      ++s.runs;
+      steps.push_back(static_cast<double>(r->steps));
+      rhs.push_back(static_cast<double>(r->rhs));
+      events.push_back(static_cast<double>(r->events));
+      if (!r->ok) {
+        ++s.failed;
+        continue;
+      }
+      for (int i = 0; i < 2; ++i) rms[i].push_back(r->rms[i]);
+      tv.push_back(r->tv[0] + r->tv[1]);
+      hf.push_back(0.5 * (r->hf[0] + r->hf[1]));
+      flips.push_back(0.5 * (r->flips[0] + r->flips[1]));
+      effort.push_back(r->effort);
+      settle.push_back(0.5 * (r->settle[0] + r->settle[1]));
+      s.peak = std::max({s.peak, r->peak[0], r->peak[1]});
+      by_profile[r->profile].push_back(0.5 * (r->rms[0] + r->rms[1]));
+    }
+    for (int i = 0; i < 2; ++i) {
+      s.rms[i] = Mean(rms[i]);
+      s.rms_sd[i] = Sd(rms[i]);
+    }
+    s.rms_worst_profile = by_profile.empty() ? kNaN : 0.0;
+    for (const auto& [p, v] : by_profile) s.rms_worst_profile = std::max(s.rms_worst_profile, Mean(v));
+    s.tv = Mean(tv);
+    s.hf = Mean(hf);
+    s.flips = Mean(flips);
+    s.effort = Mean(effort);
+    s.settle = Mean(settle);
+    s.steps = Mean(steps);
+    s.rhs = Mean(rhs);
+    s.events = Mean(events);
+  }
+  // Pareto front in (mean RMS over the links, TV/s): lower is better in both.
+  for (BenchSummary& a : out.summary) {
+    if (a.failed == a.runs) continue;
+    const double ya = 0.5 * (a.rms[0] + a.rms[1]);
+    a.pareto = std::none_of(out.summary.begin(), out.summary.end(), [&](const BenchSummary& b) {
+      if (&b == &a || b.failed == b.runs) return false;
+      const double yb = 0.5 * (b.rms[0] + b.rms[1]);
+      return yb <= ya && b.tv <= a.tv && (yb < ya || b.tv < a.tv);
+    });
+  }
+  return out;
+}
+
+BenchResult RunBench(const BenchSpec& spec) {
+  const std::vector<BenchTask> tasks = PlanBench(spec);
+  std::vector<BenchRun> runs(tasks.size());
+  if (spec.progress) {
+    spec.progress(std::to_string(tasks.size()) + " runs on " + std::to_string(spec.threads) +
+                  " thread(s)");
+  }
+  tune::ParallelFor(static_cast<int>(tasks.size()), spec.threads,
+                    [&](int i) { runs[static_cast<std::size_t>(i)] = RunBenchTask(tasks[i]); });
+  return Summarize(tasks, std::move(runs));
+}
+
+std::string BenchMarkdown(const BenchSpec& spec, const BenchResult& r) {
+  std::ostringstream md;
+  std::string profiles, options;
+  for (const auto& p : spec.profiles) profiles += (profiles.empty() ? "" : ", ") + p;
+  for (const auto& s : spec.switching) options += (options.empty() ? "" : ", ") + s;
+  md << "# Controller benchmark\n\n"
+     << "Matrix: " << spec.seeds << " noise seed(s) from " << spec.first_seed << " x profiles ("
+     << profiles << ") x switching (" << options << ")";
+  if (!spec.sets.empty()) {
+    md << "; settings:";
+    for (const auto& s : spec.sets) md << " " << s;
+  }
+  md << ".\nMeans over the runs that completed (failures counted, left out). RMS: whole run "
+        "(the paper's). TV/s: total variation of tau per second, both links summed, after the "
+        "transient. HF: share of tau's energy above the metrics cut-off, mean of the links. "
+        "flips/s: sign changes of s on the output grid. Settling: mean of the links; a link "
+        "that never settles counts as the whole run. Solver cost: steps and RHS evaluations "
+        "(Jacobian difference quotients included) per run. P: on the Pareto front of (mean "
+        "RMS, TV/s).\n\n"
+     << "| configuration | switching | ok/runs | RMS1 [rad] | RMS2 [rad] | worst profile "
+        "[rad] | TV/s [N·m/s] | HF | flips/s | effort | settling [s] | peak tau [N·m] | steps | "
+        "RHS | events | P |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const BenchSummary& s : r.summary) {
+    md << "| " << s.config << " | " << s.switching << " | " << (s.runs - s.failed) << "/"
+       << s.runs << " | " << F("%.4g", s.rms[0]) << " ± " << F("%.2g", s.rms_sd[0]) << " | "
+       << F("%.4g", s.rms[1]) << " ± " << F("%.2g", s.rms_sd[1]) << " | "
+       << F("%.4g", s.rms_worst_profile) << " | " << F("%.4g", s.tv) << " | " << F("%.3g", s.hf)
+       << " | " << F("%.3g", s.flips) << " | " << F("%.3g", s.effort) << " | "
+       << F("%.3g", s.settle) << " | " << F("%.3g", s.peak) << " | " << F("%.0f", s.steps)
+       << " | " << F("%.0f", s.rhs) << " | " << F("%.0f", s.events) << " | "
+       << (s.pareto ? "P" : "") << " |\n";
+  }
+  return md.str();
+}
+
+void WriteBench(const BenchSpec& spec, const BenchResult& r, const std::string& out, bool plots) {
+  core::PrepareOutputDir(out);
+  std::ostringstream runs;
+  runs << "config,preset,switching,profile,seed,ok,status,rms1,rms2,rms_window1,rms_window2,"
+          "tv1,tv2,hf1,hf2,flips1,flips2,settle1,settle2,peak1,peak2,effort,steps,rhs,events\n";
+  const char* f = "%.9g";
+  for (const BenchRun& b : r.runs) {
+    runs << b.config << ',' << b.preset << ',' << b.switching << ',' << b.profile << ','
+         << b.seed << ',' << (b.ok ? 1 : 0) << ',' << b.status;
+    for (const double* v : {b.rms, b.rms_window, b.tv, b.hf, b.flips, b.settle, b.peak}) {
+      runs << ',' << F(f, v[0]) << ',' << F(f, v[1]);
+    }
+    runs << ',' << F(f, b.effort) << ',' << b.steps << ',' << b.rhs << ',' << b.events << '\n';
+  }
+  std::ostringstream sum;
+  sum << "config,switching,runs,failed,rms1,rms1_sd,rms2,rms2_sd,rms_worst_profile,tv,hf,flips,"
+         "effort,settle,peak,steps,rhs,events,pareto\n";
+  for (const BenchSummary& s : r.summary) {
+    sum << s.config << ',' << s.switching << ',' << s.runs << ',' << s.failed;
+    for (double v : {s.rms[0], s.rms_sd[0], s.rms[1], s.rms_sd[1], s.rms_worst_profile, s.tv, s.hf,
+                     s.flips, s.effort, s.settle, s.peak, s.steps, s.rhs, s.events}) {
+      sum << ',' << F(f, v);
+    }
+    sum << ',' << (s.pareto ? 1 : 0) << '\n';
+  }
+  core::WriteFileAtomic(out + "/bench_runs.csv", runs.str());
+  core::WriteFileAtomic(out + "/bench.csv", sum.str());
+  core::WriteFileAtomic(out + "/bench.md", BenchMarkdown(spec, r));
+  if (plots) {
+    const std::string script = std::string(SMCLAB_SOURCE_DIR) + "/experiments/plot_bench.py";
+    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out + "' >/dev/null";
+    const int status = std::system(cmd.c_str());
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      throw std::runtime_error("plotting failed: " + cmd +
+                               " (needs python3-matplotlib; --no-plots skips the figure)");
+    }
+  }
+}
+
+}  // namespace smclab::exp

@@ -1,0 +1,244 @@
+#include "smclab/exp/workprec.hpp"
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "smclab/core/atomic_file.hpp"
+#include "smclab/core/error.hpp"
+#include "smclab/exp/run.hpp"
+
+namespace smclab::exp {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string G(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+std::string E(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+std::vector<std::string> CaseSets(const std::string& c) {
+  if (c == "smooth") return {"controller.switching=tanh", "plant.coulomb=tanh"};
+  if (c == "events") return {"controller.switching=sign", "plant.coulomb=sign"};
+  throw core::ConfigError("--cases", c, "must be a list of smooth, events");
+}
+
+bool IsMethod(const std::string& m) {
+  return m == "bdf" || m == "adams" || m == "dopri5" || m == "rosenbrock4" || m == "rk4";
+}
+
+struct Timed {
+  sim::SimulationResult result;
+  double time_ms{0.0};
+};
+
+Timed RunTimed(const RunSetup& setup, int repeats) {
+  Timed out;
+  std::vector<double> times;
+  for (int r = 0; r < std::max(1, repeats); ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sim::SimulationResult res = sim::Simulate(setup.scenario, *setup.controller, setup.sim);
+    times.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    if (r == 0) out.result = std::move(res);
+  }
+  std::sort(times.begin(), times.end());
+  out.time_ms = times[times.size() / 2];
+  return out;
+}
+
+std::vector<std::string> Join(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+Vec2 RmsOf(const RunSetup& setup, const sim::Trajectory& traj) {
+  if (traj.size() < 2) return Vec2::Constant(kInf);
+  const metrics::Metrics m = metrics::ComputeMetrics(traj, setup.metrics);
+  return Vec2(m.joint[0].rms, m.joint[1].rms);
+}
+
+}  // namespace
+
+double MaxJointError(const sim::Trajectory& run, const sim::Trajectory& ref) {
+  if (run.size() != ref.size()) return kInf;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < ref.size(); ++k) {
+    const double e = (run.q[k] - ref.q[k]).cwiseAbs().maxCoeff();
+    if (!std::isfinite(e)) return kInf;
+    worst = std::max(worst, e);
+  }
+  return worst;
+}
+
+WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
+  // Validate everything before the first run.
+  for (const std::string& m : spec.methods) {
+    if (!IsMethod(m)) {
+      throw core::ConfigError("--methods", m,
+                              "must be a list of bdf, adams, dopri5, rosenbrock4, rk4");
+    }
+  }
+  for (double r : spec.rtols) {
+    if (!(r > 0.0 && r < 1.0)) throw core::ConfigError("--rtols", G(r), "each must be in (0, 1)");
+  }
+  for (double h : spec.steps) {
+    if (!(h > 0.0 && h < 1.0)) throw core::ConfigError("--steps", G(h), "each must be in (0, 1) s");
+  }
+  if (spec.repeats < 1) {
+    throw core::ConfigError("--repeats", std::to_string(spec.repeats), "must be >= 1");
+  }
+  const std::vector<std::string> common = Join(spec.sets, {"solver.max_steps=1000000"});
+  for (const std::string& c : spec.cases) {
+    (void)BuildRun(ResolveConfig(spec.controller, {}, Join(CaseSets(c), common)));
+  }
+
+  WorkPrecResult out;
+  for (const std::string& c : spec.cases) {
+    const std::vector<std::string> base = Join(CaseSets(c), common);
+    auto setup_for = [&](const std::vector<std::string>& extra) {
+      return BuildRun(ResolveConfig(spec.controller, {}, Join(base, extra)));
+    };
+    const std::string rt = "solver.rtol=" + G(spec.ref_rtol);
+    const std::string at = "solver.atol=" + G(spec.ref_rtol * spec.atol_ratio);
+    if (spec.progress) spec.progress(c + ": reference runs (bdf and dopri5 at rtol " + G(spec.ref_rtol) + ")");
+    const RunSetup ref_setup = setup_for({"solver.method=bdf", rt, at});
+    const Timed ref = RunTimed(ref_setup, 1);
+    if (!ref.result.summary.ok) {
+      throw std::runtime_error("work-precision reference run (" + c +
+                               ", bdf) failed: " + ref.result.summary.message);
+    }
+    const RunSetup chk_setup = setup_for({"solver.method=dopri5", rt, at});
+    const Timed chk = RunTimed(chk_setup, 1);
+    const double floor = chk.result.summary.ok
+                             ? MaxJointError(chk.result.trajectory, ref.result.trajectory)
+                             : kInf;
+    out.cases.push_back(c);
+    out.floor.push_back(floor);
+    out.ref_time_ms.push_back(ref.time_ms);
+    const Vec2 rms_ref = RmsOf(ref_setup, ref.result.trajectory);
+
+    for (const std::string& m : spec.methods) {
+      const bool fixed = m == "rk4";
+      for (double tol : fixed ? spec.steps : spec.rtols) {
+        std::vector<std::string> extra = {"solver.method=" + m};
+        if (fixed) {
+          extra.push_back("solver.h=" + G(tol));
+        } else {
+          extra.push_back("solver.rtol=" + G(tol));
+          extra.push_back("solver.atol=" + G(tol * spec.atol_ratio));
+        }
+        const RunSetup setup = setup_for(extra);
+        const Timed run = RunTimed(setup, spec.repeats);
+        WorkPrecRow row;
+        row.case_name = c;
+        row.method = m;
+        row.tol = tol;
+        const sim::IntegrationSummary& s = run.result.summary;
+        row.ok = s.ok;
+        row.status = s.status;
+        row.err_q = s.ok ? MaxJointError(run.result.trajectory, ref.result.trajectory) : kInf;
+        row.err_rms =
+            s.ok ? (RmsOf(setup, run.result.trajectory) - rms_ref).cwiseAbs().maxCoeff() : kInf;
+        row.time_ms = run.time_ms;
+        row.steps = s.stats.steps;
+        row.rhs = s.stats.rhs_evals + s.stats.jac_rhs_evals;
+        row.events = s.stats.events;
+        if (spec.progress) {
+          spec.progress(c + " " + m + (fixed ? " h=" : " rtol=") + G(tol) + ": err " +
+                        E(row.err_q) + " rad, " + E(row.time_ms) + " ms" +
+                        (s.ok ? "" : " (" + s.status + ")"));
+        }
+        out.rows.push_back(row);
+      }
+    }
+  }
+  return out;
+}
+
+std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult& r) {
+  std::ostringstream md;
+  md << "# Work-precision: " << spec.controller << "\n\n"
+     << "Error: largest |q - q_ref| over the output grid and both links, against CVODE BDF at "
+        "rtol "
+     << G(spec.ref_rtol) << " (atol = rtol * " << G(spec.atol_ratio)
+     << "). Cost: median wall time of " << spec.repeats
+     << " runs (simulation only) and right-hand-side evaluations (Jacobian difference "
+        "quotients included). rk4's tolerance column is its fixed step h [s].\n\n";
+  for (std::size_t ci = 0; ci < r.cases.size(); ++ci) {
+    const std::string& c = r.cases[ci];
+    md << "## " << c << "\n\n"
+       << "Reference floor (dopri5 vs BDF, both at rtol " << G(spec.ref_rtol)
+       << "): " << E(r.floor[ci]) << " rad; errors below it are not resolved.\n\n"
+       << "Fastest setting per accuracy target:\n\n"
+       << "| target max error [rad] | method | rtol or h | error [rad] | time [ms] | RHS evals |\n"
+       << "|---|---|---|---|---|---|\n";
+    for (double target : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6}) {
+      const WorkPrecRow* best = nullptr;
+      for (const WorkPrecRow& row : r.rows) {
+        if (row.case_name != c || !row.ok || !(row.err_q <= target)) continue;
+        if (best == nullptr || row.time_ms < best->time_ms) best = &row;
+      }
+      md << "| " << E(target) << " | ";
+      if (best == nullptr) {
+        md << "none reached it | | | | |\n";
+      } else {
+        md << best->method << " | " << G(best->tol) << " | " << E(best->err_q) << " | "
+           << E(best->time_ms) << " | " << best->rhs << " |\n";
+      }
+    }
+    md << "\nEvery point:\n\n"
+       << "| method | rtol or h | status | error [rad] | RMS error [rad] | time [ms] | steps | "
+          "RHS evals | events |\n"
+       << "|---|---|---|---|---|---|---|---|---|\n";
+    for (const WorkPrecRow& row : r.rows) {
+      if (row.case_name != c) continue;
+      md << "| " << row.method << " | " << G(row.tol) << " | " << row.status << " | "
+         << E(row.err_q) << " | " << E(row.err_rms) << " | " << E(row.time_ms) << " | "
+         << row.steps << " | " << row.rhs << " | " << row.events << " |\n";
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
+void WriteWorkPrecision(const WorkPrecSpec& spec, const WorkPrecResult& r, const std::string& out,
+                        bool plots) {
+  core::PrepareOutputDir(out);
+  std::ostringstream csv;
+  csv << "case,method,tol,ok,status,err_q,err_rms,time_ms,steps,rhs,events,floor\n";
+  for (const WorkPrecRow& row : r.rows) {
+    const auto ci = static_cast<std::size_t>(
+        std::find(r.cases.begin(), r.cases.end(), row.case_name) - r.cases.begin());
+    csv << row.case_name << ',' << row.method << ',' << G(row.tol) << ',' << (row.ok ? 1 : 0)
+        << ',' << row.status << ',' << G(row.err_q) << ',' << G(row.err_rms) << ','
+        << G(row.time_ms) << ',' << row.steps << ',' << row.rhs << ',' << row.events << ','
+        << G(r.floor[ci]) << '\n';
+  }
+  core::WriteFileAtomic(out + "/workprec.csv", csv.str());
+  core::WriteFileAtomic(out + "/workprec.md", WorkPrecisionMarkdown(spec, r));
+  if (plots) {
+    const std::string script = std::string(SMCLAB_SOURCE_DIR) + "/experiments/plot_workprec.py";
+    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out + "' >/dev/null";
+    const int status = std::system(cmd.c_str());
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      throw std::runtime_error("plotting failed: " + cmd +
+                               " (needs python3-matplotlib; --no-plots skips the figure)");
+    }
+  }
+}
+
+}  // namespace smclab::exp
