@@ -55,6 +55,7 @@ int WorkPrecCommand(int argc, char** argv) {
       throw core::ConfigError("--ref-rtol", std::to_string(spec.ref_rtol), "must be in (0, 1e-6)");
     }
     if (!quiet) spec.progress = [](const std::string& s) { std::cout << s << std::endl; };
+    exp::ValidateWorkPrecision(spec);  // every bad input is reported before anything is written
     core::PrepareOutputDir(out);
     const exp::WorkPrecResult r = exp::RunWorkPrecision(spec);
     exp::WriteWorkPrecision(spec, r, out, vm.count("no-plots") == 0);

@@ -84,8 +84,9 @@ double MaxJointError(const sim::Trajectory& run, const sim::Trajectory& ref) {
   return worst;
 }
 
-WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
-  // Validate everything before the first run.
+void ValidateWorkPrecision(const WorkPrecSpec& spec) {
+  if (spec.cases.empty()) throw core::ConfigError("--cases", "", "must name a case");
+  if (spec.methods.empty()) throw core::ConfigError("--methods", "", "must name a method");
   for (const std::string& m : spec.methods) {
     if (!IsMethod(m)) {
       throw core::ConfigError("--methods", m,
@@ -105,6 +106,11 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
   for (const std::string& c : spec.cases) {
     (void)BuildRun(ResolveConfig(spec.controller, {}, Join(CaseSets(c), common)));
   }
+}
+
+WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
+  ValidateWorkPrecision(spec);
+  const std::vector<std::string> common = Join(spec.sets, {"solver.max_steps=1000000"});
 
   WorkPrecResult out;
   for (const std::string& c : spec.cases) {

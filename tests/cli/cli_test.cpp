@@ -417,3 +417,107 @@ TEST(Cli, TuneSigintWritesBestSoFarAndResumeFinishes) {
 }
 
 }  // namespace
+
+namespace {
+
+std::vector<std::vector<std::string>> ParseCsv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::istringstream ls(line);
+    std::string cell;
+    while (std::getline(ls, cell, ',')) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+bool IsPng(const fs::path& p) { return Slurp(p).substr(1, 3) == "PNG"; }
+
+// smclab bench on a tiny matrix, end to end: CSVs that parse, the table, the Pareto plot, and
+// the same bytes on one thread and on two.
+TEST(Cli, BenchTinyMatrixEndToEnd) {
+  const fs::path a = FreshDir("bench_a"), b = FreshDir("bench_b");
+  const std::string args =
+      "bench --configs NNBSMC,NNBBTSMCWGA,pd-gravity --seeds 2 --profiles constant,heavy "
+      "--switching exact,smooth,sampled --set sim.T=1 --quiet --out ";
+  Outcome r = RunSmclab(args + a.string() + " --threads 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  const auto runs = ParseCsv(Slurp(a / "bench_runs.csv"));
+  ASSERT_EQ(runs.size(), 1u + 28u);
+  for (const auto& row : runs) EXPECT_EQ(row.size(), runs[0].size());
+  EXPECT_EQ(runs[0][0], "config");
+  for (std::size_t i = 1; i < runs.size(); ++i) {
+    EXPECT_EQ(runs[i][5], "1") << "run " << i << " failed: " << runs[i][6];
+    EXPECT_GT(std::stod(runs[i][7]), 0.0);  // rms1
+  }
+  const auto sum = ParseCsv(Slurp(a / "bench.csv"));
+  ASSERT_EQ(sum.size(), 1u + 7u);
+  EXPECT_EQ(sum[0].back(), "pareto");
+  const std::string md = Slurp(a / "bench.md");
+  EXPECT_NE(md.find("| NNBSMC | exact |"), std::string::npos);
+  EXPECT_NE(md.find("| pd-gravity | none |"), std::string::npos);
+  EXPECT_TRUE(IsPng(a / "pareto.png"));
+  r = RunSmclab(args + b.string() + " --threads 1 --no-plots");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(Slurp(a / "bench_runs.csv"), Slurp(b / "bench_runs.csv"));
+  EXPECT_EQ(Slurp(a / "bench.csv"), Slurp(b / "bench.csv"));
+  EXPECT_FALSE(fs::exists(b / "pareto.png"));
+}
+
+TEST(Cli, WorkPrecEndToEnd) {
+  const fs::path out = FreshDir("workprec");
+  const Outcome r = RunSmclab(
+      "workprec --set sim.T=0.5 --rtols 1e-3,1e-6 --steps 1e-3,2.5e-4 --repeats 1 --quiet "
+      "--out " +
+      out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = ParseCsv(Slurp(out / "workprec.csv"));
+  ASSERT_EQ(rows.size(), 1u + 2u * 5u * 2u);
+  EXPECT_EQ(rows[0][0], "case");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i][3], "1") << rows[i][1] << " " << rows[i][2];
+    EXPECT_LT(std::stod(rows[i][5]), 1e-2);  // err_q
+  }
+  EXPECT_NE(Slurp(out / "workprec.md").find("## events"), std::string::npos);
+  EXPECT_TRUE(IsPng(out / "workprec.png"));
+}
+
+// Bad input to bench and workprec: exit 2, one line naming the option and value, no folder.
+class BenchBadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BenchBadInput, OneLineExitTwoNoOutput) {
+  const fs::path out = FreshDir("bench_bad");
+  const Outcome r = RunSmclab(GetParam().args + " --quiet --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(GetParam().expect), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllCases, BenchBadInput,
+    ::testing::Values(
+        BadCase{"bench --profiles constant,heavyy", "'--profiles' = 'heavyy'"},
+        BadCase{"bench --switching exact,,smooth", "'--switching' = 'exact,,smooth'"},
+        BadCase{"bench --switching bang", "'--switching' = 'bang'"},
+        BadCase{"bench --configs NOPE", "'--configs' = 'NOPE'"},
+        BadCase{"bench --seeds 0", "'--seeds' = '0'"},
+        BadCase{"bench --seeds x", "--seeds"},
+        BadCase{"bench --suite /nonexistent/suite.csv", "cannot be opened"},
+        BadCase{"bench --set controller.nope=1", "'controller.nope'"},
+        BadCase{"bench --threads -1", "--threads -1"},
+        BadCase{"workprec --methods bdf,euler", "'--methods' = 'euler'"},
+        BadCase{"workprec --rtols 1e-3,abc", "'--rtols' = 'abc'"},
+        BadCase{"workprec --rtols 1e-3,2", "'--rtols' = '2'"},
+        BadCase{"workprec --cases smooth,stiff", "'--cases' = 'stiff'"},
+        BadCase{"workprec --repeats 0", "'--repeats' = '0'"},
+        BadCase{"workprec --set solver.method=euler", "'solver.method' = 'euler'"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) {
+      return "case" + std::to_string(info.index);
+    });
+
+}  // namespace

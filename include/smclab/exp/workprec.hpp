@@ -53,6 +53,9 @@ struct WorkPrecResult {
   std::vector<double> ref_time_ms;
 };
 
+/// Throws ConfigError/InputError for a bad controller, case, method, tolerance or key.
+void ValidateWorkPrecision(const WorkPrecSpec& spec);
+
 /// Runs the study. Throws ConfigError/InputError for a bad controller, case, method or key
 /// before any run.
 WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec);

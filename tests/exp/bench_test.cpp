@@ -1,0 +1,123 @@
+// The controller benchmark: the matrix it plans, its determinism over threads, the Pareto flags,
+// and bad input refused before any run.
+#include "smclab/exp/bench.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "smclab/core/error.hpp"
+
+namespace smclab::exp {
+namespace {
+
+BenchSpec Tiny() {
+  BenchSpec s;
+  s.only = {"NNBSMC", "NNBBTSMCWGA", "pd-gravity"};
+  s.seeds = 2;
+  s.profiles = {"constant", "sinusoid"};
+  s.switching = {"exact", "smooth", "sampled"};
+  s.sets = {"sim.T=1"};
+  return s;
+}
+
+TEST(Bench, PlansTheMatrixAndCollapsesOptionsWithoutARobustTerm) {
+  const std::vector<BenchTask> tasks = PlanBench(Tiny());
+  // NNBSMC: 3 options; NNBBTSMCWGA (no robust term) and pd-gravity (baseline): none + sampled.
+  EXPECT_EQ(tasks.size(), (3u + 2u + 2u) * 2u * 2u);
+  int none = 0;
+  for (const BenchTask& t : tasks) {
+    if (t.switching == "none") {
+      ++none;
+      EXPECT_NE(t.config, "NNBSMC");
+    }
+    EXPECT_EQ(t.sets.back(), "noise.seed=" + std::to_string(t.seed));
+  }
+  EXPECT_EQ(none, 2 * 4);
+}
+
+std::string Csv(const BenchResult& r) {
+  std::ostringstream os;
+  for (const BenchRun& b : r.runs) {
+    os << b.config << b.switching << b.profile << b.seed << b.ok;
+    for (double x : {b.rms[0], b.rms[1], b.tv[0], b.tv[1], b.effort}) os << ',' << x;
+    os << ',' << b.steps << ',' << b.rhs << '\n';
+  }
+  return os.str();
+}
+
+TEST(Bench, SameResultsOnOneAndTwoThreadsAndParetoIsConsistent) {
+  BenchSpec one = Tiny();
+  one.threads = 1;
+  BenchSpec two = Tiny();
+  two.threads = 2;
+  const BenchResult a = RunBench(one), b = RunBench(two);
+  ASSERT_EQ(a.runs.size(), 28u);
+  EXPECT_EQ(Csv(a), Csv(b));
+  for (const BenchRun& run : a.runs) {
+    EXPECT_TRUE(run.ok) << run.config << " " << run.switching << " " << run.status;
+    EXPECT_GT(run.rms[0], 0.0);
+    EXPECT_GT(run.steps, 0);
+  }
+  ASSERT_EQ(a.summary.size(), 7u);
+  int front = 0;
+  for (const BenchSummary& s : a.summary) {
+    EXPECT_EQ(s.runs, 4) << s.config;
+    front += s.pareto ? 1 : 0;
+    // A point on the front is dominated by nobody; one off the front by somebody.
+    const double ys = 0.5 * (s.rms[0] + s.rms[1]);
+    bool dominated = false;
+    for (const BenchSummary& o : a.summary) {
+      const double yo = 0.5 * (o.rms[0] + o.rms[1]);
+      if (&o != &s && yo <= ys && o.tv <= s.tv && (yo < ys || o.tv < s.tv)) dominated = true;
+    }
+    EXPECT_EQ(s.pareto, !dominated) << s.config << " " << s.switching;
+  }
+  EXPECT_GE(front, 1);
+  // Smoothing the robust term lowers the switching rate of sgn(s) (the chattering it causes).
+  const BenchSummary* exact = nullptr;
+  const BenchSummary* smooth = nullptr;
+  for (const BenchSummary& s : a.summary) {
+    if (s.config == "NNBSMC" && s.switching == "exact") exact = &s;
+    if (s.config == "NNBSMC" && s.switching == "smooth") smooth = &s;
+  }
+  ASSERT_TRUE(exact && smooth);
+  EXPECT_GT(exact->events, smooth->events);
+}
+
+TEST(Bench, BadInputIsRefusedNamingTheOption) {
+  auto key_of = [](BenchSpec s) {
+    try {
+      (void)PlanBench(s);
+    } catch (const core::ConfigError& e) {
+      return e.key() + "=" + e.value();
+    } catch (const core::InputError& e) {
+      return std::string("input: ") + e.what();
+    }
+    return std::string("accepted");
+  };
+  BenchSpec s = Tiny();
+  s.profiles = {"constant", "heavyy"};
+  EXPECT_EQ(key_of(s), "--profiles=heavyy");
+  s = Tiny();
+  s.switching = {"exact", "bang"};
+  EXPECT_EQ(key_of(s), "--switching=bang");
+  s = Tiny();
+  s.only = {"NOPE"};
+  EXPECT_EQ(key_of(s), "--configs=NOPE");
+  s = Tiny();
+  s.seeds = 0;
+  EXPECT_EQ(key_of(s), "--seeds=0");
+  s = Tiny();
+  s.sets = {"controller.nope=1"};
+  EXPECT_EQ(key_of(s).substr(0, 15), "controller.nope");
+  s = Tiny();
+  s.suite = "/nonexistent/suite.csv";
+  EXPECT_EQ(key_of(s).substr(0, 6), "input:");
+}
+
+}  // namespace
+}  // namespace smclab::exp

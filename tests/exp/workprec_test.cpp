@@ -1,0 +1,70 @@
+// The work-precision study: every method's error against the reference falls as its tolerance
+// (or step) tightens, in the smooth case and with located events; bad input is refused first.
+#include "smclab/exp/workprec.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "smclab/core/error.hpp"
+
+namespace smclab::exp {
+namespace {
+
+TEST(WorkPrecision, ErrorFallsAsTheToleranceTightensForEveryMethod) {
+  WorkPrecSpec spec;
+  spec.sets = {"sim.T=1"};
+  spec.rtols = {1e-3, 1e-5, 1e-7};
+  spec.steps = {1e-3, 2.5e-4, 6.25e-5};
+  spec.repeats = 1;
+  const WorkPrecResult r = RunWorkPrecision(spec);
+  ASSERT_EQ(r.cases.size(), 2u);
+  ASSERT_EQ(r.rows.size(), 2u * 5u * 3u);
+  for (std::size_t c = 0; c < r.cases.size(); ++c) {
+    EXPECT_LT(r.floor[c], 1e-8) << r.cases[c];  // two independent references agree
+  }
+  std::map<std::pair<std::string, std::string>, std::vector<const WorkPrecRow*>> by;
+  for (const WorkPrecRow& row : r.rows) by[{row.case_name, row.method}].push_back(&row);
+  ASSERT_EQ(by.size(), 10u);
+  for (const auto& [key, rows] : by) {
+    ASSERT_EQ(rows.size(), 3u);
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      ASSERT_TRUE(rows[k]->ok) << key.first << " " << key.second << " " << rows[k]->status;
+      EXPECT_GT(rows[k]->rhs, 0);
+      if (k > 0) {
+        EXPECT_LT(rows[k]->err_q, rows[k - 1]->err_q)
+            << key.first << " " << key.second << " at " << rows[k]->tol;
+        EXPECT_GT(rows[k]->rhs, rows[k - 1]->rhs) << "tighter tolerance, more work";
+      }
+    }
+    EXPECT_LT(rows.back()->err_q, 1e-6) << key.first << " " << key.second;
+    if (key.first == "events") EXPECT_GT(rows.back()->events, 10) << key.second;
+    if (key.first == "smooth") EXPECT_EQ(rows.back()->events, 0) << key.second;
+  }
+  const std::string md = WorkPrecisionMarkdown(spec, r);
+  EXPECT_NE(md.find("Fastest setting per accuracy target"), std::string::npos);
+}
+
+TEST(WorkPrecision, BadInputIsRefusedNamingTheOption) {
+  WorkPrecSpec spec;
+  spec.methods = {"bdf", "euler"};
+  try {
+    ValidateWorkPrecision(spec);
+    FAIL() << "accepted method euler";
+  } catch (const core::ConfigError& e) {
+    EXPECT_EQ(e.key(), "--methods");
+    EXPECT_EQ(e.value(), "euler");
+  }
+  spec = WorkPrecSpec{};
+  spec.cases = {"stiff"};
+  EXPECT_THROW(ValidateWorkPrecision(spec), core::ConfigError);
+  spec = WorkPrecSpec{};
+  spec.rtols = {0.0};
+  EXPECT_THROW(ValidateWorkPrecision(spec), core::ConfigError);
+  spec = WorkPrecSpec{};
+  spec.sets = {"solver.nope=1"};
+  EXPECT_THROW(ValidateWorkPrecision(spec), core::ConfigError);
+}
+
+}  // namespace
+}  // namespace smclab::exp
