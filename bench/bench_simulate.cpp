@@ -1,9 +1,22 @@
-// Timings of the simulation core on the paper scenario (20 s, 1 ms output grid, rtol 1e-6).
-// Counters: CVODE steps, RHS evaluations (integrator + difference-quotient Jacobian), events,
-// restarts, per run. Run on one core: taskset -c 0 ./build/bench/smclab_bench
+// Timings of the simulation core on the paper scenario (20 s, 1 ms output grid, rtol 1e-6),
+// CVODE and its Boost.Odeint peers on the same right-hand side and hybrid driver.
+//
+// Counters per run: steps, RHS evaluations (integrator; Jacobian difference quotients apart),
+// events, restarts; err_q = max |q − q_ref| against CVODE BDF at rtol 1e-11 (the peer benchmarks
+// only, so ratios compare equal accuracy); rhs_floor_ms = every RHS evaluation × the cost of one
+// (measured here at start-up), the floor that the model's own work sets.
+//
+// Run on one core: taskset -c 0 ./build/bench/smclab_bench --benchmark_repetitions=3
+//   --benchmark_report_aggregates_only=true      (README "Speed" quotes medians)
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+
 #include "smclab/exp/run.hpp"
+#include "smclab/exp/workprec.hpp"
 #include "smclab/metrics/metrics.hpp"
 #include "smclab/sim/closed_loop.hpp"
 #include "smclab/sim/simulate.hpp"
@@ -16,60 +29,62 @@ exp::RunSetup Make(const std::string& preset, const std::vector<std::string>& se
   return exp::BuildRun(exp::ResolveConfig(preset, {}, sets));
 }
 
-void Counters(benchmark::State& state, const sim::SolverStats& st) {
+/// Nanoseconds per closed-loop RHS evaluation (nnbtsmc, tanh, 7 neurons): median of 7 batches.
+double MeasureRhsNs() {
+  const exp::RunSetup setup = Make("nnbtsmc", {"controller.switching=tanh"});
+  const sim::ClosedLoop loop(setup.scenario, *setup.controller, false);
+  std::vector<double> z(static_cast<std::size_t>(loop.num_states()), 0.1), zd(z.size());
+  sim::SegmentState seg;
+  std::vector<double> ns;
+  constexpr int kBatch = 100000;
+  for (int b = 0; b < 7; ++b) {
+    double t = 0.0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < kBatch; ++i) {
+      loop.CalcRhs(t, z.data(), seg, zd.data());
+      t += 1e-7;
+      benchmark::DoNotOptimize(zd.data());
+    }
+    ns.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0)
+                     .count() /
+                 kBatch);
+  }
+  std::sort(ns.begin(), ns.end());
+  return ns[3];
+}
+
+double g_rhs_ns = 0.0;
+sim::Trajectory g_reference;  // nnbtsmc tanh, CVODE BDF at rtol 1e-11
+
+void Counters(benchmark::State& state, const sim::SimulationResult& r) {
+  const sim::SolverStats& st = r.summary.stats;
   state.counters["steps"] = static_cast<double>(st.steps);
   state.counters["rhs"] = static_cast<double>(st.rhs_evals);
   state.counters["rhs_jac"] = static_cast<double>(st.jac_rhs_evals);
-  state.counters["jacs"] = static_cast<double>(st.jac_evals);
   state.counters["events"] = static_cast<double>(st.events);
   state.counters["restarts"] = static_cast<double>(st.restarts);
+  state.counters["rhs_floor_ms"] = static_cast<double>(st.rhs_evals + st.jac_rhs_evals) * g_rhs_ns * 1e-6;
 }
 
 void RunPaper(benchmark::State& state, const std::string& preset,
-              const std::vector<std::string>& sets) {
+              const std::vector<std::string>& sets, bool with_error) {
   const exp::RunSetup setup = Make(preset, sets);
-  sim::SolverStats st;
+  sim::SimulationResult last;
   for (auto _ : state) {
-    const sim::SimulationResult r = sim::Simulate(setup.scenario, *setup.controller, setup.sim);
+    sim::SimulationResult r = sim::Simulate(setup.scenario, *setup.controller, setup.sim);
     if (!r.summary.ok) state.SkipWithError(r.summary.message.c_str());
-    st = r.summary.stats;
     benchmark::DoNotOptimize(r.trajectory.q.back());
+    last = std::move(r);
   }
-  Counters(state, st);
+  Counters(state, last);
+  if (with_error) state.counters["err_q"] = exp::MaxJointError(last.trajectory, g_reference);
 }
-
-// The reference case: nnbtsmc, tanh robust term, 7 neurons, rtol 1e-6, 1 ms grid.
-void BM_Paper_nnbtsmc_tanh(benchmark::State& s) {
-  RunPaper(s, "nnbtsmc", {"controller.switching=tanh"});
-}
-// Same with the output grid as coarse as it gets: the cost of the 1 ms grid itself.
-void BM_Paper_nnbtsmc_tanh_no_grid(benchmark::State& s) {
-  RunPaper(s, "nnbtsmc", {"controller.switching=tanh", "sim.dt_out=20"});
-}
-// Same, all smooth and no disturbance: no restart at all.
-void BM_Paper_nnbtsmc_tanh_smooth_no_noise(benchmark::State& s) {
-  RunPaper(s, "nnbtsmc", {"controller.switching=tanh", "plant.coulomb=tanh", "noise.kind=off"});
-}
-// Event-located exact sign (the preset's default), hysteresis band 1e-3 rad/s.
-void BM_Paper_nnbtsmc_sign(benchmark::State& s) { RunPaper(s, "nnbtsmc", {}); }
-void BM_Paper_nnbtsmc_sign_band_1e2(benchmark::State& s) {
-  RunPaper(s, "nnbtsmc", {"switch.hysteresis=1e-2"});
-}
-void BM_Paper_nnbtsmc_tanh_adams(benchmark::State& s) {
-  RunPaper(s, "nnbtsmc", {"controller.switching=tanh", "solver.method=adams"});
-}
-void BM_Paper_nnbtsmc_sampled_1ms(benchmark::State& s) {
-  RunPaper(s, "nnbtsmc", {"sim.mode=sampled", "sim.Ts=1e-3"});
-}
-void BM_Paper_nnbsmc(benchmark::State& s) { RunPaper(s, "nnbsmc", {}); }
-void BM_Paper_nnbbtsmc(benchmark::State& s) { RunPaper(s, "nnbbtsmc", {}); }
-void BM_Paper_computed_torque(benchmark::State& s) { RunPaper(s, "computed-torque", {}); }
 
 // One evaluation of the closed-loop right-hand side (7 neurons, 18 states).
 void BM_ClosedLoopRhs(benchmark::State& state) {
   const exp::RunSetup setup = Make("nnbtsmc", {"controller.switching=tanh"});
   const sim::ClosedLoop loop(setup.scenario, *setup.controller, false);
-  std::vector<double> z(loop.num_states(), 0.1), zd(loop.num_states());
+  std::vector<double> z(static_cast<std::size_t>(loop.num_states()), 0.1), zd(z.size());
   sim::SegmentState seg;
   double t = 0.0;
   for (auto _ : state) {
@@ -87,18 +102,99 @@ void BM_Metrics(benchmark::State& state) {
   }
 }
 
+/// The largest RK4 step (1 ms halved) whose error on the reference case is at most `target`.
+double Rk4StepFor(double target) {
+  for (double h = 1e-3; h > 1e-6; h *= 0.5) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "solver.h=%.17g", h);
+    const exp::RunSetup s =
+        Make("nnbtsmc", {"controller.switching=tanh", "solver.method=rk4", buf});
+    const sim::SimulationResult r = sim::Simulate(s.scenario, *s.controller, s.sim);
+    if (r.summary.ok && exp::MaxJointError(r.trajectory, g_reference) <= target) return h;
+  }
+  return 1e-6;
+}
+
 }  // namespace
 
-BENCHMARK(BM_ClosedLoopRhs);
-BENCHMARK(BM_Paper_nnbtsmc_tanh)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Paper_nnbtsmc_tanh_no_grid)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Paper_nnbtsmc_tanh_smooth_no_noise)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Paper_nnbtsmc_tanh_adams)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Paper_nnbtsmc_sign)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Paper_nnbtsmc_sign_band_1e2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Paper_nnbtsmc_sampled_1ms)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Paper_nnbsmc)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Paper_nnbbtsmc)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Paper_computed_torque)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Metrics)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  g_rhs_ns = MeasureRhsNs();
+  std::fprintf(stderr, "one RHS evaluation: %.1f ns (median of 7 batches)\n", g_rhs_ns);
+  {
+    const exp::RunSetup ref = Make("nnbtsmc", {"controller.switching=tanh", "solver.rtol=1e-11",
+                                               "solver.atol=1e-13", "solver.max_steps=1000000"});
+    g_reference = sim::Simulate(ref.scenario, *ref.controller, ref.sim).trajectory;
+  }
+  const exp::RunSetup bdf = Make("nnbtsmc", {"controller.switching=tanh"});
+  const double bdf_err = exp::MaxJointError(
+      sim::Simulate(bdf.scenario, *bdf.controller, bdf.sim).trajectory, g_reference);
+  const double h = Rk4StepFor(bdf_err);
+  std::fprintf(stderr, "BDF rtol 1e-6 error %.3g rad; RK4 step for that accuracy: %.4g s\n",
+               bdf_err, h);
+
+  auto ms = [](benchmark::internal::Benchmark* b) { b->Unit(benchmark::kMillisecond); };
+  benchmark::RegisterBenchmark("BM_ClosedLoopRhs", BM_ClosedLoopRhs);
+  benchmark::RegisterBenchmark("BM_Metrics", BM_Metrics)->Unit(benchmark::kMillisecond);
+
+  // The speed-target case and its peers: nnbtsmc, tanh robust term, rtol 1e-6 (atol 1e-8),
+  // 1 ms output grid; rk4 at the step that reaches BDF's accuracy.
+  char hset[64];
+  std::snprintf(hset, sizeof hset, "solver.h=%.17g", h);
+  const std::map<std::string, std::vector<std::string>> peers = {
+      {"bdf", {"solver.method=bdf"}},
+      {"adams", {"solver.method=adams"}},
+      {"dopri5", {"solver.method=dopri5"}},
+      {"rosenbrock4", {"solver.method=rosenbrock4"}},
+      {"rk4", {"solver.method=rk4", hset}}};
+  for (const auto& [name, sets] : peers) {
+    std::vector<std::string> s = sets;
+    s.insert(s.begin(), "controller.switching=tanh");
+    ms(benchmark::RegisterBenchmark(("BM_Peer_nnbtsmc_tanh/" + name).c_str(),
+                                    [s](benchmark::State& st) { RunPaper(st, "nnbtsmc", s, true); }));
+  }
+  // Event-located exact sign, on every integrator.
+  for (const auto& [name, sets] : peers) {
+    std::vector<std::string> s = sets;
+    s.insert(s.begin(), "controller.switching=sign");
+    ms(benchmark::RegisterBenchmark(("BM_Peer_nnbtsmc_sign/" + name).c_str(),
+                                    [s](benchmark::State& st) { RunPaper(st, "nnbtsmc", s, false); }));
+  }
+  // Where the time goes in the reference case: the output grid, restarts at the disturbance
+  // samples, the band of the exact sign.
+  const std::map<std::string, std::vector<std::string>> probes = {
+      {"tanh_no_grid", {"controller.switching=tanh", "sim.dt_out=20"}},
+      {"tanh_smooth_no_noise",
+       {"controller.switching=tanh", "plant.coulomb=tanh", "noise.kind=off"}},
+      {"sign_band_1e-2", {"switch.hysteresis=1e-2"}}};
+  for (const auto& [name, s] : probes) {
+    ms(benchmark::RegisterBenchmark(("BM_Probe_nnbtsmc_" + name).c_str(),
+                                    [s](benchmark::State& st) { RunPaper(st, "nnbtsmc", s, false); }));
+  }
+  // Every preset x switching option (smooth, event-located sign, sampled-data) x CVODE method.
+  const std::map<std::string, std::vector<std::string>> switching = {
+      {"smooth", {"controller.switching=tanh"}},
+      {"sign", {"controller.switching=sign"}},
+      {"sampled", {"controller.switching=sign", "sim.mode=sampled", "sim.Ts=1e-3"}}};
+  for (const std::string preset : {"nnbsmc", "nnbtsmc", "nnbbtsmc", "pd-gravity",
+                                   "computed-torque"}) {
+    // Without a robust term (nnbbtsmc, the baselines) only the plant's Coulomb sign switches:
+    // one continuous run ("none") and the sampled-data one.
+    const bool robust = preset == "nnbsmc" || preset == "nnbtsmc";
+    const std::map<std::string, std::vector<std::string>> none = {
+        {"none", {}}, {"sampled", {"sim.mode=sampled", "sim.Ts=1e-3"}}};
+    for (const auto& [sw, sw_sets] : robust ? switching : none) {
+      for (const std::string method : {"bdf", "adams"}) {
+        std::vector<std::string> s = sw_sets;
+        s.push_back("solver.method=" + method);
+        const std::string name = "BM_Matrix/" + preset + "/" + sw + "/" + method;
+        ms(benchmark::RegisterBenchmark(name.c_str(), [preset, s](benchmark::State& st) {
+          RunPaper(st, preset, s, false);
+        }));
+      }
+    }
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

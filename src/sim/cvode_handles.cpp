@@ -5,10 +5,68 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <Eigen/LU>
 #include <cstdlib>
 #include <stdexcept>
 
 namespace smclab::sim {
+
+namespace {
+
+/// A direct SUNLinearSolver on CVODE's dense matrix, factored with Eigen's partial-pivoting LU.
+/// Same mathematics as SUNLinSol_Dense (LU with row pivoting), but Eigen's blocked, vectorised
+/// kernels: on the paper scenario (18 states) SUNDIALS' own denseGETRF/GETRS were half of all
+/// instructions of a run (callgrind, README "Speed"). A zero pivot is reported as
+/// SUNLS_LUFACT_FAIL, a recoverable failure, as the dense solver does.
+struct EigenLuContent {
+  Eigen::MatrixXd a;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  sunindextype last_flag{0};
+};
+
+EigenLuContent* Content(SUNLinearSolver s) { return static_cast<EigenLuContent*>(s->content); }
+
+SUNLinearSolver NewEigenLuSolver(sunindextype n, SUNContext ctx) {
+  SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
+  if (s == nullptr) return nullptr;
+  s->content = new EigenLuContent{Eigen::MatrixXd(n, n), Eigen::PartialPivLU<Eigen::MatrixXd>(n)};
+  s->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
+  s->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
+  s->ops->initialize = [](SUNLinearSolver) { return static_cast<int>(SUNLS_SUCCESS); };
+  s->ops->setup = [](SUNLinearSolver ls, SUNMatrix A) {
+    EigenLuContent* c = Content(ls);
+    const sunindextype n = SUNDenseMatrix_Rows(A);
+    c->a = Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(A), n, n);  // column-major
+    c->lu.compute(c->a);
+    const Eigen::MatrixXd& f = c->lu.matrixLU();
+    for (sunindextype i = 0; i < n; ++i) {
+      if (f(i, i) == 0.0) {
+        c->last_flag = i + 1;
+        return static_cast<int>(SUNLS_LUFACT_FAIL);
+      }
+    }
+    c->last_flag = 0;
+    return static_cast<int>(SUNLS_SUCCESS);
+  };
+  s->ops->solve = [](SUNLinearSolver ls, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+    EigenLuContent* c = Content(ls);
+    const Eigen::Index n = c->a.rows();
+    Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), n) =
+        c->lu.solve(Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(b), n));
+    return static_cast<int>(SUNLS_SUCCESS);
+  };
+  s->ops->lastflag = [](SUNLinearSolver ls) { return Content(ls)->last_flag; };
+  s->ops->free = [](SUNLinearSolver ls) {
+    if (ls == nullptr) return static_cast<int>(SUNLS_SUCCESS);
+    delete Content(ls);
+    ls->content = nullptr;
+    SUNLinSolFreeEmpty(ls);
+    return static_cast<int>(SUNLS_SUCCESS);
+  };
+  return s;
+}
+
+}  // namespace
 
 std::string CvodeFlagName(int flag) {
   char* name = CVodeGetReturnFlagName(flag);
@@ -77,8 +135,8 @@ CvodeSolver::CvodeSolver(SUNContext ctx, const SolverOptions& o, CVRhsFn rhs, vo
     if (bdf_) {
       A_ = SUNDenseMatrix(n, n, ctx);
       if (A_ == nullptr) throw std::runtime_error("SUNDenseMatrix failed");
-      LS_ = SUNLinSol_Dense(y0, A_, ctx);
-      if (LS_ == nullptr) throw std::runtime_error("SUNLinSol_Dense failed");
+      LS_ = NewEigenLuSolver(n, ctx);
+      if (LS_ == nullptr) throw std::runtime_error("SUNLinSolNewEmpty failed");
       CheckCvodeFlag(CVodeSetLinearSolver(mem_, LS_, A_), "CVodeSetLinearSolver");
       // No Jacobian function: CVODE's difference-quotient approximation.
     } else {
