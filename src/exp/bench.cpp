@@ -122,12 +122,11 @@ std::vector<BenchTask> PlanBench(const BenchSpec& spec) {
     }
     const std::vector<std::string> base = Concat(row.sets, spec.sets);
     BenchTask probe{row.name, row.preset, gains, "", "", row.what, 0, base};
-    const core::Config probe_config = TaskConfig(probe);
-    // Baselines (pd-gravity, computed-torque) have no robust term whatever controller.switching
-    // says; neither has an NN-SMC with switching none.
-    const std::string robust = probe_config.GetString("controller.kind") == "nn-smc"
-                                   ? probe_config.GetString("controller.switching")
-                                   : "none";
+    // A controller without a robust term (the baselines, an NN-SMC with switching none) says so
+    // through robust_switch(); the switching axis then has nothing to switch.
+    const bool has_robust =
+        BuildRun(TaskConfig(probe)).controller->robust_switch() != core::SwitchKind::kNone;
+    const std::string robust = has_robust ? "sign" : "none";
     std::vector<std::string> done;  // options that collapse to one label run once
     for (const std::string& option : spec.switching) {
       const auto [label, sw_sets] = SwitchingSets(option, robust);
