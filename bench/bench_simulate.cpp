@@ -45,9 +45,9 @@ double MeasureRhsNs() {
       t += 1e-7;
       benchmark::DoNotOptimize(zd.data());
     }
-    ns.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0)
-                     .count() /
-                 kBatch);
+    ns.push_back(
+        std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() /
+        kBatch);
   }
   std::sort(ns.begin(), ns.end());
   return ns[3];
@@ -63,7 +63,8 @@ void Counters(benchmark::State& state, const sim::SimulationResult& r) {
   state.counters["rhs_jac"] = static_cast<double>(st.jac_rhs_evals);
   state.counters["events"] = static_cast<double>(st.events);
   state.counters["restarts"] = static_cast<double>(st.restarts);
-  state.counters["rhs_floor_ms"] = static_cast<double>(st.rhs_evals + st.jac_rhs_evals) * g_rhs_ns * 1e-6;
+  state.counters["rhs_floor_ms"] =
+      static_cast<double>(st.rhs_evals + st.jac_rhs_evals) * g_rhs_ns * 1e-6;
 }
 
 void RunPaper(benchmark::State& state, const std::string& preset,
@@ -150,15 +151,17 @@ int main(int argc, char** argv) {
   for (const auto& [name, sets] : peers) {
     std::vector<std::string> s = sets;
     s.insert(s.begin(), "controller.switching=tanh");
-    ms(benchmark::RegisterBenchmark(("BM_Peer_nnbtsmc_tanh/" + name).c_str(),
-                                    [s](benchmark::State& st) { RunPaper(st, "nnbtsmc", s, true); }));
+    ms(benchmark::RegisterBenchmark(
+        ("BM_Peer_nnbtsmc_tanh/" + name).c_str(),
+        [s](benchmark::State& st) { RunPaper(st, "nnbtsmc", s, true); }));
   }
   // Event-located exact sign, on every integrator.
   for (const auto& [name, sets] : peers) {
     std::vector<std::string> s = sets;
     s.insert(s.begin(), "controller.switching=sign");
-    ms(benchmark::RegisterBenchmark(("BM_Peer_nnbtsmc_sign/" + name).c_str(),
-                                    [s](benchmark::State& st) { RunPaper(st, "nnbtsmc", s, false); }));
+    ms(benchmark::RegisterBenchmark(
+        ("BM_Peer_nnbtsmc_sign/" + name).c_str(),
+        [s](benchmark::State& st) { RunPaper(st, "nnbtsmc", s, false); }));
   }
   // Where the time goes in the reference case: the output grid, restarts at the disturbance
   // samples, the band of the exact sign.
@@ -168,16 +171,17 @@ int main(int argc, char** argv) {
        {"controller.switching=tanh", "plant.coulomb=tanh", "noise.kind=off"}},
       {"sign_band_1e-2", {"switch.hysteresis=1e-2"}}};
   for (const auto& [name, s] : probes) {
-    ms(benchmark::RegisterBenchmark(("BM_Probe_nnbtsmc_" + name).c_str(),
-                                    [s](benchmark::State& st) { RunPaper(st, "nnbtsmc", s, false); }));
+    ms(benchmark::RegisterBenchmark(
+        ("BM_Probe_nnbtsmc_" + name).c_str(),
+        [s](benchmark::State& st) { RunPaper(st, "nnbtsmc", s, false); }));
   }
   // Every preset x switching option (smooth, event-located sign, sampled-data) x CVODE method.
   const std::map<std::string, std::vector<std::string>> switching = {
       {"smooth", {"controller.switching=tanh"}},
       {"sign", {"controller.switching=sign"}},
       {"sampled", {"controller.switching=sign", "sim.mode=sampled", "sim.Ts=1e-3"}}};
-  for (const std::string preset : {"nnbsmc", "nnbtsmc", "nnbbtsmc", "pd-gravity",
-                                   "computed-torque"}) {
+  for (const std::string preset :
+       {"nnbsmc", "nnbtsmc", "nnbbtsmc", "pd-gravity", "computed-torque"}) {
     // Without a robust term (nnbbtsmc, the baselines) only the plant's Coulomb sign switches:
     // one continuous run ("none") and the sampled-data one.
     const bool robust = preset == "nnbsmc" || preset == "nnbtsmc";
@@ -188,9 +192,8 @@ int main(int argc, char** argv) {
         std::vector<std::string> s = sw_sets;
         s.push_back("solver.method=" + method);
         const std::string name = "BM_Matrix/" + preset + "/" + sw + "/" + method;
-        ms(benchmark::RegisterBenchmark(name.c_str(), [preset, s](benchmark::State& st) {
-          RunPaper(st, preset, s, false);
-        }));
+        ms(benchmark::RegisterBenchmark(
+            name.c_str(), [preset, s](benchmark::State& st) { RunPaper(st, preset, s, false); }));
       }
     }
   }

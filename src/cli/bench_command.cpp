@@ -19,8 +19,8 @@ int BenchCommand(int argc, char** argv) {
   std::string out = "results/bench", configs, profiles = "constant,payload,heavy,sinusoid",
               switching = "exact,smooth,sampled";
   int threads = 0;
-  opts.add_options()("help,h", "show this help")(
-      "out,o", po::value(&out)->default_value(out), "output folder")(
+  opts.add_options()("help,h", "show this help")("out,o", po::value(&out)->default_value(out),
+                                                 "output folder")(
       "suite", po::value(&spec.suite)->default_value(spec.suite),
       "configurations: CSV name,preset,gains,sets,what")(
       "configs", po::value(&configs), "comma list of suite names to run (default: all)")(

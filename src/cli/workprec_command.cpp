@@ -27,10 +27,11 @@ int WorkPrecCommand(int argc, char** argv) {
       "rtols", po::value(&rtols)->default_value(rtols), "relative tolerances (atol = rtol/100)")(
       "steps", po::value(&steps)->default_value(steps), "rk4 fixed steps h [s]")(
       "ref-rtol", po::value(&spec.ref_rtol)->default_value(1e-11),
-      "reference: CVODE BDF at this rtol")(
-      "repeats", po::value(&spec.repeats)->default_value(3), "timed runs per point (median)")(
+      "reference: CVODE BDF at this rtol")("repeats", po::value(&spec.repeats)->default_value(3),
+                                           "timed runs per point (median)")(
       "set", po::value(&spec.sets)->composing(), "key=value for every run (e.g. sim.T=5)")(
-      "no-plots", "skip workprec.png (no matplotlib needed)")("quiet,q", "print nothing on success");
+      "no-plots", "skip workprec.png (no matplotlib needed)")("quiet,q",
+                                                              "print nothing on success");
   po::variables_map vm;
   try {
     po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
@@ -60,7 +61,8 @@ int WorkPrecCommand(int argc, char** argv) {
     const exp::WorkPrecResult r = exp::RunWorkPrecision(spec);
     exp::WriteWorkPrecision(spec, r, out, vm.count("no-plots") == 0);
     if (!quiet) {
-      std::cout << "\n" << exp::WorkPrecisionMarkdown(spec, r) << "wrote " << out
+      std::cout << "\n"
+                << exp::WorkPrecisionMarkdown(spec, r) << "wrote " << out
                 << "/workprec.csv, workprec.md" << (vm.count("no-plots") ? "" : ", workprec.png")
                 << "\n";
     }

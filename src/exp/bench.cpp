@@ -93,7 +93,8 @@ double Sd(const std::vector<double>& v) {
 }  // namespace
 
 std::vector<BenchTask> PlanBench(const BenchSpec& spec) {
-  if (spec.seeds < 1) throw core::ConfigError("--seeds", std::to_string(spec.seeds), "must be >= 1");
+  if (spec.seeds < 1)
+    throw core::ConfigError("--seeds", std::to_string(spec.seeds), "must be >= 1");
   if (spec.profiles.empty()) throw core::ConfigError("--profiles", "", "must name a profile");
   if (spec.switching.empty()) throw core::ConfigError("--switching", "", "must name an option");
   for (const std::string& p : spec.profiles) (void)ProfileSets(p);
@@ -227,7 +228,8 @@ BenchResult Summarize(const std::vector<BenchTask>& tasks, std::vector<BenchRun>
       s.rms_sd[i] = Sd(rms[i]);
     }
     s.rms_worst_profile = by_profile.empty() ? kNaN : 0.0;
-    for (const auto& [p, v] : by_profile) s.rms_worst_profile = std::max(s.rms_worst_profile, Mean(v));
+    for (const auto& [p, v] : by_profile)
+      s.rms_worst_profile = std::max(s.rms_worst_profile, Mean(v));
     s.tv = Mean(tv);
     s.hf = Mean(hf);
     s.flips = Mean(flips);
@@ -286,14 +288,14 @@ std::string BenchMarkdown(const BenchSpec& spec, const BenchResult& r) {
         "RHS | events | P |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const BenchSummary& s : r.summary) {
-    md << "| " << s.config << " | " << s.switching << " | " << (s.runs - s.failed) << "/"
-       << s.runs << " | " << F("%.4g", s.rms[0]) << " ± " << F("%.2g", s.rms_sd[0]) << " | "
+    md << "| " << s.config << " | " << s.switching << " | " << (s.runs - s.failed) << "/" << s.runs
+       << " | " << F("%.4g", s.rms[0]) << " ± " << F("%.2g", s.rms_sd[0]) << " | "
        << F("%.4g", s.rms[1]) << " ± " << F("%.2g", s.rms_sd[1]) << " | "
        << F("%.4g", s.rms_worst_profile) << " | " << F("%.4g", s.tv) << " | " << F("%.3g", s.hf)
        << " | " << F("%.3g", s.flips) << " | " << F("%.3g", s.effort) << " | "
-       << F("%.3g", s.settle) << " | " << F("%.3g", s.peak) << " | " << F("%.0f", s.steps)
-       << " | " << F("%.0f", s.rhs) << " | " << F("%.0f", s.events) << " | "
-       << (s.pareto ? "P" : "") << " |\n";
+       << F("%.3g", s.settle) << " | " << F("%.3g", s.peak) << " | " << F("%.0f", s.steps) << " | "
+       << F("%.0f", s.rhs) << " | " << F("%.0f", s.events) << " | " << (s.pareto ? "P" : "")
+       << " |\n";
   }
   return md.str();
 }
@@ -305,8 +307,8 @@ void WriteBench(const BenchSpec& spec, const BenchResult& r, const std::string& 
           "tv1,tv2,hf1,hf2,flips1,flips2,settle1,settle2,peak1,peak2,effort,steps,rhs,events\n";
   const char* f = "%.9g";
   for (const BenchRun& b : r.runs) {
-    runs << b.config << ',' << b.preset << ',' << b.switching << ',' << b.profile << ','
-         << b.seed << ',' << (b.ok ? 1 : 0) << ',' << b.status;
+    runs << b.config << ',' << b.preset << ',' << b.switching << ',' << b.profile << ',' << b.seed
+         << ',' << (b.ok ? 1 : 0) << ',' << b.status;
     for (const double* v : {b.rms, b.rms_window, b.tv, b.hf, b.flips, b.settle, b.peak}) {
       runs << ',' << F(f, v[0]) << ',' << F(f, v[1]);
     }

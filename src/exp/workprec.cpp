@@ -120,7 +120,8 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
     };
     const std::string rt = "solver.rtol=" + G(spec.ref_rtol);
     const std::string at = "solver.atol=" + G(spec.ref_rtol * spec.atol_ratio);
-    if (spec.progress) spec.progress(c + ": reference runs (bdf and dopri5 at rtol " + G(spec.ref_rtol) + ")");
+    if (spec.progress)
+      spec.progress(c + ": reference runs (bdf and dopri5 at rtol " + G(spec.ref_rtol) + ")");
     const RunSetup ref_setup = setup_for({"solver.method=bdf", rt, at});
     const Timed ref = RunTimed(ref_setup, 1);
     if (!ref.result.summary.ok) {
@@ -129,9 +130,8 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
     }
     const RunSetup chk_setup = setup_for({"solver.method=dopri5", rt, at});
     const Timed chk = RunTimed(chk_setup, 1);
-    const double floor = chk.result.summary.ok
-                             ? MaxJointError(chk.result.trajectory, ref.result.trajectory)
-                             : kInf;
+    const double floor =
+        chk.result.summary.ok ? MaxJointError(chk.result.trajectory, ref.result.trajectory) : kInf;
     out.cases.push_back(c);
     out.floor.push_back(floor);
     out.ref_time_ms.push_back(ref.time_ms);
@@ -213,8 +213,8 @@ std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult
     for (const WorkPrecRow& row : r.rows) {
       if (row.case_name != c) continue;
       md << "| " << row.method << " | " << G(row.tol) << " | " << row.status << " | "
-         << E(row.err_q) << " | " << E(row.err_rms) << " | " << E(row.time_ms) << " | "
-         << row.steps << " | " << row.rhs << " | " << row.events << " |\n";
+         << E(row.err_q) << " | " << E(row.err_rms) << " | " << E(row.time_ms) << " | " << row.steps
+         << " | " << row.rhs << " | " << row.events << " |\n";
     }
     md << "\n";
   }
@@ -229,10 +229,9 @@ void WriteWorkPrecision(const WorkPrecSpec& spec, const WorkPrecResult& r, const
   for (const WorkPrecRow& row : r.rows) {
     const auto ci = static_cast<std::size_t>(
         std::find(r.cases.begin(), r.cases.end(), row.case_name) - r.cases.begin());
-    csv << row.case_name << ',' << row.method << ',' << G(row.tol) << ',' << (row.ok ? 1 : 0)
-        << ',' << row.status << ',' << G(row.err_q) << ',' << G(row.err_rms) << ','
-        << G(row.time_ms) << ',' << row.steps << ',' << row.rhs << ',' << row.events << ','
-        << G(r.floor[ci]) << '\n';
+    csv << row.case_name << ',' << row.method << ',' << G(row.tol) << ',' << (row.ok ? 1 : 0) << ','
+        << row.status << ',' << G(row.err_q) << ',' << G(row.err_rms) << ',' << G(row.time_ms)
+        << ',' << row.steps << ',' << row.rhs << ',' << row.events << ',' << G(r.floor[ci]) << '\n';
   }
   core::WriteFileAtomic(out + "/workprec.csv", csv.str());
   core::WriteFileAtomic(out + "/workprec.md", WorkPrecisionMarkdown(spec, r));

@@ -10,13 +10,12 @@
 // cubic Hermite interpolation between steps.
 #include <algorithm>
 #include <array>
+#include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
-
-#include <boost/numeric/odeint.hpp>
 
 #include "smclab/sim/integrator.hpp"
 
@@ -421,8 +420,7 @@ std::unique_ptr<Integrator> MakeOdeintIntegrator(const SolverOptions& o, OdeSyst
     case SolverOptions::Method::kDopri5:
       return std::make_unique<DenseIntegrator<Dopri5Policy>>(o, system, n, num_roots, t0, z0);
     case SolverOptions::Method::kRosenbrock4:
-      return std::make_unique<DenseIntegrator<Rosenbrock4Policy>>(o, system, n, num_roots, t0,
-                                                                   z0);
+      return std::make_unique<DenseIntegrator<Rosenbrock4Policy>>(o, system, n, num_roots, t0, z0);
     case SolverOptions::Method::kRk4:
       return std::make_unique<DenseIntegrator<Rk4Policy>>(o, system, n, num_roots, t0, z0);
     default:

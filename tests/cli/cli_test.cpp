@@ -500,22 +500,21 @@ TEST_P(BenchBadInput, OneLineExitTwoNoOutput) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllCases, BenchBadInput,
-    ::testing::Values(
-        BadCase{"bench --profiles constant,heavyy", "'--profiles' = 'heavyy'"},
-        BadCase{"bench --switching exact,,smooth", "'--switching' = 'exact,,smooth'"},
-        BadCase{"bench --switching bang", "'--switching' = 'bang'"},
-        BadCase{"bench --configs NOPE", "'--configs' = 'NOPE'"},
-        BadCase{"bench --seeds 0", "'--seeds' = '0'"},
-        BadCase{"bench --seeds x", "--seeds"},
-        BadCase{"bench --suite /nonexistent/suite.csv", "cannot be opened"},
-        BadCase{"bench --set controller.nope=1", "'controller.nope'"},
-        BadCase{"bench --threads -1", "--threads -1"},
-        BadCase{"workprec --methods bdf,euler", "'--methods' = 'euler'"},
-        BadCase{"workprec --rtols 1e-3,abc", "'--rtols' = 'abc'"},
-        BadCase{"workprec --rtols 1e-3,2", "'--rtols' = '2'"},
-        BadCase{"workprec --cases smooth,stiff", "'--cases' = 'stiff'"},
-        BadCase{"workprec --repeats 0", "'--repeats' = '0'"},
-        BadCase{"workprec --set solver.method=euler", "'solver.method' = 'euler'"}),
+    ::testing::Values(BadCase{"bench --profiles constant,heavyy", "'--profiles' = 'heavyy'"},
+                      BadCase{"bench --switching exact,,smooth", "'--switching' = 'exact,,smooth'"},
+                      BadCase{"bench --switching bang", "'--switching' = 'bang'"},
+                      BadCase{"bench --configs NOPE", "'--configs' = 'NOPE'"},
+                      BadCase{"bench --seeds 0", "'--seeds' = '0'"},
+                      BadCase{"bench --seeds x", "--seeds"},
+                      BadCase{"bench --suite /nonexistent/suite.csv", "cannot be opened"},
+                      BadCase{"bench --set controller.nope=1", "'controller.nope'"},
+                      BadCase{"bench --threads -1", "--threads -1"},
+                      BadCase{"workprec --methods bdf,euler", "'--methods' = 'euler'"},
+                      BadCase{"workprec --rtols 1e-3,abc", "'--rtols' = 'abc'"},
+                      BadCase{"workprec --rtols 1e-3,2", "'--rtols' = '2'"},
+                      BadCase{"workprec --cases smooth,stiff", "'--cases' = 'stiff'"},
+                      BadCase{"workprec --repeats 0", "'--repeats' = '0'"},
+                      BadCase{"workprec --set solver.method=euler", "'solver.method' = 'euler'"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       return "case" + std::to_string(info.index);
     });

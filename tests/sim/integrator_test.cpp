@@ -148,9 +148,9 @@ class PeerAgrees : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(PeerAgrees, WithCvodeOnThePaperScenarioSmoothAndWithEvents) {
   for (const std::string sw : {"tanh", "sign"}) {
-    const std::vector<std::string> common = {"controller.switching=" + sw, "sim.T=2",
-                                             "solver.rtol=1e-9", "solver.atol=1e-11",
-                                             "solver.h=2e-5", "solver.max_steps=1000000"};
+    const std::vector<std::string> common = {
+        "controller.switching=" + sw, "sim.T=2",       "solver.rtol=1e-9",
+        "solver.atol=1e-11",          "solver.h=2e-5", "solver.max_steps=1000000"};
     auto with = [&](const std::string& m) {
       std::vector<std::string> sets = common;
       sets.push_back("solver.method=" + m);
@@ -178,7 +178,8 @@ TEST_P(PeerAgrees, WithCvodeOnThePaperScenarioSmoothAndWithEvents) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Peers, PeerAgrees, ::testing::Values("adams", "dopri5", "rosenbrock4", "rk4"));
+INSTANTIATE_TEST_SUITE_P(Peers, PeerAgrees,
+                         ::testing::Values("adams", "dopri5", "rosenbrock4", "rk4"));
 
 }  // namespace
 }  // namespace smclab::sim

@@ -15,11 +15,11 @@ namespace smclab::sim {
 struct SolverOptions {
   enum class Method { kBdf, kAdams, kDopri5, kRosenbrock4, kRk4 };
   Method method{Method::kBdf};
-  double rtol{1e-6};     ///< Relative tolerance.
-  double atol{1e-8};     ///< Absolute tolerance, every state.
-  double max_step{0.0};  ///< Largest step [s]; 0 = no limit.
-  long max_steps{5000};  ///< Largest number of steps between two outputs (CVODE's mxstep).
-  int max_order{0};      ///< 0 = CVODE's default (5 for BDF, 12 for Adams); CVODE only.
+  double rtol{1e-6};        ///< Relative tolerance.
+  double atol{1e-8};        ///< Absolute tolerance, every state.
+  double max_step{0.0};     ///< Largest step [s]; 0 = no limit.
+  long max_steps{5000};     ///< Largest number of steps between two outputs (CVODE's mxstep).
+  int max_order{0};         ///< 0 = CVODE's default (5 for BDF, 12 for Adams); CVODE only.
   double fixed_step{1e-4};  ///< Step of Method::kRk4 [s]; shortened to land on stop times.
   bool is_cvode() const { return method == Method::kBdf || method == Method::kAdams; }
   /// False with the reason (field, value, allowed) when a value is out of range.
