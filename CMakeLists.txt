@@ -56,7 +56,7 @@ smclab_module(tune
   DEPS smclab_metrics NLopt::nlopt Threads::Threads)
 smclab_module(exp
   SOURCES src/exp/run.cpp src/exp/tuning.cpp src/exp/reproduce.cpp src/exp/workprec.cpp
-          src/exp/bench.cpp
+          src/exp/bench.cpp src/exp/plot_script.cpp
   DEPS smclab_tune nlohmann_json::nlohmann_json)
 
 # The library users link: every module.

@@ -16,6 +16,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+import figio  # noqa: E402  (experiments/figio.py, next to this script)
+
 MARK = {"exact": "o", "smooth": "s", "sat": "D", "sampled": "^", "none": "x"}
 
 
@@ -49,10 +51,7 @@ def main(out):
     ax.grid(True, which="both", lw=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    final = os.path.join(out, "pareto.png")
-    tmp = final + f".tmp.{os.getpid()}.png"
-    fig.savefig(tmp, dpi=110, metadata={"Software": None})
-    os.replace(tmp, final)
+    figio.save(fig, out, "pareto", dpi=110)
 
 
 if __name__ == "__main__":

@@ -17,6 +17,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+import figio  # noqa: E402  (experiments/figio.py, next to this script)
+
 PAPER = ["NNBSMC", "NNBSMCWGA", "NNBTSMCWGA", "NNBBTSMCWGA"]
 STYLE = {
     "NNBSMC": dict(color="tab:gray", lw=1.0),
@@ -31,14 +33,7 @@ def load(out, row):
 
 
 def save(fig, out, name):
-    for ext in ("png", "pdf"):
-        final = os.path.join(out, f"{name}.{ext}")
-        tmp = final + f".tmp.{os.getpid()}.{ext}"
-        meta = {"Software": None} if ext == "png" else {"Creator": None, "Producer": None,
-                                                        "CreationDate": None}
-        fig.savefig(tmp, dpi=110, metadata=meta)
-        os.replace(tmp, final)
-    plt.close(fig)
+    figio.save(fig, out, name, exts=("png", "pdf"), dpi=110)
 
 
 def per_link(out, rows, series, ylabel, title, name, xlim=None, ref=None, zoom_from=None):

@@ -17,6 +17,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+import figio  # noqa: E402  (experiments/figio.py, next to this script)
+
 STYLE = {"bdf": ("tab:blue", "o"), "adams": ("tab:orange", "s"), "dopri5": ("tab:green", "^"),
          "rosenbrock4": ("tab:red", "D"), "rk4": ("tab:purple", "v")}
 
@@ -54,10 +56,7 @@ def main(out):
             ax.grid(True, which="both", lw=0.3)
             ax.legend(fontsize=7)
     fig.tight_layout()
-    final = os.path.join(out, "workprec.png")
-    tmp = final + f".tmp.{os.getpid()}.png"
-    fig.savefig(tmp, dpi=100, metadata={"Software": None})
-    os.replace(tmp, final)
+    figio.save(fig, out, "workprec", dpi=100)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,5 @@
 #include "smclab/exp/bench.hpp"
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +11,7 @@
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/exp/reproduce.hpp"
+#include "smclab/exp/plot_script.hpp"
 #include "smclab/exp/run.hpp"
 #include "smclab/tune/ga.hpp"
 
@@ -328,15 +327,7 @@ void WriteBench(const BenchSpec& spec, const BenchResult& r, const std::string& 
   core::WriteFileAtomic(out + "/bench_runs.csv", runs.str());
   core::WriteFileAtomic(out + "/bench.csv", sum.str());
   core::WriteFileAtomic(out + "/bench.md", BenchMarkdown(spec, r));
-  if (plots) {
-    const std::string script = std::string(SMCLAB_SOURCE_DIR) + "/experiments/plot_bench.py";
-    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out + "' >/dev/null";
-    const int status = std::system(cmd.c_str());
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      throw std::runtime_error("plotting failed: " + cmd +
-                               " (needs python3-matplotlib; --no-plots skips the figure)");
-    }
-  }
+  if (plots) RunPlotScript("plot_bench.py", out);
 }
 
 }  // namespace smclab::exp

@@ -14,6 +14,7 @@
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/csv.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/exp/plot_script.hpp"
 #include "smclab/exp/run.hpp"
 #include "smclab/tune/ga.hpp"
 
@@ -643,15 +644,7 @@ std::string Reproduce(const ReproduceOptions& opt) {
   core::WriteFileAtomic(opt.out + "/report.md", rep);
 
   // --- figures -------------------------------------------------------------------------------
-  if (opt.plots) {
-    const std::string script = src + "/experiments/plot_paper.py";
-    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + opt.out + "' >/dev/null";
-    const int status = std::system(cmd.c_str());
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      throw std::runtime_error("plotting failed: " + cmd +
-                               " (needs python3-matplotlib; --no-plots skips the figures)");
-    }
-  }
+  if (opt.plots) RunPlotScript("plot_paper.py", opt.out);
   return md;
 }
 

@@ -1,7 +1,5 @@
 #include "smclab/exp/workprec.hpp"
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,6 +9,7 @@
 
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/exp/plot_script.hpp"
 #include "smclab/exp/run.hpp"
 
 namespace smclab::exp {
@@ -235,15 +234,7 @@ void WriteWorkPrecision(const WorkPrecSpec& spec, const WorkPrecResult& r, const
   }
   core::WriteFileAtomic(out + "/workprec.csv", csv.str());
   core::WriteFileAtomic(out + "/workprec.md", WorkPrecisionMarkdown(spec, r));
-  if (plots) {
-    const std::string script = std::string(SMCLAB_SOURCE_DIR) + "/experiments/plot_workprec.py";
-    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out + "' >/dev/null";
-    const int status = std::system(cmd.c_str());
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      throw std::runtime_error("plotting failed: " + cmd +
-                               " (needs python3-matplotlib; --no-plots skips the figure)");
-    }
-  }
+  if (plots) RunPlotScript("plot_workprec.py", out);
 }
 
 }  // namespace smclab::exp
