@@ -75,6 +75,9 @@ int BenchCommand(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {  // ConfigError, InputError: bad input
     std::cerr << "smclab bench: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const core::WriteError& e) {
+    std::cerr << "smclab bench: error: " << e.what() << "\n";
+    return kExitWriteFailed;
   } catch (const std::exception& e) {
     std::cerr << "smclab bench: error: " << e.what() << "\n";
     return kExitInternal;

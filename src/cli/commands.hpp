@@ -6,6 +6,9 @@ constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitRunFailed = 3;
+/// An output could not be written (disk full, I/O error): what was staged is removed, earlier
+/// outputs are left as they were.
+constexpr int kExitWriteFailed = 4;
 constexpr int kExitInterrupted = 130;
 
 /// smclab tune: GA + NLopt refinement, gains INI, history and checkpoint.

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@ using smclab::cli::kExitBadInput;
 using smclab::cli::kExitInternal;
 using smclab::cli::kExitOk;
 using smclab::cli::kExitRunFailed;
+using smclab::cli::kExitWriteFailed;
 
 const char* kUsage =
     "smclab - sliding-mode control workbench for robot manipulators\n"
@@ -40,6 +42,7 @@ const char* kUsage =
     "  smclab <command> --help   options of a command\n"
     "\n"
     "exit codes: 0 ok, 2 bad input (nothing written), 3 run failed (outputs marked failed),\n"
+    "            4 an output could not be written (disk full; earlier outputs untouched),\n"
     "            130 interrupted (tune: best so far written), 1 internal error\n";
 
 void PrintKeys(std::ostream& os) {
@@ -93,10 +96,11 @@ int Simulate(int argc, char** argv) {
   }
   core::Config config(exp::AllParams());
   exp::RunSetup setup;
+  bool created = false;
   try {
     config = exp::ResolveConfig(controller, configs, sets);
     setup = exp::BuildRun(config);
-    core::PrepareOutputDir(out);
+    created = core::PrepareOutputDir(out);
   } catch (const std::invalid_argument& e) {
     std::cerr << "smclab simulate: error: " << e.what() << "\n";
     return kExitBadInput;
@@ -105,11 +109,13 @@ int Simulate(int argc, char** argv) {
   const exp::RunResult result = exp::Execute(setup);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   try {
-    core::WriteFileAtomic(out + "/timeseries.csv", result.sim.trajectory.ToCsv());
-    core::WriteFileAtomic(out + "/metrics.json", exp::MetricsJson(config, setup, result));
-  } catch (const std::exception& e) {
+    core::WriteFilesAtomic({{out + "/timeseries.csv", result.sim.trajectory.ToCsv()},
+                            {out + "/metrics.json", exp::MetricsJson(config, setup, result)}});
+  } catch (const core::WriteError& e) {
+    std::error_code ec;
+    if (created) std::filesystem::remove(out, ec);  // ours and empty: nothing was renamed in
     std::cerr << "smclab simulate: error: " << e.what() << "\n";
-    return kExitInternal;
+    return kExitWriteFailed;
   }
   const auto& sum = result.sim.summary;
   if (!vm.count("quiet") || !sum.ok) {

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "smclab/core/atomic_file.hpp"
 #include "smclab/exp/reproduce.hpp"
 
 namespace po = boost::program_options;
@@ -64,6 +65,9 @@ int ReproduceCommand(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "smclab reproduce: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const core::WriteError& e) {
+    std::cerr << "smclab reproduce: error: " << e.what() << "\n";
+    return kExitWriteFailed;
   } catch (const std::exception& e) {
     std::cerr << "smclab reproduce: error: " << e.what() << "\n";
     return kExitInternal;

@@ -202,6 +202,9 @@ int TuneCommand(int argc, char** argv) {
     o = exp::RunTuning(*problem, run);
   } catch (const std::invalid_argument& e) {
     return fail(e.what());
+  } catch (const core::WriteError& e) {
+    std::cerr << "smclab tune: error: " << e.what() << "\n";
+    return kExitWriteFailed;
   } catch (const std::exception& e) {
     std::cerr << "smclab tune: error: " << e.what() << "\n";
     return kExitInternal;
@@ -216,9 +219,19 @@ int TuneCommand(int argc, char** argv) {
     std::printf("%s: GA best %.6g after %d generations, %s -> %.6g (%ld evaluations)\n",
                 o.interrupted ? "interrupted" : "tuned", o.state.best_cost, o.state.generation + 1,
                 tune::ToString(method), o.refine.cost, o.refine.evaluations);
+    long failed = 0;
+    for (const auto& g : o.state.history) failed += g.failures;
+    std::printf("  failed candidates (penalised, not fatal): %ld of the GA's %ld evaluations\n",
+                failed, o.state.evaluations);
     if (!o.interrupted && !spec.holdout_seeds.empty()) {
-      std::printf("  held-out (%zu seeds): %.6g +- %.3g, %d failed\n", spec.holdout_seeds.size(),
-                  o.holdout.mean, o.holdout.stddev, o.holdout.failures);
+      std::string why;
+      for (const auto& [status, count] : o.holdout.failure_status) {
+        why += (why.empty() ? " (" : ", ") + status + " " + std::to_string(count);
+      }
+      if (!why.empty()) why += ")";
+      std::printf("  held-out (%zu seeds): %.6g +- %.3g, %d failed%s\n",
+                  spec.holdout_seeds.size(), o.holdout.mean, o.holdout.stddev, o.holdout.failures,
+                  why.c_str());
     }
     std::printf("  wrote %s, %s (checkpoint %s), %.1f s\n", out.c_str(), o.history_path.c_str(),
                 o.checkpoint_path.c_str(), o.wall_seconds);

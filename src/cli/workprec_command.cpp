@@ -69,6 +69,9 @@ int WorkPrecCommand(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {  // ConfigError, InputError: bad input
     std::cerr << "smclab workprec: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const core::WriteError& e) {
+    std::cerr << "smclab workprec: error: " << e.what() << "\n";
+    return kExitWriteFailed;
   } catch (const std::exception& e) {
     std::cerr << "smclab workprec: error: " << e.what() << "\n";
     return kExitInternal;

@@ -12,12 +12,12 @@
 
 namespace smclab::core {
 
-void WriteFileAtomic(const std::string& path, const std::string& contents) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+namespace {
+
+/// Writes and flushes `tmp`; throws WriteError naming `path` (and removes tmp) on failure.
+void Stage(const std::string& tmp, const std::string& path, const std::string& contents) {
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
-  }
+  if (fd < 0) throw WriteError("cannot write '" + path + "': " + std::strerror(errno));
   const char* p = contents.data();
   std::size_t left = contents.size();
   while (left > 0) {
@@ -27,21 +27,90 @@ void WriteFileAtomic(const std::string& path, const std::string& contents) {
       const int err = errno;
       ::close(fd);
       ::unlink(tmp.c_str());
-      throw std::runtime_error("cannot write '" + path + "': " + std::strerror(err));
+      throw WriteError("cannot write '" + path + "': " + std::strerror(err));
     }
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw WriteError("cannot write '" + path + "': " + std::strerror(err));
+  }
+  if (::close(fd) != 0) {
     const int err = errno;
     ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot write '" + path + "': " + std::strerror(err));
+    throw WriteError("cannot write '" + path + "': " + std::strerror(err));
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot write '" + path + "': " + std::strerror(err));
+}
+
+std::string TempName(const std::string& path) { return path + ".tmp." + std::to_string(::getpid()); }
+
+}  // namespace
+
+void WriteFileAtomic(const std::string& path, const std::string& contents) {
+  WriteFilesAtomic({{path, contents}});
+}
+
+void WriteFilesAtomic(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<std::string> staged;
+  try {
+    for (const auto& [path, contents] : files) {
+      Stage(TempName(path), path, contents);
+      staged.push_back(TempName(path));
+    }
+  } catch (...) {
+    for (const std::string& t : staged) ::unlink(t.c_str());
+    throw;
   }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (::rename(staged[i].c_str(), files[i].first.c_str()) != 0) {
+      const int err = errno;
+      for (std::size_t j = i; j < staged.size(); ++j) ::unlink(staged[j].c_str());
+      throw WriteError("cannot write '" + files[i].first + "': " + std::strerror(err));
+    }
+  }
+}
+
+std::string ReadTextFile(const std::string& path, const std::string& what, std::size_t max_bytes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) {
+    throw InputError(what + " '" + path + "': cannot be opened for reading");
+  }
+  if (!fs::is_regular_file(st)) {
+    throw InputError(what + " '" + path + "': not a regular file");
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    throw InputError(what + " '" + path + "': cannot be opened for reading: " +
+                     std::strerror(errno));
+  }
+  std::string out;
+  char buf[1 << 16];
+  while (true) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      throw InputError(what + " '" + path + "': read failed: " + std::strerror(err));
+    }
+    if (n == 0) break;
+    if (out.size() + static_cast<std::size_t>(n) > max_bytes) {
+      ::close(fd);
+      throw InputError(what + " '" + path + "': larger than " + std::to_string(max_bytes >> 20) +
+                       " MiB");
+    }
+    out.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  if (out.find('\0') != std::string::npos) {
+    throw InputError(what + " '" + path + "': binary data (a NUL byte), expected text");
+  }
+  return out;
 }
 
 bool PrepareOutputDir(const std::string& dir) {

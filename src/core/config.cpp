@@ -2,13 +2,16 @@
 
 #include <boost/program_options/options_description.hpp>
 #include <boost/program_options/parsers.hpp>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 
 namespace smclab::core {
@@ -83,30 +86,82 @@ void Config::Set(const std::string& key, const std::string& value, const std::st
 }
 
 void Config::MergeIniFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("config file '" + path + "': cannot be opened for reading");
+  std::vector<std::string> chain;
+  MergeIniFileImpl(path, &chain);
+}
+
+void Config::MergeIniFileImpl(const std::string& path, std::vector<std::string>* chain) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(fs::absolute(path), ec);
+  const std::string id = ec ? path : canonical.string();
+  if (std::find(chain->begin(), chain->end(), id) != chain->end()) {
+    std::string trail;
+    for (const std::string& c : *chain) trail += c + " -> ";
+    throw ConfigError("include", path, "includes itself: " + trail + id);
+  }
+  if (chain->size() >= kMaxIncludeDepth) {
+    throw ConfigError("include", path,
+                      "nested deeper than " + std::to_string(kMaxIncludeDepth) + " files");
+  }
+  const std::string text = ReadTextFile(path, "config file");
+  chain->push_back(id);
+  MergeIniTextImpl(text, path, fs::path(id).parent_path().string(), chain);
+  chain->pop_back();
+}
+
+void Config::MergeIniText(const std::string& text, const std::string& source) {
+  std::vector<std::string> chain;
+  MergeIniTextImpl(text, source, std::filesystem::current_path().string(), &chain);
+}
+
+void Config::MergeIniTextImpl(const std::string& text, const std::string& source,
+                              const std::string& base_dir, std::vector<std::string>* chain) {
+  if (text.find('\0') != std::string::npos) {
+    throw InputError("config file '" + source + "': binary data (a NUL byte), expected text");
+  }
   namespace po = boost::program_options;
   po::options_description none;
   po::parsed_options parsed(&none);
   try {
+    // A UTF-8 byte-order mark (editors on some systems write one) is not part of the first line.
+    std::istringstream in(text.rfind("\xEF\xBB\xBF", 0) == 0 ? text.substr(3) : text);
     parsed = po::parse_config_file(in, none, /*allow_unregistered=*/true);
   } catch (const po::error& e) {
-    throw InputError("config file '" + path + "': " + e.what());
+    throw InputError("config file '" + source + "': " + e.what());
   }
   std::set<std::string> seen;
+  std::vector<std::pair<std::string, std::string>> own;
   for (const auto& opt : parsed.options) {
     const std::string& key = opt.string_key;
     const std::string value = opt.value.empty() ? std::string() : opt.value.front();
     if (!seen.insert(key).second) {
-      throw ConfigError(key, value, "given twice in config file '" + path + "'");
+      throw ConfigError(key, value, "given twice in config file '" + source + "'");
+    }
+    if (key == "include") {
+      // Included files are merged first, in order; this file's own keys then override them.
+      std::istringstream list(value);
+      std::string item;
+      while (std::getline(list, item, ',')) {
+        const std::string inc = Trim(item);
+        if (inc.empty()) {
+          throw ConfigError("include", value,
+                            "in config file '" + source + "': an empty file name");
+        }
+        const std::filesystem::path p(inc);
+        MergeIniFileImpl(p.is_absolute() ? inc : (std::filesystem::path(base_dir) / p).string(),
+                         chain);
+      }
+      continue;
     }
     if (registry_->Find(key) == nullptr) {
       throw ConfigError(
           key, value,
-          "unknown key in config file '" + path + "' (smclab simulate --help lists every key)");
+          "unknown key in config file '" + source + "' (smclab simulate --help lists every key)");
     }
-    Set(key, value, path);
+    own.emplace_back(key, value);
   }
+  for (const auto& [key, value] : own) Set(key, value, source);
 }
 
 void Config::MergeAssignment(const std::string& assignment) {

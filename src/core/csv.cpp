@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "smclab/core/atomic_file.hpp"
 #include "smclab/core/config.hpp"
 #include "smclab/core/error.hpp"
 
@@ -31,8 +32,12 @@ std::string Join(const std::vector<std::string>& v) {
 
 NumericTable ReadNumericCsv(const std::string& path,
                             const std::vector<std::string>& expected_header) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("table '" + path + "': cannot be opened for reading");
+  return ParseNumericCsv(ReadTextFile(path, "table"), path, expected_header);
+}
+
+NumericTable ParseNumericCsv(const std::string& text, const std::string& path,
+                             const std::vector<std::string>& expected_header) {
+  std::istringstream in(text);
   NumericTable table;
   std::string line;
   int line_no = 0;

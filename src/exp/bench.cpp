@@ -324,9 +324,9 @@ void WriteBench(const BenchSpec& spec, const BenchResult& r, const std::string& 
     }
     sum << ',' << (s.pareto ? 1 : 0) << '\n';
   }
-  core::WriteFileAtomic(out + "/bench_runs.csv", runs.str());
-  core::WriteFileAtomic(out + "/bench.csv", sum.str());
-  core::WriteFileAtomic(out + "/bench.md", BenchMarkdown(spec, r));
+  core::WriteFilesAtomic({{out + "/bench_runs.csv", runs.str()},
+                          {out + "/bench.csv", sum.str()},
+                          {out + "/bench.md", BenchMarkdown(spec, r)}});
   if (plots) RunPlotScript("plot_bench.py", out);
 }
 

@@ -110,7 +110,7 @@ std::vector<double> TuningProblem::BaseGenes() const {
 }
 
 double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed,
-                                   const std::string& profile) const {
+                                   const std::string& profile, std::string* status) const {
   std::vector<std::string> sets = spec_.sets;
   sets.push_back("noise.seed=" + std::to_string(seed));
   if (!profile.empty()) sets.push_back("mass.profile=" + profile);
@@ -120,6 +120,7 @@ double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t s
   const double T = setup.sim.t_final;
   if (!r.sim.summary.ok || !r.has_metrics) {
     *failed = true;
+    if (status) *status = r.sim.summary.status;
     // Graded so that the GA still sees which failures got further.
     return spec_.penalty * (1.0 + (T - r.sim.summary.t_end) / T);
   }
@@ -129,6 +130,7 @@ double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t s
   cost += spec_.w_effort * m.effort;
   if (!std::isfinite(cost)) {
     *failed = true;
+    if (status) *status = "non-finite-cost";
     return 2.0 * spec_.penalty;
   }
   *failed = false;
@@ -158,14 +160,17 @@ Score TuningProblem::ScoreOn(const std::vector<double>& u, const std::vector<std
   const std::size_t n = seeds.size() * profiles.size();
   s.per_scenario.resize(n);
   std::vector<char> failed(n, 0);
+  std::vector<std::string> status(n);
   tune::ParallelFor(static_cast<int>(n), threads, [&](int i) {
     bool f = false;
-    s.per_scenario[i] = ScenarioCost(u, seeds[i % seeds.size()], &f, profiles[i / seeds.size()]);
+    s.per_scenario[i] =
+        ScenarioCost(u, seeds[i % seeds.size()], &f, profiles[i / seeds.size()], &status[i]);
     failed[i] = f;
   });
   for (std::size_t i = 0; i < n; ++i) {
     s.mean += s.per_scenario[i];
     s.failures += failed[i];
+    if (failed[i]) ++s.failure_status[status[i]];
   }
   if (n > 0) s.mean /= static_cast<double>(n);
   for (double v : s.per_scenario) s.stddev += (v - s.mean) * (v - s.mean);
@@ -234,8 +239,9 @@ nlohmann::ordered_json GenerationsJson(const tune::GaState& s) {
                  {"mean", g.mean},
                  {"worst", g.worst},
                  {"failures", g.failures},
-                 {"evaluations", g.evaluations},
-                 {"wall_seconds", g.wall_seconds}});
+                 {"evaluations", g.evaluations}});
+    // No wall time: the checkpoint and the history are the same bytes for any thread count and
+    // machine load (tested); the time is printed instead.
   }
   return h;
 }
@@ -286,7 +292,7 @@ tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerp
       s.history.push_back({g.at("generation").get<int>(), g.at("best").get<double>(),
                            g.at("mean").get<double>(), g.at("worst").get<double>(),
                            g.at("failures").get<int>(), g.at("evaluations").get<long>(),
-                           g.at("wall_seconds").get<double>()});
+                           g.value("wall_seconds", 0.0)});  // only in files before 0.2
     }
   } catch (const core::InputError&) {
     throw;
@@ -410,7 +416,6 @@ TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
   long failures = 0;
   for (const auto& h : o.state.history) failures += h.failures;
   res["failures_during_ga"] = failures;
-  res["wall_seconds"] = o.wall_seconds;
 
   char score[64];
   std::snprintf(score, sizeof score, "%.6g", o.refine.cost);
@@ -432,8 +437,8 @@ TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
                        Profiles(spec) + ": " + held);
   }
   comments.push_back("use: smclab simulate --controller " + spec.preset + " --config " + opt.out);
-  core::WriteFileAtomic(opt.out, GainsIni(problem, o.refine.x, comments));
-  core::WriteFileAtomic(o.history_path, HistoryJson(o.state, res.dump()));
+  core::WriteFilesAtomic({{opt.out, GainsIni(problem, o.refine.x, comments)},
+                          {o.history_path, HistoryJson(o.state, res.dump())}});
   return o;
 }
 

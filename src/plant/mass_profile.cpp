@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "smclab/core/atomic_file.hpp"
 #include "smclab/core/csv.hpp"
 #include "smclab/core/error.hpp"
 
@@ -107,7 +108,12 @@ TableMassProfile::TableMassProfile(std::vector<double> t, std::vector<Masses> m,
 }
 
 std::unique_ptr<TableMassProfile> TableMassProfile::FromCsv(const std::string& path) {
-  const core::NumericTable table = core::ReadNumericCsv(path, {"t", "m1", "m2"});
+  return FromCsvText(core::ReadTextFile(path, "mass table"), path);
+}
+
+std::unique_ptr<TableMassProfile> TableMassProfile::FromCsvText(const std::string& text,
+                                                                const std::string& path) {
+  const core::NumericTable table = core::ParseNumericCsv(text, path, {"t", "m1", "m2"});
   std::vector<double> t;
   std::vector<Masses> m;
   for (const auto& row : table.rows) {

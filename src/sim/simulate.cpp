@@ -83,6 +83,10 @@ class Runner final : public OdeSystem {
         sum.flag = f.flag;
         sum.status = opt_.solver.is_cvode() ? "cvode-failure" : "solver-failure";
         sum.message = f.head + At(t) + ": " + f.detail;
+        if (bad_rhs_index_ >= 0) {
+          sum.message += " (the right-hand side was first not finite" + At(bad_rhs_t_) +
+                         ", derivative of state " + std::to_string(bad_rhs_index_) + ")";
+        }
         break;
       }
       if (!CheckState(t, &sum)) break;
@@ -106,7 +110,13 @@ class Runner final : public OdeSystem {
 
  private:
   bool Rhs(double t, const double* z, double* zdot) override {
-    return loop_.CalcRhs(t, z, seg_, zdot);
+    const bool ok = loop_.CalcRhs(t, z, seg_, zdot);
+    if (!ok && bad_rhs_index_ < 0) {  // remembered for the failure message
+      bad_rhs_t_ = t;
+      bad_rhs_index_ = 0;
+      while (bad_rhs_index_ < n_ - 1 && std::isfinite(zdot[bad_rhs_index_])) ++bad_rhs_index_;
+    }
+    return ok;
   }
 
   void Roots(double t, const double* z, double* g) override {
@@ -323,6 +333,8 @@ class Runner final : public OdeSystem {
   long sample_next_{0};
   SolverStats stats_;
   double last_event_t_{-kInf};
+  double bad_rhs_t_{0.0};
+  int bad_rhs_index_{-1};
   int zeno_run_{0};
 };
 

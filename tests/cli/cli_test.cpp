@@ -39,7 +39,9 @@ Outcome RunSmclab(const std::string& args) {
 }
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("smclab_clitest_" + name);
+  // Per process: ctest -j runs the cases of one suite in parallel processes.
+  const fs::path p =
+      fs::temp_directory_path() / ("smclab_clitest_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }

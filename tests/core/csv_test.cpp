@@ -38,7 +38,7 @@ TEST(Csv, FaultsNameFileAndLine) {
   expect_msg("t,m1,m2\n0,1,x\n", "line 2: 'x' is not a finite number");
   expect_msg("t,m1,m2\n0,1,nan\n", "'nan' is not a finite number");
   expect_msg("", "empty");
-  expect_msg(std::string("t,m1,m2\n0,1,\0\x01", 13), "line 2");
+  expect_msg(std::string("t,m1,m2\n0,1,\0\x01", 13), "binary data (a NUL byte)");
   EXPECT_THROW(ReadNumericCsv("/nonexistent/x.csv", {"t"}), InputError);
 }
 

@@ -1,16 +1,38 @@
 #pragma once
 
+#include <cstddef>
+#include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace smclab::core {
 
+/// An output file could not be written (disk full, I/O error, permissions changed under us). The
+/// commands exit with their own code for it (4) after removing what they staged.
+class WriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Writes `contents` to `path` atomically: a temporary file in the same folder is written,
 /// flushed to disk and renamed over `path`, so a reader sees the old file or the new one, never
-/// a half-written one. Throws std::runtime_error naming the path and the OS error.
+/// a half-written one. Throws WriteError naming the path and the OS error.
 void WriteFileAtomic(const std::string& path, const std::string& contents);
+
+/// Several files that belong together (a run's time series and its metrics): every file is
+/// staged as a temporary first, and only when all are on disk are they renamed into place, so a
+/// failure (e.g. a full disk) leaves every earlier file as it was and no temporary behind.
+void WriteFilesAtomic(const std::vector<std::pair<std::string, std::string>>& files);
 
 /// Checks that `dir` exists or can be created and that a file can be created in it; throws
 /// InputError naming the folder otherwise. Returns true when it created the folder.
 bool PrepareOutputDir(const std::string& dir);
+
+/// The whole of a regular text file, at most max_bytes. Throws InputError naming the file and
+/// `what` ("config file", "table") when it can't be opened, isn't a regular file (a folder, a
+/// device such as /dev/zero, a FIFO), is larger than max_bytes, or holds a NUL byte (binary).
+std::string ReadTextFile(const std::string& path, const std::string& what,
+                         std::size_t max_bytes = std::size_t{16} << 20);
 
 }  // namespace smclab::core

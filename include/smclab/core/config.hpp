@@ -59,7 +59,14 @@ class Config {
   void Set(const std::string& key, const std::string& value, const std::string& origin);
   /// Merges an INI file (Boost.Program_options syntax: [section] then key = value). A key that
   /// appears twice in one file, an unknown key or a syntax error throws (ConfigError/InputError).
+  /// A top-level `include = a.ini, b.ini` merges those files first (paths relative to this
+  /// file's folder), so this file's own keys override them; a file that includes itself,
+  /// directly or through others, or includes nested deeper than kMaxIncludeDepth, throws
+  /// ConfigError naming the chain. Only regular text files up to 16 MiB are read.
   void MergeIniFile(const std::string& path);
+  /// The same on text in memory (includes relative to the working folder); `source` names it.
+  void MergeIniText(const std::string& text, const std::string& source);
+  static constexpr std::size_t kMaxIncludeDepth = 16;
   /// Merges one "key=value" (the CLI's --set).
   void MergeAssignment(const std::string& assignment);
 
@@ -77,6 +84,9 @@ class Config {
   const ParamRegistry& registry() const { return *registry_; }
 
  private:
+  void MergeIniFileImpl(const std::string& path, std::vector<std::string>* chain);
+  void MergeIniTextImpl(const std::string& text, const std::string& source,
+                        const std::string& base_dir, std::vector<std::string>* chain);
   const ParamRegistry* registry_;
   std::map<std::string, std::string> values_;
   std::map<std::string, std::string> origins_;

@@ -16,5 +16,8 @@ struct NumericTable {
 /// skipped. Throws InputError naming the file, the line and what is wrong.
 NumericTable ReadNumericCsv(const std::string& path,
                             const std::vector<std::string>& expected_header);
+/// The same on text already in memory; `source` names it in messages.
+NumericTable ParseNumericCsv(const std::string& text, const std::string& source,
+                             const std::vector<std::string>& expected_header);
 
 }  // namespace smclab::core

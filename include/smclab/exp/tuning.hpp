@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,8 @@ struct Score {
   double mean{0}, stddev{0};
   int failures{0};
   std::vector<double> per_scenario;
+  /// Failed scenarios by status ("event-budget", "cvode-failure", ...), for the summary.
+  std::map<std::string, int> failure_status;
 };
 
 /// The objective the GA and NLopt minimise, bound to a configuration. Immutable after
@@ -59,7 +62,8 @@ class TuningProblem {
   /// Cost of one scenario (a noise seed, and a mass profile unless empty): RMS1 + RMS2
   /// (+ weights); sets *failed.
   double ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed,
-                      const std::string& profile = "") const;
+                      const std::string& profile = "",
+                      std::string* status = nullptr) const;
 
   /// A stable digest of everything that determines the GA's generations: configuration, genes
   /// and bounds, training seeds, cost weights, GA operators and seed (not the thread count, not

@@ -82,6 +82,9 @@ class TableMassProfile final : public MassProfile {
   TableMassProfile(std::vector<double> t, std::vector<Masses> m, std::string source);
   /// Reads a CSV with header "t,m1,m2". Throws core::InputError naming file, line and fault.
   static std::unique_ptr<TableMassProfile> FromCsv(const std::string& path);
+  /// The same on text in memory (the fuzz target's entry); `source` names it in messages.
+  static std::unique_ptr<TableMassProfile> FromCsvText(const std::string& text,
+                                                       const std::string& source);
   using MassProfile::At;
   Masses At(double t, int piece) const override;
   double MinMass() const override;
