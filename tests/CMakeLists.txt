@@ -17,7 +17,7 @@ target_compile_definitions(smclab_tests PRIVATE SMCLAB_SOURCE_DIR="${PROJECT_SOU
 gtest_discover_tests(smclab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The command line, end to end: exit codes, messages, files written or not.
-add_executable(smclab_cli_tests cli/cli_test.cpp)
+add_executable(smclab_cli_tests cli/cli_test.cpp cli/reliability_test.cpp)
 target_link_libraries(smclab_cli_tests PRIVATE GTest::gtest_main)
 target_compile_definitions(smclab_cli_tests PRIVATE
   SMCLAB_BINARY="$<TARGET_FILE:smclab_cli>" SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -19,13 +19,14 @@ int BenchCommand(int argc, char** argv) {
   std::string out = "results/bench", configs, profiles = "constant,payload,heavy,sinusoid",
               switching = "exact,smooth,sampled";
   int threads = 0;
+  U64 first_seed;
   opts.add_options()("help,h", "show this help")("out,o", po::value(&out)->default_value(out),
                                                  "output folder")(
       "suite", po::value(&spec.suite)->default_value(spec.suite),
       "configurations: CSV name,preset,gains,sets,what")(
       "configs", po::value(&configs), "comma list of suite names to run (default: all)")(
       "seeds", po::value(&spec.seeds)->default_value(spec.seeds), "noise seeds per scenario")(
-      "first-seed", po::value(&spec.first_seed)->default_value(spec.first_seed),
+      "first-seed", po::value(&first_seed)->default_value(U64{spec.first_seed}),
       "first noise seed (held out from tuning)")(
       "profiles", po::value(&profiles)->default_value(profiles),
       "comma list: constant | payload (default table) | heavy | sinusoid")(
@@ -54,6 +55,7 @@ int BenchCommand(int argc, char** argv) {
     std::cerr << "smclab bench: error: --threads " << threads << ": must be >= 0\n";
     return kExitBadInput;
   }
+  spec.first_seed = first_seed.value;
   spec.threads =
       threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : threads;
   const bool quiet = vm.count("quiet") != 0;

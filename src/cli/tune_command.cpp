@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "list_args.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/exp/tuning.hpp"
@@ -39,7 +40,7 @@ int TuneCommand(int argc, char** argv) {
   std::string profiles;
   int population = 40, generations = 50, threads = 0, refine_evals = 200, stall = 0, elitism = 2,
       train = 1, holdout = 10;
-  std::uint64_t seed = 1, train_first = 1, holdout_first = 1001;
+  U64 seed{1}, train_first{1}, holdout_first{1001};
   double w_chatter = 0.0, w_effort = 0.0, penalty = 10.0, mutation_prob = 0.1, mutation_scale = 0.1;
   opts.add_options()("help,h", "show this help")("controller,c", po::value(&controller),
                                                  "preset name (smclab list)")(
@@ -50,7 +51,7 @@ int TuneCommand(int argc, char** argv) {
       "generations", po::value(&generations)->default_value(50), "GA generations (>= 1)")(
       "stall", po::value(&stall)->default_value(0),
       "stop after this many generations without improvement (0 = off)")(
-      "seed", po::value(&seed)->default_value(1), "GA seed")(
+      "seed", po::value(&seed)->default_value(U64{1}), "GA seed")(
       "threads", po::value(&threads)->default_value(0), "evaluation threads (0 = all cores)")(
       "selection", po::value(&selection)->default_value("tournament"),
       "tournament | threshold (the paper's)")(
@@ -68,12 +69,12 @@ int TuneCommand(int argc, char** argv) {
       "gene bounds name=lo:hi, e.g. Kv=1:400 or phi1=0.1:0.9")(
       "train-seeds", po::value(&train)->default_value(1),
       "training scenarios: noise seeds train-first ...")(
-      "train-first", po::value(&train_first)->default_value(1), "first training noise seed")(
+      "train-first", po::value(&train_first)->default_value(U64{1}), "first training noise seed")(
       "train-profiles", po::value(&profiles),
       "mass profiles each seed runs with, comma-separated (e.g. table,constant,sinusoid); "
       "default: the configured one")("holdout-seeds", po::value(&holdout)->default_value(10),
                                      "held-out scenarios scored after tuning")(
-      "holdout-first", po::value(&holdout_first)->default_value(1001), "first held-out noise seed")(
+      "holdout-first", po::value(&holdout_first)->default_value(U64{1001}), "first held-out noise seed")(
       "w-chatter", po::value(&w_chatter)->default_value(0.0),
       "cost weight on TV(tau1)+TV(tau2) per second")("w-effort",
                                                      po::value(&w_effort)->default_value(0.0),
@@ -120,7 +121,7 @@ int TuneCommand(int argc, char** argv) {
     ga.population = population;
     ga.generations = generations;
     ga.stall = stall;
-    ga.seed = seed;
+    ga.seed = seed.value;
     ga.threads = threads;
     ga.elitism = elitism;
     ga.mutation_prob = mutation_prob;
@@ -149,8 +150,8 @@ int TuneCommand(int argc, char** argv) {
     spec.config_files = configs;
     spec.sets = sets;
     spec.bounds = bounds;
-    spec.train_seeds = Seeds(train_first, train);
-    spec.holdout_seeds = Seeds(holdout_first, holdout);
+    spec.train_seeds = Seeds(train_first.value, train);
+    spec.holdout_seeds = Seeds(holdout_first.value, holdout);
     for (auto s : spec.holdout_seeds) {
       for (auto t : spec.train_seeds) {
         if (s == t) return fail("held-out seed " + std::to_string(s) + " is also a training seed");
@@ -178,6 +179,10 @@ int TuneCommand(int argc, char** argv) {
       return kExitOk;
     }
     if (out.empty()) return fail("--out is required (the gains INI to write)");
+    if (std::filesystem::is_directory(out)) {
+      return fail("--out '" + out + "': is a folder; give the gains file to write, e.g. " + out +
+                  "/gains.ini");
+    }
     fingerprint = problem->Fingerprint(ga);
     if (vm.count("resume")) exp::ReadCheckpoint(exp::CheckpointPathFor(out), fingerprint);
     const std::string dir = std::filesystem::path(out).parent_path().string();

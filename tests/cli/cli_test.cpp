@@ -9,44 +9,11 @@
 #include <sstream>
 #include <string>
 
+#include "cli_util.hpp"
+
 namespace {
 
-namespace fs = std::filesystem;
-
-struct Outcome {
-  int code;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Outcome RunSmclab(const std::string& args) {
-  static int counter = 0;
-  const fs::path dir = fs::temp_directory_path() / ("smclab_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path o = dir / ("o" + std::to_string(counter)),
-                 e = dir / ("e" + std::to_string(counter));
-  ++counter;
-  const std::string cmd = std::string(SMCLAB_BINARY) + " " + args + " >" + o.string() + " 2>" +
-                          e.string() + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(o), Slurp(e)};
-}
-
-fs::path FreshDir(const std::string& name) {
-  // Per process: ctest -j runs the cases of one suite in parallel processes.
-  const fs::path p =
-      fs::temp_directory_path() / ("smclab_clitest_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
-
-int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+using namespace smclab::testing;
 
 TEST(Cli, HelpListAndUsage) {
   Outcome r = RunSmclab("--help");
@@ -102,13 +69,6 @@ TEST(Cli, ConfigFilesMergeInOrderAndSetWins) {
 }
 
 // Every bad input: exit 2, exactly one line naming the key/value, no output folder created.
-struct BadCase {
-  std::string args;
-  std::string expect;  // a piece of the one-line message
-};
-
-void PrintTo(const BadCase& c, std::ostream* os) { *os << "simulate " << c.args; }
-
 class CliBadInput : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(CliBadInput, OneLineExitTwoNoOutput) {
