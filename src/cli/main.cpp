@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -181,6 +182,16 @@ int main(int argc, char** argv) {
     if (argc < 2) {
       std::cerr << kUsage;
       return kExitBadInput;
+    }
+    // Boost 1.74's option parser builds its error messages by substituting placeholders such as
+    // %canonical_option% and loops forever when the user's text holds one (found by fuzzing;
+    // `smclab simulate --%canonical_option%` hung). No smclab argument needs a '%'.
+    for (int i = 1; i < argc; ++i) {
+      if (std::strchr(argv[i], '%') != nullptr) {
+        std::cerr << "smclab: error: argument '" << argv[i]
+                  << "': '%' is not allowed in smclab arguments\n";
+        return kExitBadInput;
+      }
     }
     const std::string cmd = argv[1];
     if (cmd == "--help" || cmd == "-h" || cmd == "help") {

@@ -120,12 +120,31 @@ void Config::MergeIniTextImpl(const std::string& text, const std::string& source
   if (text.find('\0') != std::string::npos) {
     throw InputError("config file '" + source + "': binary data (a NUL byte), expected text");
   }
+  // A UTF-8 byte-order mark (editors on some systems write one) is not part of the first line.
+  const std::string body = text.rfind("\xEF\xBB\xBF", 0) == 0 ? text.substr(3) : text;
+  // The line syntax is checked here, before Boost sees the text: Boost 1.74 quotes a bad line
+  // in a message template and loops forever when the line holds a placeholder such as
+  // %invalid_line% (found by fuzz/fuzz_config; the input is kept in its corpus).
+  {
+    std::istringstream lines(body);
+    std::string line;
+    int n = 0;
+    while (std::getline(lines, line)) {
+      ++n;
+      const std::string t = Trim(line.substr(0, line.find('#')));
+      const bool ok = t.empty() || (t.front() == '[' && t.back() == ']' && t.size() > 2) ||
+                      (t.front() != '[' && t.find('=') != std::string::npos && t.front() != '=');
+      if (!ok) {
+        throw InputError("config file '" + source + "' line " + std::to_string(n) +
+                         ": expected '[section]' or 'name = value', got '" + t + "'");
+      }
+    }
+  }
   namespace po = boost::program_options;
   po::options_description none;
   po::parsed_options parsed(&none);
   try {
-    // A UTF-8 byte-order mark (editors on some systems write one) is not part of the first line.
-    std::istringstream in(text.rfind("\xEF\xBB\xBF", 0) == 0 ? text.substr(3) : text);
+    std::istringstream in(body);
     parsed = po::parse_config_file(in, none, /*allow_unregistered=*/true);
   } catch (const po::error& e) {
     throw InputError("config file '" + source + "': " + e.what());

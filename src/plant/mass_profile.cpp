@@ -128,6 +128,8 @@ Masses TableMassProfile::At(double t, int piece) const {
   if (piece <= 0) return m_.front();
   if (piece >= n) return m_.back();
   const std::size_t a = piece - 1, b = piece;
+  // Linear in t over the piece and its continuation: a segment's right-hand side stays smooth
+  // when an integrator evaluates it slightly past the breakpoint (tests/plant).
   const double w = (t - t_[a]) / (t_[b] - t_[a]);
   return {m_[a].m1 + w * (m_[b].m1 - m_[a].m1), m_[a].m2 + w * (m_[b].m2 - m_[a].m2)};
 }

@@ -57,7 +57,9 @@ TEST(TuningProblem, BoundsAreCheckedAgainstTheParameterDomain) {
     return TuningProblem(s);
   };
   EXPECT_NO_THROW(with({"Kv=1:400", "phi1=0.1:0.9"}));
-  const auto& g = with({"Kv=2:300"}).genes();
+  // Held by value: genes() of a temporary dangled here (found by the ASan build, .ci/sanitize).
+  const TuningProblem p = with({"Kv=2:300"});
+  const auto& g = p.genes();
   EXPECT_EQ(g[0].lo, 2.0);
   EXPECT_EQ(g[1].hi, 300.0);
   EXPECT_THROW(with({"phi=0:1.2"}), std::invalid_argument);   // φ ∈ (0, 1)
