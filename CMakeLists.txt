@@ -67,8 +67,26 @@ smclab_module(metrics
   DEPS smclab_sim)
 
 smclab_module(tune
-  SOURCES src/tune/ga.cpp src/tune/refine.cpp
+  SOURCES src/tune/ga.cpp src/tune/refine.cpp src/tune/cluster.cpp
   DEPS smclab_metrics NLopt::nlopt Threads::Threads)
+# MPI (README "Running on a cluster"): on when found, off with -DSMCLAB_WITH_MPI=OFF; without it
+# smclab is the same program for one process and refuses to be started for several.
+option(SMCLAB_WITH_MPI "Build with MPI when it is found (tune and bench across ranks)" ON)
+if(SMCLAB_WITH_MPI)
+  enable_language(C)  # FindMPI probes the C API, which smclab calls from C++
+  find_package(MPI COMPONENTS C)
+endif()
+if(SMCLAB_WITH_MPI AND MPI_C_FOUND)
+  target_link_libraries(smclab_tune PUBLIC MPI::MPI_C)
+  # The C API only: no MPI C++ bindings (deprecated, and a separate library in Open MPI).
+  set_source_files_properties(src/tune/cluster.cpp PROPERTIES COMPILE_DEFINITIONS
+                              "SMCLAB_HAVE_MPI;OMPI_SKIP_MPICXX;MPICH_SKIP_MPICXX")
+  set(SMCLAB_HAVE_MPI ON)
+  message(STATUS "smclab: MPI found (MPI ${MPI_C_VERSION}); mpirun -np K smclab tune|bench")
+else()
+  set(SMCLAB_HAVE_MPI OFF)
+  message(STATUS "smclab: building without MPI")
+endif()
 smclab_module(exp
   SOURCES src/exp/run.cpp src/exp/tuning.cpp src/exp/reproduce.cpp src/exp/workprec.cpp
           src/exp/bench.cpp src/exp/plot_script.cpp

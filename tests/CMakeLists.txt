@@ -27,3 +27,15 @@ gtest_discover_tests(smclab_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30
 # Modules depend one way; an include that points backwards fails this test.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
          -P ${PROJECT_SOURCE_DIR}/tests/layering_test.cmake)
+
+# smclab across MPI ranks (mpirun -np 2 on loopback), when built with MPI.
+if(SMCLAB_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  add_executable(smclab_mpi_tests mpi/mpi_test.cpp)
+  target_link_libraries(smclab_mpi_tests PRIVATE GTest::gtest_main)
+  target_compile_definitions(smclab_mpi_tests PRIVATE
+    SMCLAB_BINARY="$<TARGET_FILE:smclab_cli>" SMCLAB_MPIRUN="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(smclab_mpi_tests smclab_cli)
+  # RUN_SERIAL: each case starts two ranks; next to other tests they would oversubscribe 2 cores.
+  gtest_discover_tests(smclab_mpi_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endif()

@@ -8,6 +8,7 @@
 #include "list_args.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/exp/bench.hpp"
+#include "smclab/tune/cluster.hpp"
 
 namespace po = boost::program_options;
 
@@ -67,7 +68,7 @@ int BenchCommand(int argc, char** argv) {
     (void)exp::PlanBench(spec);  // every bad input is reported here, before anything is written
     core::PrepareOutputDir(out);
     const exp::BenchResult r = exp::RunBench(spec);
-    exp::WriteBench(spec, r, out, vm.count("no-plots") == 0);
+    if (tune::Cluster::Get().root()) exp::WriteBench(spec, r, out, vm.count("no-plots") == 0);
     if (!quiet) {
       std::cout << "\n"
                 << exp::BenchMarkdown(spec, r) << "\nwrote " << out

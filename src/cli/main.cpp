@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "smclab/control/presets.hpp"
+#include "smclab/tune/cluster.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/exp/run.hpp"
@@ -177,38 +178,67 @@ int List(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    if (argc < 2) {
-      std::cerr << kUsage;
+namespace {
+
+int Dispatch(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return kExitBadInput;
+  }
+  // Boost 1.74's option parser builds its error messages by substituting placeholders such as
+  // %canonical_option% and loops forever when the user's text holds one (found by fuzzing;
+  // `smclab simulate --%canonical_option%` hung). No smclab argument needs a '%'.
+  for (int i = 1; i < argc; ++i) {
+    if (std::strchr(argv[i], '%') != nullptr) {
+      std::cerr << "smclab: error: argument '" << argv[i]
+                << "': '%' is not allowed in smclab arguments\n";
       return kExitBadInput;
     }
-    // Boost 1.74's option parser builds its error messages by substituting placeholders such as
-    // %canonical_option% and loops forever when the user's text holds one (found by fuzzing;
-    // `smclab simulate --%canonical_option%` hung). No smclab argument needs a '%'.
-    for (int i = 1; i < argc; ++i) {
-      if (std::strchr(argv[i], '%') != nullptr) {
-        std::cerr << "smclab: error: argument '" << argv[i]
-                  << "': '%' is not allowed in smclab arguments\n";
-        return kExitBadInput;
-      }
-    }
-    const std::string cmd = argv[1];
-    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
-      std::cout << kUsage;
-      return kExitOk;
-    }
-    if (cmd == "simulate") return Simulate(argc - 1, argv + 1);
-    if (cmd == "list") return List(argc - 1, argv + 1);
-    if (cmd == "tune") return smclab::cli::TuneCommand(argc - 1, argv + 1);
-    if (cmd == "reproduce") return smclab::cli::ReproduceCommand(argc - 1, argv + 1);
-    if (cmd == "bench") return smclab::cli::BenchCommand(argc - 1, argv + 1);
-    if (cmd == "workprec") return smclab::cli::WorkPrecCommand(argc - 1, argv + 1);
-    std::cerr << "smclab: error: unknown command '" << cmd
-              << "' (one of simulate, tune, reproduce, bench, workprec, list; smclab --help)\n";
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    std::cout << kUsage << "\nbuilt with " << smclab::tune::Cluster::Describe() << "\n";
+    return kExitOk;
+  }
+  if (smclab::tune::Cluster::Get().distributed() && cmd != "tune" && cmd != "bench") {
+    std::cerr << "smclab: error: '" << cmd
+              << "' runs in one process; only tune and bench run across MPI ranks\n";
     return kExitBadInput;
+  }
+  if (cmd == "simulate") return Simulate(argc - 1, argv + 1);
+  if (cmd == "list") return List(argc - 1, argv + 1);
+  if (cmd == "tune") return smclab::cli::TuneCommand(argc - 1, argv + 1);
+  if (cmd == "reproduce") return smclab::cli::ReproduceCommand(argc - 1, argv + 1);
+  if (cmd == "bench") return smclab::cli::BenchCommand(argc - 1, argv + 1);
+  if (cmd == "workprec") return smclab::cli::WorkPrecCommand(argc - 1, argv + 1);
+  std::cerr << "smclab: error: unknown command '" << cmd
+            << "' (one of simulate, tune, reproduce, bench, workprec, list; smclab --help)\n";
+  return kExitBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    smclab::tune::Cluster::Init(&argc, &argv);
+  } catch (const std::exception& e) {
+    std::cerr << "smclab: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  // Under MPI every rank runs the command; rank 0 alone prints and writes.
+  if (!smclab::tune::Cluster::Get().root()) {
+    if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) {
+      return kExitInternal;
+    }
+  }
+  int code = kExitInternal;
+  try {
+    code = Dispatch(argc, argv);
   } catch (const std::exception& e) {
     std::cerr << "smclab: internal error: " << e.what() << "\n";
-    return kExitInternal;
+    code = kExitInternal;
   }
+  std::fflush(stdout);
+  smclab::tune::Cluster::Finalize();
+  return code;
 }

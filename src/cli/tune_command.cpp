@@ -3,7 +3,11 @@
 // .checkpoint.json next to it, each atomically (exp::RunTuning does the work).
 
 #include <boost/program_options.hpp>
+#include <unistd.h>
+
+#include <algorithm>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -14,6 +18,7 @@
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/exp/tuning.hpp"
+#include "smclab/tune/cluster.hpp"
 
 namespace po = boost::program_options;
 
@@ -23,6 +28,18 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 extern "C" void OnSigint(int) { g_stop.store(true); }
+
+// Under MPI, when a rank dies the launcher stops the others (SIGTERM). Rank 0 then says what is
+// on disk before it goes; only async-signal-safe calls here, the text is prepared beforehand.
+char g_term_msg[1024];
+std::size_t g_term_len = 0;
+extern "C" void OnSigterm(int) {
+  if (g_term_len > 0) {
+    const ssize_t ignored = ::write(STDERR_FILENO, g_term_msg, g_term_len);
+    (void)ignored;
+  }
+  ::_exit(143);
+}
 
 std::vector<std::uint64_t> Seeds(std::uint64_t first, int n) {
   std::vector<std::uint64_t> s;
@@ -192,6 +209,16 @@ int TuneCommand(int argc, char** argv) {
   }
 
   std::signal(SIGINT, OnSigint);
+  if (tune::Cluster::Get().distributed()) {
+    const std::string msg =
+        "smclab tune: stopped by the MPI launcher (a rank failed or the job was cancelled); " +
+        exp::CheckpointPathFor(out) +
+        " holds the last complete generation; rerun the same command with --resume (with or "
+        "without mpirun) to finish\n";
+    g_term_len = std::min(msg.size(), sizeof g_term_msg);
+    std::memcpy(g_term_msg, msg.data(), g_term_len);
+    std::signal(SIGTERM, OnSigterm);
+  }
   exp::TuneRunOptions run;
   run.ga = ga;
   run.refine = method;

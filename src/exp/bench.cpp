@@ -13,6 +13,7 @@
 #include "smclab/exp/reproduce.hpp"
 #include "smclab/exp/plot_script.hpp"
 #include "smclab/exp/run.hpp"
+#include "smclab/tune/cluster.hpp"
 #include "smclab/tune/ga.hpp"
 
 namespace smclab::exp {
@@ -251,15 +252,71 @@ BenchResult Summarize(const std::vector<BenchTask>& tasks, std::vector<BenchRun>
   return out;
 }
 
+namespace {
+
+// A run as a fixed record of doubles, so that ranks can exchange them (tune::Cluster). Every
+// field is a double or an integer below 2^53, so the round trip is exact: one process and K
+// ranks give the same bytes.
+const std::vector<std::string> kStatuses = {"ok",        "cvode-failure", "solver-failure",
+                                            "non-finite", "blow-up",       "zeno",
+                                            "event-budget"};
+constexpr int kRecord = 21;
+
+void Pack(const BenchRun& b, double* r) {
+  const auto st = std::find(kStatuses.begin(), kStatuses.end(), b.status);
+  r[0] = b.ok ? 1.0 : 0.0;
+  r[1] = st == kStatuses.end() ? -1.0 : static_cast<double>(st - kStatuses.begin());
+  int k = 2;
+  for (const double* v : {b.rms, b.rms_window, b.tv, b.hf, b.flips, b.settle, b.peak}) {
+    r[k++] = v[0];
+    r[k++] = v[1];
+  }
+  r[k++] = b.effort;
+  r[k++] = static_cast<double>(b.steps);
+  r[k++] = static_cast<double>(b.rhs);
+  r[k++] = static_cast<double>(b.events);
+}
+
+BenchRun Unpack(const BenchTask& t, const double* r) {
+  BenchRun b;
+  b.config = t.config;
+  b.preset = t.preset;
+  b.switching = t.switching;
+  b.profile = t.profile;
+  b.seed = t.seed;
+  b.ok = r[0] != 0.0;
+  b.status = r[1] < 0 ? "other" : kStatuses[static_cast<std::size_t>(r[1])];
+  int k = 2;
+  for (double* v : {b.rms, b.rms_window, b.tv, b.hf, b.flips, b.settle, b.peak}) {
+    v[0] = r[k++];
+    v[1] = r[k++];
+  }
+  b.effort = r[k++];
+  b.steps = static_cast<long>(r[k++]);
+  b.rhs = static_cast<long>(r[k++]);
+  b.events = static_cast<long>(r[k++]);
+  return b;
+}
+
+}  // namespace
+
 BenchResult RunBench(const BenchSpec& spec) {
   const std::vector<BenchTask> tasks = PlanBench(spec);
-  std::vector<BenchRun> runs(tasks.size());
+  const tune::Cluster& cluster = tune::Cluster::Get();
   if (spec.progress) {
-    spec.progress(std::to_string(tasks.size()) + " runs on " + std::to_string(spec.threads) +
-                  " thread(s)");
+    spec.progress(std::to_string(tasks.size()) + " runs on " + std::to_string(cluster.size()) +
+                  " rank(s) x " + std::to_string(spec.threads) + " thread(s)");
   }
-  tune::ParallelFor(static_cast<int>(tasks.size()), spec.threads,
-                    [&](int i) { runs[static_cast<std::size_t>(i)] = RunBenchTask(tasks[i]); });
+  std::vector<double> all;
+  cluster.MapAll(
+      static_cast<int>(tasks.size()), kRecord, spec.threads,
+      [&](int i, double* rec) { Pack(RunBenchTask(tasks[static_cast<std::size_t>(i)]), rec); },
+      &all, nullptr);
+  std::vector<BenchRun> runs;
+  runs.reserve(tasks.size());
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    runs.push_back(Unpack(tasks[i], all.data() + i * kRecord));
+  }
   return Summarize(tasks, std::move(runs));
 }
 

@@ -320,6 +320,7 @@ std::string HistoryJson(const tune::GaState& s, const std::string& extra_json) {
 #include <filesystem>
 
 #include "smclab/core/atomic_file.hpp"
+#include "smclab/tune/cluster.hpp"
 
 namespace smclab::exp {
 
@@ -353,9 +354,37 @@ TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   const long evals_before = resume ? resume->evaluations : 0;
   const int first_gen = resume ? resume->generation + 1 : 0;
+  const tune::Cluster& cluster = tune::Cluster::Get();
   tune::GaCallbacks cb;
   cb.stop = opt.stop;
+  std::atomic<bool> collective_stop{false};
+  if (cluster.distributed()) {
+    // Every rank runs the same GA; each generation's evaluations are spread over the ranks and
+    // gathered on all of them, so every rank holds the same state. A stop (SIGINT) is decided
+    // together at the next gather, so the ranks never disagree about a generation.
+    cb.stop = &collective_stop;
+    cb.map = [&](int n, const std::function<tune::Evaluation(int)>& f,
+                 std::vector<tune::Evaluation>* out) {
+      std::vector<double> all;
+      const bool ok = cluster.MapAll(
+          n, 2, opt.ga.threads,
+          [&](int i, double* rec) {
+            const tune::Evaluation e = f(i);
+            rec[0] = e.cost;
+            rec[1] = e.failed ? 1.0 : 0.0;
+          },
+          &all, opt.stop);
+      if (!ok) {
+        collective_stop = true;
+        return false;
+      }
+      out->resize(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) (*out)[i] = {all[2 * i], all[2 * i + 1] != 0.0};
+      return true;
+    };
+  }
   cb.on_generation = [&](const tune::GaState& s) {
+    if (!cluster.root()) return;  // rank 0 writes and prints
     core::WriteFileAtomic(o.checkpoint_path, CheckpointJson(s, fingerprint));
     if (!opt.progress) return;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -437,8 +466,10 @@ TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
                        Profiles(spec) + ": " + held);
   }
   comments.push_back("use: smclab simulate --controller " + spec.preset + " --config " + opt.out);
-  core::WriteFilesAtomic({{opt.out, GainsIni(problem, o.refine.x, comments)},
-                          {o.history_path, HistoryJson(o.state, res.dump())}});
+  if (cluster.root()) {
+    core::WriteFilesAtomic({{opt.out, GainsIni(problem, o.refine.x, comments)},
+                            {o.history_path, HistoryJson(o.state, res.dump())}});
+  }
   return o;
 }
 

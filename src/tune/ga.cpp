@@ -236,9 +236,19 @@ GaResult RunGa(const Objective& objective, int dims, const GaOptions& o, const G
     for (std::size_t i = 0; i < pop.size(); ++i) {
       if (!known[i]) todo.push_back(static_cast<int>(i));
     }
-    const bool complete = ParallelFor(
-        static_cast<int>(todo.size()), o.threads,
-        [&](int k) { ev[todo[k]] = objective(pop[todo[k]]); }, cb.stop);
+    bool complete = false;
+    if (cb.map) {
+      std::vector<Evaluation> got;
+      complete = cb.map(
+          static_cast<int>(todo.size()), [&](int k) { return objective(pop[todo[k]]); }, &got);
+      if (complete) {
+        for (std::size_t k = 0; k < todo.size(); ++k) ev[todo[k]] = got[k];
+      }
+    } else {
+      complete = ParallelFor(
+          static_cast<int>(todo.size()), o.threads,
+          [&](int k) { ev[todo[k]] = objective(pop[todo[k]]); }, cb.stop);
+    }
     if (!complete) {
       result.interrupted = true;
       break;

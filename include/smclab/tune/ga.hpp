@@ -73,6 +73,11 @@ struct GaCallbacks {
   /// Set to true (e.g. by SIGINT) to stop: evaluations in flight finish, no new one starts, the
   /// generation in progress is dropped and the state of the last complete one returned.
   const std::atomic<bool>* stop{nullptr};
+  /// Evaluates candidates 0..n−1 with f into *out (size n); false when stopped before all, and
+  /// then the generation is dropped. Empty: ParallelFor on options.threads honouring stop. The
+  /// tuning sets it to spread each generation over MPI ranks (tune::Cluster).
+  std::function<bool(int n, const std::function<Evaluation(int)>& f, std::vector<Evaluation>* out)>
+      map;
 };
 
 struct GaResult {
