@@ -18,7 +18,9 @@ bool g_mpi_started = false;
 
 /// The size a launcher announced, or 0 when none did.
 int LauncherSize() {
-  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "SLURM_NTASKS"}) {
+  // Set by mpirun (Open MPI) and by srun --mpi=pmi2; not SLURM_NTASKS, which a batch script's
+  // own shell has too, where smclab runs as one plain process.
+  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
     if (const char* v = std::getenv(var)) return std::atoi(v);
   }
   if (std::getenv("PMIX_RANK") != nullptr) return 1;  // PMIx without a size variable: ask MPI

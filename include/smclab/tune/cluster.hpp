@@ -14,8 +14,8 @@ namespace smclab::tune {
 /// number of ranks or threads. Only rank 0 writes files and prints.
 class Cluster {
  public:
-  /// Starts MPI when the environment says a launcher started us (OMPI_COMM_WORLD_SIZE,
-  /// PMIX_RANK or PMI_SIZE); otherwise a cluster of one. Throws std::runtime_error when launched
+  /// Starts MPI when the environment says a launcher started us (OMPI_COMM_WORLD_SIZE from
+  /// mpirun, PMIX_RANK or PMI_SIZE from srun); otherwise a cluster of one. Throws std::runtime_error when launched
   /// for several ranks by a binary built without MPI. Call once, from main.
   static void Init(int* argc, char*** argv);
   static void Finalize();
