@@ -2,9 +2,9 @@
 
 #include <boost/program_options.hpp>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <ostream>
-#include <cmath>
 #include <string>
 #include <vector>
 

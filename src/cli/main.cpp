@@ -12,10 +12,10 @@
 
 #include "commands.hpp"
 #include "smclab/control/presets.hpp"
-#include "smclab/tune/cluster.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/exp/run.hpp"
+#include "smclab/tune/cluster.hpp"
 
 namespace po = boost::program_options;
 using namespace smclab;

@@ -2,13 +2,13 @@
 // best, then a held-out score. Writes FILE (INI gains), FILE's .history.json and
 // .checkpoint.json next to it, each atomically (exp::RunTuning does the work).
 
-#include <boost/program_options.hpp>
 #include <unistd.h>
 
 #include <algorithm>
+#include <boost/program_options.hpp>
 #include <csignal>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <thread>
@@ -91,11 +91,11 @@ int TuneCommand(int argc, char** argv) {
       "mass profiles each seed runs with, comma-separated (e.g. table,constant,sinusoid); "
       "default: the configured one")("holdout-seeds", po::value(&holdout)->default_value(10),
                                      "held-out scenarios scored after tuning")(
-      "holdout-first", po::value(&holdout_first)->default_value(U64{1001}), "first held-out noise seed")(
-      "w-chatter", po::value(&w_chatter)->default_value(0.0),
-      "cost weight on TV(tau1)+TV(tau2) per second")("w-effort",
-                                                     po::value(&w_effort)->default_value(0.0),
-                                                     "cost weight on the integral of tau'tau")(
+      "holdout-first", po::value(&holdout_first)->default_value(U64{1001}),
+      "first held-out noise seed")("w-chatter", po::value(&w_chatter)->default_value(0.0),
+                                   "cost weight on TV(tau1)+TV(tau2) per second")(
+      "w-effort", po::value(&w_effort)->default_value(0.0),
+      "cost weight on the integral of tau'tau")(
       "penalty", po::value(&penalty)->default_value(10.0),
       "cost of a failed run (times 1 + unfinished share)")(
       "resume", "continue from the checkpoint next to --out")(
@@ -261,9 +261,8 @@ int TuneCommand(int argc, char** argv) {
         why += (why.empty() ? " (" : ", ") + status + " " + std::to_string(count);
       }
       if (!why.empty()) why += ")";
-      std::printf("  held-out (%zu seeds): %.6g +- %.3g, %d failed%s\n",
-                  spec.holdout_seeds.size(), o.holdout.mean, o.holdout.stddev, o.holdout.failures,
-                  why.c_str());
+      std::printf("  held-out (%zu seeds): %.6g +- %.3g, %d failed%s\n", spec.holdout_seeds.size(),
+                  o.holdout.mean, o.holdout.stddev, o.holdout.failures, why.c_str());
     }
     std::printf("  wrote %s, %s (checkpoint %s), %.1f s\n", out.c_str(), o.history_path.c_str(),
                 o.checkpoint_path.c_str(), o.wall_seconds);

@@ -45,7 +45,9 @@ void Stage(const std::string& tmp, const std::string& path, const std::string& c
   }
 }
 
-std::string TempName(const std::string& path) { return path + ".tmp." + std::to_string(::getpid()); }
+std::string TempName(const std::string& path) {
+  return path + ".tmp." + std::to_string(::getpid());
+}
 
 }  // namespace
 
@@ -85,8 +87,8 @@ std::string ReadTextFile(const std::string& path, const std::string& what, std::
   }
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
-    throw InputError(what + " '" + path + "': cannot be opened for reading: " +
-                     std::strerror(errno));
+    throw InputError(what + " '" + path +
+                     "': cannot be opened for reading: " + std::strerror(errno));
   }
   std::string out;
   char buf[1 << 16];

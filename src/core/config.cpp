@@ -1,8 +1,8 @@
 #include "smclab/core/config.hpp"
 
+#include <algorithm>
 #include <boost/program_options/options_description.hpp>
 #include <boost/program_options/parsers.hpp>
-#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>

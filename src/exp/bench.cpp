@@ -10,8 +10,8 @@
 
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
-#include "smclab/exp/reproduce.hpp"
 #include "smclab/exp/plot_script.hpp"
+#include "smclab/exp/reproduce.hpp"
 #include "smclab/exp/run.hpp"
 #include "smclab/tune/cluster.hpp"
 #include "smclab/tune/ga.hpp"
@@ -257,9 +257,8 @@ namespace {
 // A run as a fixed record of doubles, so that ranks can exchange them (tune::Cluster). Every
 // field is a double or an integer below 2^53, so the round trip is exact: one process and K
 // ranks give the same bytes.
-const std::vector<std::string> kStatuses = {"ok",        "cvode-failure", "solver-failure",
-                                            "non-finite", "blow-up",       "zeno",
-                                            "event-budget"};
+const std::vector<std::string> kStatuses = {
+    "ok", "cvode-failure", "solver-failure", "non-finite", "blow-up", "zeno", "event-budget"};
 constexpr int kRecord = 21;
 
 void Pack(const BenchRun& b, double* r) {

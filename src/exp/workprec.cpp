@@ -232,8 +232,8 @@ void WriteWorkPrecision(const WorkPrecSpec& spec, const WorkPrecResult& r, const
         << row.status << ',' << G(row.err_q) << ',' << G(row.err_rms) << ',' << G(row.time_ms)
         << ',' << row.steps << ',' << row.rhs << ',' << row.events << ',' << G(r.floor[ci]) << '\n';
   }
-  core::WriteFilesAtomic({{out + "/workprec.csv", csv.str()},
-                          {out + "/workprec.md", WorkPrecisionMarkdown(spec, r)}});
+  core::WriteFilesAtomic(
+      {{out + "/workprec.csv", csv.str()}, {out + "/workprec.md", WorkPrecisionMarkdown(spec, r)}});
   if (plots) RunPlotScript("plot_workprec.py", out);
 }
 

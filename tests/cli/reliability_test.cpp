@@ -172,8 +172,8 @@ TEST(Reliability, OutputPathsThatAreFilesOrUnwritable) {
   // tune's --out is a file; a folder there, or a folder that does not exist, is refused.
   const fs::path dir = FreshDir("tune_out_dir");
   fs::create_directories(dir);
-  Outcome r = RunSmclab("tune --controller nnbsmc --population 4 --generations 1 --out " +
-                        dir.string());
+  Outcome r =
+      RunSmclab("tune --controller nnbsmc --population 4 --generations 1 --out " + dir.string());
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("is a folder"), std::string::npos) << r.err;
   r = RunSmclab("tune --controller nnbsmc --population 4 --generations 1 --out /proc/x/g.ini");
@@ -205,9 +205,8 @@ TEST(Reliability, FullDiskExitsFourAndLeavesEarlierResultsIntact) {
   std::cout << "[ info ] small disk: " << (disk.mounted ? "64 KiB tmpfs" : "ulimit -f 64") << "\n";
   const fs::path out = disk.dir / "run";
   // A small run fits and is the earlier result.
-  Outcome r = RunSmclab("simulate --controller nnbsmc --set sim.T=0.02 --quiet --out " +
-                            out.string(),
-                        disk.prefix);
+  Outcome r = RunSmclab(
+      "simulate --controller nnbsmc --set sim.T=0.02 --quiet --out " + out.string(), disk.prefix);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string ts = Slurp(out / "timeseries.csv"), mj = Slurp(out / "metrics.json");
   // A 2 s run does not fit.
@@ -222,9 +221,9 @@ TEST(Reliability, FullDiskExitsFourAndLeavesEarlierResultsIntact) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
   }
   // A new folder on the full disk is not left behind either.
-  r = RunSmclab("simulate --controller nnbsmc --set sim.T=2 --quiet --out " +
-                    (disk.dir / "new").string(),
-                disk.prefix);
+  r = RunSmclab(
+      "simulate --controller nnbsmc --set sim.T=2 --quiet --out " + (disk.dir / "new").string(),
+      disk.prefix);
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_FALSE(fs::exists(disk.dir / "new"));
 }
@@ -232,8 +231,9 @@ TEST(Reliability, FullDiskExitsFourAndLeavesEarlierResultsIntact) {
 TEST(Reliability, FullDiskDuringBenchKeepsTheEarlierTables) {
   SmallDisk disk;
   const fs::path out = disk.dir / "bench";
-  const std::string small = "bench --configs pd-gravity --seeds 1 --profiles constant "
-                            "--switching exact --set sim.T=0.1 --quiet --no-plots --out ";
+  const std::string small =
+      "bench --configs pd-gravity --seeds 1 --profiles constant "
+      "--switching exact --set sim.T=0.1 --quiet --no-plots --out ";
   Outcome r = RunSmclab(small + out.string(), disk.prefix);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string before = Slurp(out / "bench.csv");
@@ -263,13 +263,14 @@ class NumericalFault : public ::testing::TestWithParam<FaultCase> {};
 
 TEST_P(NumericalFault, EndsWithAStatedReasonAndPartialResultsMarked) {
   const fs::path out = FreshDir("fault");
-  const Outcome r = RunSmclab("simulate --controller nnbtsmc " + GetParam().sets + " --out " +
-                              out.string());
+  const Outcome r =
+      RunSmclab("simulate --controller nnbtsmc " + GetParam().sets + " --out " + out.string());
   EXPECT_EQ(r.code, 3) << r.out << r.err;
   EXPECT_NE(r.out.find("reason: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" at t = "), std::string::npos) << r.out;
   const std::string j = Slurp(out / "metrics.json");
-  EXPECT_NE(j.find("\"status\": \"" + GetParam().status + "\""), std::string::npos) << j.substr(0, 400);
+  EXPECT_NE(j.find("\"status\": \"" + GetParam().status + "\""), std::string::npos)
+      << j.substr(0, 400);
   EXPECT_NE(j.find("\"ok\": false"), std::string::npos);
   EXPECT_NE(j.find("\"complete\": false"), std::string::npos);
   EXPECT_TRUE(fs::exists(out / "timeseries.csv"));
@@ -305,8 +306,7 @@ TEST(Reliability, TuningPenalisesFailedCandidatesAndCountsThem) {
       (dir / "g.ini").string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("failed candidates (penalised, not fatal): "), std::string::npos) << r.out;
-  EXPECT_EQ(r.out.find("failed candidates (penalised, not fatal): 0 "), std::string::npos)
-      << r.out;
+  EXPECT_EQ(r.out.find("failed candidates (penalised, not fatal): 0 "), std::string::npos) << r.out;
   EXPECT_NE(Slurp(dir / "g.history.json").find("\"failures_during_ga\": "), std::string::npos);
 }
 
@@ -377,10 +377,10 @@ bool CompleteJson(const std::string& s) {
 TEST(Reliability, TuneKilledAtAnyMomentLeavesCompleteFilesAndResumes) {
   const fs::path dir = FreshDir("tune_kill");
   fs::create_directories(dir);
-  const std::vector<std::string> common = {"--controller", "nnbsmc",  "--set",  "sim.T=1",
-                                           "--population", "8",       "--generations", "12",
-                                           "--refine",     "none",    "--holdout-seeds", "0",
-                                           "--threads",    "2",       "--quiet"};
+  const std::vector<std::string> common = {"--controller", "nnbsmc", "--set",           "sim.T=1",
+                                           "--population", "8",      "--generations",   "12",
+                                           "--refine",     "none",   "--holdout-seeds", "0",
+                                           "--threads",    "2",      "--quiet"};
   auto args = [&](const fs::path& out, bool resume) {
     std::vector<std::string> a = {"tune"};
     a.insert(a.end(), common.begin(), common.end());

@@ -99,8 +99,8 @@ TEST(Mpi, ARankThatDiesLeavesTheCheckpointAndResumeFinishes) {
   ASSERT_EQ(RunSmclab(t + full.string()).code, 0);
   // Start the MPI run in the background; kill rank 1 once generation 3 is on disk.
   const fs::path err = dir / "mpi.err";
-  const std::string cmd = kMpirun + SMCLAB_BINARY + " " + t + part.string() + " 2>" +
-                          err.string() + " >/dev/null; echo $? >" + (dir / "mpi.code").string();
+  const std::string cmd = kMpirun + SMCLAB_BINARY + " " + t + part.string() + " 2>" + err.string() +
+                          " >/dev/null; echo $? >" + (dir / "mpi.code").string();
   const pid_t sh = ::fork();
   if (sh == 0) {
     ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
@@ -118,7 +118,7 @@ TEST(Mpi, ARankThatDiesLeavesTheCheckpointAndResumeFinishes) {
   ASSERT_TRUE(killed) << "rank 1 was not found or the run ended first";
   EXPECT_NE(Slurp(dir / "mpi.code"), "0\n");
   const std::string e = Slurp(err);
-  EXPECT_NE(e.find("rank 1"), std::string::npos) << e;  // Open MPI names the rank that died
+  EXPECT_NE(e.find("rank 1"), std::string::npos) << e;    // Open MPI names the rank that died
   EXPECT_NE(e.find("--resume"), std::string::npos) << e;  // rank 0 says what to do
   EXPECT_FALSE(fs::exists(part)) << "gains written by an unfinished run";
   const std::string ck = Slurp(dir / "part.checkpoint.json");

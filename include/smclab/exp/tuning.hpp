@@ -62,8 +62,7 @@ class TuningProblem {
   /// Cost of one scenario (a noise seed, and a mass profile unless empty): RMS1 + RMS2
   /// (+ weights); sets *failed.
   double ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed,
-                      const std::string& profile = "",
-                      std::string* status = nullptr) const;
+                      const std::string& profile = "", std::string* status = nullptr) const;
 
   /// A stable digest of everything that determines the GA's generations: configuration, genes
   /// and bounds, training seeds, cost weights, GA operators and seed (not the thread count, not

@@ -15,8 +15,9 @@ namespace smclab::tune {
 class Cluster {
  public:
   /// Starts MPI when the environment says a launcher started us (OMPI_COMM_WORLD_SIZE from
-  /// mpirun, PMIX_RANK or PMI_SIZE from srun); otherwise a cluster of one. Throws std::runtime_error when launched
-  /// for several ranks by a binary built without MPI. Call once, from main.
+  /// mpirun, PMIX_RANK or PMI_SIZE from srun); otherwise a cluster of one. Throws
+  /// std::runtime_error when launched for several ranks by a binary built without MPI. Call once,
+  /// from main.
   static void Init(int* argc, char*** argv);
   static void Finalize();
   static const Cluster& Get();
