@@ -198,16 +198,9 @@ TEST(Cli, TuneWritesGainsThatSimulateTakesAndResumeExtends) {
   ASSERT_EQ(r.code, 0) << r.err;
   r = RunSmclab(common + "--generations 3 --resume --out " + (dir / "part.ini").string());
   ASSERT_EQ(r.code, 0) << r.err;
-  auto body = [](const std::string& s) {  // the gains, without the comment lines
-    std::string out, line;
-    std::istringstream is(s);
-    while (std::getline(is, line)) {
-      if (line.empty() || line[0] != '#') out += line + "\n";
-    }
-    return out;
-  };
+
   const std::string gains = Slurp(dir / "full.ini");
-  EXPECT_EQ(body(gains), body(Slurp(dir / "part.ini")));
+  EXPECT_EQ(GainsBody(gains), GainsBody(Slurp(dir / "part.ini")));
   EXPECT_NE(gains.find("[controller]"), std::string::npos);
   EXPECT_NE(Slurp(dir / "full.history.json").find("\"generations\""), std::string::npos);
   // The file's training score is what simulate gives with it.
@@ -330,26 +323,12 @@ TEST(Cli, TuneSigintWritesBestSoFarAndResumeFinishes) {
                                            "0",       "--threads",    "2",      "--quiet"};
   auto spawn = [&](const std::string& out, bool resume) {
     std::vector<std::string> args = common;
-    args.insert(args.begin(), SMCLAB_BINARY);
     args.push_back("--out");
     args.push_back(out);
     if (resume) args.push_back("--resume");
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::freopen("/dev/null", "w", stdout);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    return pid;
+    return Spawn(args, /*quiet_stderr=*/false);
   };
-  auto wait_code = [](pid_t pid) {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  };
+  auto wait_code = [](pid_t pid) { return Wait(pid); };
   const std::string part = (dir / "part.ini").string();
   const pid_t pid = spawn(part, false);
   // Interrupt once the third generation's checkpoint is on disk.
@@ -366,15 +345,8 @@ TEST(Cli, TuneSigintWritesBestSoFarAndResumeFinishes) {
   // The checkpoint is a complete one (it parses as the last complete generation).
   EXPECT_EQ(wait_code(spawn(part, true)), 0);
   EXPECT_EQ(wait_code(spawn((dir / "full.ini").string(), false)), 0);
-  auto body = [](const std::string& s) {
-    std::string out, line;
-    std::istringstream is(s);
-    while (std::getline(is, line)) {
-      if (line.empty() || line[0] != '#') out += line + "\n";
-    }
-    return out;
-  };
-  EXPECT_EQ(body(Slurp(dir / "part.ini")), body(Slurp(dir / "full.ini")));
+
+  EXPECT_EQ(GainsBody(Slurp(dir / "part.ini")), GainsBody(Slurp(dir / "full.ini")));
   EXPECT_EQ(Slurp(dir / "part.ini").find("INTERRUPTED"), std::string::npos);
 }
 

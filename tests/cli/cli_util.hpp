@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace smclab::testing {
 
@@ -48,6 +49,41 @@ inline fs::path FreshDir(const std::string& name) {
       fs::temp_directory_path() / ("smclab_clitest_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
+}
+
+/// Starts `smclab ARGS...` without a shell (stdout, and with quiet also stderr, to /dev/null);
+/// returns its pid.
+inline pid_t Spawn(const std::vector<std::string>& args, bool quiet_stderr = true) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<std::string> a = args;
+    a.insert(a.begin(), SMCLAB_BINARY);
+    std::vector<char*> argv;
+    for (auto& s : a) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    if (!::freopen("/dev/null", "w", stdout)) ::_exit(126);
+    if (quiet_stderr && !::freopen("/dev/null", "w", stderr)) ::_exit(126);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// Exit code, or minus the signal that ended it.
+inline int Wait(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+/// A gains file without its comment lines (they name the output file and the command).
+inline std::string GainsBody(const std::string& ini) {
+  std::string out, line;
+  std::istringstream is(ini);
+  while (std::getline(is, line)) {
+    if (line.empty() || line[0] != '#') out += line + "\n";
+  }
+  return out;
 }
 
 inline int Lines(const std::string& s) {

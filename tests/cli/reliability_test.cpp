@@ -320,17 +320,8 @@ TEST(Reliability, TuneGivesTheSameBytesOnOneAndTwoThreads) {
       "--holdout-seeds 2 --quiet --out ";
   ASSERT_EQ(RunSmclab(common + (dir / "a.ini").string() + " --threads 1").code, 0);
   ASSERT_EQ(RunSmclab(common + (dir / "b.ini").string() + " --threads 2").code, 0);
-  auto without_command = [](const std::string& s) {  // the header records --out
-    std::string out, line;
-    std::istringstream is(s);
-    while (std::getline(is, line)) {
-      if (line.rfind("# command:", 0) != 0 && line.find("--config") == std::string::npos) {
-        out += line + "\n";
-      }
-    }
-    return out;
-  };
-  EXPECT_EQ(without_command(Slurp(dir / "a.ini")), without_command(Slurp(dir / "b.ini")));
+
+  EXPECT_EQ(GainsBody(Slurp(dir / "a.ini")), GainsBody(Slurp(dir / "b.ini")));
   EXPECT_EQ(Slurp(dir / "a.history.json"), Slurp(dir / "b.history.json"));
   EXPECT_EQ(Slurp(dir / "a.checkpoint.json"), Slurp(dir / "b.checkpoint.json"));
   EXPECT_FALSE(Slurp(dir / "a.history.json").empty());
@@ -346,27 +337,6 @@ TEST(Reliability, SimulateGivesTheSameBytesTwice) {
 }
 
 // --- interrupt safety: SIGKILL at any moment leaves complete files and --resume finishes ----
-
-pid_t Spawn(const std::vector<std::string>& args) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::vector<std::string> a = args;
-    a.insert(a.begin(), SMCLAB_BINARY);
-    std::vector<char*> argv;
-    for (auto& s : a) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    if (!::freopen("/dev/null", "w", stdout) || !::freopen("/dev/null", "w", stderr)) _exit(126);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int Wait(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-}
 
 /// A JSON file is complete when it ends with its closing brace (nlohmann's dump does).
 bool CompleteJson(const std::string& s) {
@@ -403,7 +373,9 @@ TEST(Reliability, TuneKilledAtAnyMomentLeavesCompleteFilesAndResumes) {
     const int code = Wait(pid);
     if (code == -SIGKILL) ++killed;
     const std::string ck = Slurp(dir / "part.checkpoint.json");
-    if (!ck.empty()) EXPECT_TRUE(CompleteJson(ck)) << "torn checkpoint after " << delay_ms << " ms";
+    if (!ck.empty()) {
+      EXPECT_TRUE(CompleteJson(ck)) << "torn checkpoint after " << delay_ms << " ms";
+    }
     if (fs::exists(part)) {
       const std::string g = Slurp(part);
       EXPECT_NE(g.find("[controller]"), std::string::npos) << "torn gains file";
@@ -418,15 +390,8 @@ TEST(Reliability, TuneKilledAtAnyMomentLeavesCompleteFilesAndResumes) {
   // Resume to the end: the same gains as the uninterrupted run.
   const bool started = fs::exists(dir / "part.checkpoint.json");
   ASSERT_EQ(Wait(Spawn(args(part, started))), 0);
-  auto body = [](const std::string& s) {
-    std::string out, line;
-    std::istringstream is(s);
-    while (std::getline(is, line)) {
-      if (line.empty() || line[0] != '#') out += line + "\n";
-    }
-    return out;
-  };
-  EXPECT_EQ(body(Slurp(part)), body(Slurp(full)));
+
+  EXPECT_EQ(GainsBody(Slurp(part)), GainsBody(Slurp(full)));
   EXPECT_EQ(Slurp(dir / "part.history.json"), Slurp(dir / "full.history.json"));
 }
 

@@ -24,15 +24,6 @@ const std::string kMpirun = std::string(SMCLAB_MPIRUN) +
 
 Outcome Mpi(const std::string& args) { return RunSmclab(args, kMpirun); }
 
-std::string Body(const std::string& ini) {  // without the lines that name the output file
-  std::string out, line;
-  std::istringstream is(ini);
-  while (std::getline(is, line)) {
-    if (line.rfind("# command:", 0) != 0 && line.rfind("# use:", 0) != 0) out += line + "\n";
-  }
-  return out;
-}
-
 TEST(Mpi, TuneOnTwoRanksGivesTheBytesOfOneProcess) {
   const fs::path dir = FreshDir("mpi_tune");
   fs::create_directories(dir);
@@ -43,7 +34,7 @@ TEST(Mpi, TuneOnTwoRanksGivesTheBytesOfOneProcess) {
   ASSERT_EQ(r.code, 0) << r.err;
   r = Mpi(t + (dir / "two.ini").string());
   ASSERT_EQ(r.code, 0) << r.err << r.out;
-  EXPECT_EQ(Body(Slurp(dir / "one.ini")), Body(Slurp(dir / "two.ini")));
+  EXPECT_EQ(GainsBody(Slurp(dir / "one.ini")), GainsBody(Slurp(dir / "two.ini")));
   EXPECT_EQ(Slurp(dir / "one.history.json"), Slurp(dir / "two.history.json"));
   EXPECT_EQ(Slurp(dir / "one.checkpoint.json"), Slurp(dir / "two.checkpoint.json"));
 }
@@ -127,7 +118,7 @@ TEST(Mpi, ARankThatDiesLeavesTheCheckpointAndResumeFinishes) {
   // --resume without MPI finishes the job, to the bytes of the uninterrupted run.
   const Outcome r = RunSmclab(t + part.string() + " --resume");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(Body(Slurp(part)), Body(Slurp(full)));
+  EXPECT_EQ(GainsBody(Slurp(part)), GainsBody(Slurp(full)));
   EXPECT_EQ(Slurp(dir / "part.history.json"), Slurp(dir / "full.history.json"));
 }
 
