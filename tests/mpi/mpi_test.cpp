@@ -20,7 +20,7 @@ using namespace smclab::testing;
 
 const std::string kMpirun = std::string(SMCLAB_MPIRUN) +
                             " -np 2 --allow-run-as-root --oversubscribe --mca btl self,tcp "
-                            "--mca btl_tcp_if_include lo ";
+                            "--mca btl_tcp_if_include lo --mca oob_tcp_if_include lo ";
 
 Outcome Mpi(const std::string& args) { return RunSmclab(args, kMpirun); }
 
