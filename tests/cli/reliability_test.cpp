@@ -251,6 +251,29 @@ TEST(Reliability, FullDiskDuringBenchKeepsTheEarlierTables) {
   EXPECT_EQ(Slurp(out / "bench.csv"), before);
 }
 
+TEST(Reliability, FullDiskDuringTuneKeepsTheEarlierGains) {
+  SmallDisk disk;
+  if (!disk.mounted) GTEST_SKIP() << "needs a tmpfs (root): a file-size limit cannot fill a disk";
+  const fs::path gains = disk.dir / "g.ini";
+  const std::string t =
+      "tune --controller nnbsmc --set sim.T=0.2 --population 4 --generations 2 "
+      "--refine none --holdout-seeds 0 --quiet --out " +
+      gains.string();
+  Outcome r = RunSmclab(t);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string before = Slurp(gains), history = Slurp(disk.dir / "g.history.json");
+  {  // leave less room than a checkpoint needs
+    std::ofstream fill(disk.dir / "filler", std::ios::binary);
+    const std::string block(1024, 'x');
+    for (int i = 0; i < 64 && fill; ++i) fill << block;
+  }
+  r = RunSmclab(t);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_EQ(Slurp(gains), before);
+  EXPECT_EQ(Slurp(disk.dir / "g.history.json"), history);
+}
+
 // --- numerical faults: results with a stated reason, never crashes ---------------------------
 
 struct FaultCase {
