@@ -232,6 +232,7 @@ int TuneCommand(int argc, char** argv) {
   exp::TuneOutcome o;
   try {
     o = exp::RunTuning(*problem, run);
+    std::signal(SIGTERM, SIG_DFL);  // the files are written: nothing left to explain
   } catch (const std::invalid_argument& e) {
     return fail(e.what());
   } catch (const core::WriteError& e) {
