@@ -37,13 +37,7 @@ int BenchCommand(int argc, char** argv) {
       "threads", po::value(&threads)->default_value(0), "threads (0 = all cores)")(
       "no-plots", "skip pareto.png (no matplotlib needed)")("quiet,q", "print nothing on success");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "smclab bench: error: " << e.what() << " (smclab bench --help)\n";
-    return kExitBadInput;
-  }
+  if (!ParseOptions("bench", argc, argv, opts, &vm)) return kExitBadInput;
   if (vm.count("help")) {
     std::cout << "usage: smclab bench [--out results/bench] [--configs A,B] [--seeds N] "
                  "[--profiles ...] [--switching ...]\n\n"
@@ -65,9 +59,10 @@ int BenchCommand(int argc, char** argv) {
     spec.profiles = SplitList("--profiles", profiles);
     spec.switching = SplitList("--switching", switching);
     if (!quiet) spec.progress = [](const std::string& s) { std::cout << s << std::endl; };
-    (void)exp::PlanBench(spec);  // every bad input is reported here, before anything is written
+    // Every bad input is reported here, before anything is written.
+    const std::vector<exp::BenchTask> tasks = exp::PlanBench(spec);
     core::PrepareOutputDir(out);
-    const exp::BenchResult r = exp::RunBench(spec);
+    const exp::BenchResult r = exp::RunBench(spec, tasks);
     if (tune::Cluster::Get().root()) exp::WriteBench(spec, r, out, vm.count("no-plots") == 0);
     if (!quiet) {
       std::cout << "\n"

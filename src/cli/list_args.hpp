@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <iostream>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -11,6 +12,23 @@
 #include "smclab/core/error.hpp"
 
 namespace smclab::cli {
+
+/// Parses a command's options into *vm. On a Boost error (unknown option, bad value) prints the
+/// one line "smclab COMMAND: error: ... (smclab COMMAND --help)" and returns false.
+inline bool ParseOptions(const std::string& command, int argc, char** argv,
+                         const boost::program_options::options_description& opts,
+                         boost::program_options::variables_map* vm) {
+  namespace po = boost::program_options;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(opts).run(), *vm);
+    po::notify(*vm);
+  } catch (const po::error& e) {
+    std::cerr << "smclab " << command << ": error: " << e.what() << " (smclab " << command
+              << " --help)\n";
+    return false;
+  }
+  return true;
+}
 
 /// "a,b,c" -> {a, b, c}. Throws ConfigError(option, value, ...) on an empty item or list.
 inline std::vector<std::string> SplitList(const std::string& option, const std::string& text) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "list_args.hpp"
 #include "smclab/control/presets.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
@@ -27,6 +28,7 @@ using smclab::cli::kExitInternal;
 using smclab::cli::kExitOk;
 using smclab::cli::kExitRunFailed;
 using smclab::cli::kExitWriteFailed;
+using smclab::cli::ParseOptions;
 
 const char* kUsage =
     "smclab - sliding-mode control workbench for robot manipulators\n"
@@ -73,13 +75,7 @@ int Simulate(int argc, char** argv) {
       "out,o", po::value(&out), "output folder (created if missing)")("quiet,q",
                                                                       "print nothing on success");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "smclab simulate: error: " << e.what() << " (smclab simulate --help)\n";
-    return kExitBadInput;
-  }
+  if (!ParseOptions("simulate", argc, argv, opts, &vm)) return kExitBadInput;
   if (vm.count("help")) {
     std::cout << "usage: smclab simulate --controller NAME [--config FILE.ini ...] "
                  "[--set key=value ...] --out DIR\n\n"

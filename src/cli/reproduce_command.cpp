@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "list_args.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/exp/reproduce.hpp"
 
@@ -31,13 +32,7 @@ int ReproduceCommand(int argc, char** argv) {
       "threads", po::value(&threads)->default_value(0), "threads (0 = all cores)")(
       "quiet,q", "print nothing on success");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "smclab reproduce: error: " << e.what() << " (smclab reproduce --help)\n";
-    return kExitBadInput;
-  }
+  if (!ParseOptions("reproduce", argc, argv, opts, &vm)) return kExitBadInput;
   if (vm.count("help")) {
     std::cout << "usage: smclab reproduce [--out results/paper] [--retune] [--seeds N] "
                  "[--no-plots]\n\n"

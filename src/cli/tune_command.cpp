@@ -102,13 +102,7 @@ int TuneCommand(int argc, char** argv) {
       "list-genes", "print the controller's genes and default bounds, then exit")(
       "quiet,q", "no progress lines");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "smclab tune: error: " << e.what() << " (smclab tune --help)\n";
-    return kExitBadInput;
-  }
+  if (!ParseOptions("tune", argc, argv, opts, &vm)) return kExitBadInput;
   if (vm.count("help")) {
     std::cout << "usage: smclab tune --controller NAME [--config F] [--set k=v] --population P "
                  "--generations G --seed S --threads N --refine METHOD --out FILE\n\n"

@@ -33,13 +33,7 @@ int WorkPrecCommand(int argc, char** argv) {
       "no-plots", "skip workprec.png (no matplotlib needed)")("quiet,q",
                                                               "print nothing on success");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "smclab workprec: error: " << e.what() << " (smclab workprec --help)\n";
-    return kExitBadInput;
-  }
+  if (!ParseOptions("workprec", argc, argv, opts, &vm)) return kExitBadInput;
   if (vm.count("help")) {
     std::cout << "usage: smclab workprec [--out results/workprec] [--cases smooth,events] "
                  "[--methods ...]\n\n"

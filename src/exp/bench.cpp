@@ -150,15 +150,23 @@ std::vector<BenchTask> PlanBench(const BenchSpec& spec) {
   return tasks;
 }
 
-BenchRun RunBenchTask(const BenchTask& t) {
-  const RunSetup setup = BuildRun(TaskConfig(t));
-  const RunResult r = Execute(setup);
+namespace {
+/// A run's identity: which cell of the matrix it is.
+BenchRun RunOf(const BenchTask& t) {
   BenchRun b;
   b.config = t.config;
   b.preset = t.preset;
   b.switching = t.switching;
   b.profile = t.profile;
   b.seed = t.seed;
+  return b;
+}
+}  // namespace
+
+BenchRun RunBenchTask(const BenchTask& t) {
+  const RunSetup setup = BuildRun(TaskConfig(t));
+  const RunResult r = Execute(setup);
+  BenchRun b = RunOf(t);
   b.ok = r.sim.summary.ok && r.has_metrics;
   b.status = r.sim.summary.status;
   const sim::SolverStats& st = r.sim.summary.stats;
@@ -277,12 +285,7 @@ void Pack(const BenchRun& b, double* r) {
 }
 
 BenchRun Unpack(const BenchTask& t, const double* r) {
-  BenchRun b;
-  b.config = t.config;
-  b.preset = t.preset;
-  b.switching = t.switching;
-  b.profile = t.profile;
-  b.seed = t.seed;
+  BenchRun b = RunOf(t);
   b.ok = r[0] != 0.0;
   b.status = r[1] < 0 ? "other" : kStatuses[static_cast<std::size_t>(r[1])];
   int k = 2;
@@ -299,8 +302,9 @@ BenchRun Unpack(const BenchTask& t, const double* r) {
 
 }  // namespace
 
-BenchResult RunBench(const BenchSpec& spec) {
-  const std::vector<BenchTask> tasks = PlanBench(spec);
+BenchResult RunBench(const BenchSpec& spec) { return RunBench(spec, PlanBench(spec)); }
+
+BenchResult RunBench(const BenchSpec& spec, const std::vector<BenchTask>& tasks) {
   const tune::Cluster& cluster = tune::Cluster::Get();
   if (spec.progress) {
     spec.progress(std::to_string(tasks.size()) + " runs on " + std::to_string(cluster.size()) +

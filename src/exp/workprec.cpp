@@ -133,7 +133,6 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
         chk.result.summary.ok ? MaxJointError(chk.result.trajectory, ref.result.trajectory) : kInf;
     out.cases.push_back(c);
     out.floor.push_back(floor);
-    out.ref_time_ms.push_back(ref.time_ms);
     const Vec2 rms_ref = RmsOf(ref_setup, ref.result.trajectory);
 
     for (const std::string& m : spec.methods) {

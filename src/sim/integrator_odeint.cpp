@@ -37,6 +37,7 @@ struct Counters {
   long jacs{0};
   long roots{0};
   bool bad_rhs{false};
+  std::vector<double> f0, f1, xp;  ///< JacFn's scratch: sized once, no allocation per Jacobian
 };
 
 template <class State>
@@ -66,7 +67,12 @@ struct JacFn {
                   ublas::vector<double>& dfdt) const {
     const std::size_t n = x.size();
     ++c->jacs;
-    ublas::vector<double> f0(n), f1(n), xp(x);
+    std::vector<double>& f0 = c->f0;
+    std::vector<double>& f1 = c->f1;
+    std::vector<double>& xp = c->xp;
+    f0.resize(n);
+    f1.resize(n);
+    xp.assign(x.begin(), x.end());
     c->jac_rhs += static_cast<long>(n) + 2;
     if (!c->system->Rhs(t, Data(x), Data(f0))) c->bad_rhs = true;
     const double sq = std::sqrt(kEps);

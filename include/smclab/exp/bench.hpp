@@ -71,6 +71,8 @@ BenchRun RunBenchTask(const BenchTask& task);
 BenchResult Summarize(const std::vector<BenchTask>& tasks, std::vector<BenchRun> runs);
 
 BenchResult RunBench(const BenchSpec& spec);
+/// The same on tasks PlanBench(spec) already made (the command validates first, then runs).
+BenchResult RunBench(const BenchSpec& spec, const std::vector<BenchTask>& tasks);
 
 /// bench_runs.csv (every run), bench.csv (the summary), bench.md and, with plots, pareto.png
 /// via experiments/plot_bench.py; each atomically under out.

@@ -50,7 +50,6 @@ struct WorkPrecResult {
   std::vector<WorkPrecRow> rows;
   std::vector<std::string> cases;
   std::vector<double> floor;  ///< Per case: MaxJointError(dopri5 reference, BDF reference).
-  std::vector<double> ref_time_ms;
 };
 
 /// Throws ConfigError/InputError for a bad controller, case, method, tolerance or key.
