@@ -14,7 +14,29 @@ option(SMCLAB_BUILD_BENCH "Build the Google Benchmark timings" ON)
 option(SMCLAB_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SMCLAB_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
-find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+# SUNDIALS: the optimised build of .ci/build-sundials (.deps/sundials, static) when present, else
+# the system package, which Debian builds without optimisation (README "Speed": 0.6x the time).
+set(SMCLAB_SUNDIALS_COMPONENTS cvode arkode nvecserial sunmatrixdense sunlinsoldense)
+set(SMCLAB_SUNDIALS_PREFIX "${PROJECT_SOURCE_DIR}/.deps/sundials" CACHE PATH
+    "Where .ci/build-sundials installed the optimised SUNDIALS")
+find_package(SUNDIALS 6.4 QUIET COMPONENTS ${SMCLAB_SUNDIALS_COMPONENTS}
+             PATHS "${SMCLAB_SUNDIALS_PREFIX}" NO_DEFAULT_PATH)
+if(SUNDIALS_FOUND)
+  set(SMCLAB_SUNDIALS_KIND static)
+  set(SMCLAB_SUNDIALS_OPTIMISED ON)
+  message(STATUS "smclab: SUNDIALS ${SUNDIALS_VERSION} optimised build from ${SMCLAB_SUNDIALS_PREFIX}")
+else()
+  find_package(SUNDIALS 6 REQUIRED COMPONENTS ${SMCLAB_SUNDIALS_COMPONENTS})
+  set(SMCLAB_SUNDIALS_KIND shared)
+  set(SMCLAB_SUNDIALS_OPTIMISED OFF)
+  message(WARNING "smclab: using the system SUNDIALS ${SUNDIALS_VERSION} (${SUNDIALS_DIR}), which "
+                  "Debian builds without optimisation; run .ci/build-sundials for the optimised "
+                  "build (about 20 s) and reconfigure")
+endif()
+set(SMCLAB_SUNDIALS_LIBS)
+foreach(c IN LISTS SMCLAB_SUNDIALS_COMPONENTS)
+  list(APPEND SMCLAB_SUNDIALS_LIBS SUNDIALS::${c}_${SMCLAB_SUNDIALS_KIND})
+endforeach()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
@@ -57,8 +79,7 @@ smclab_module(sim
   SOURCES src/sim/cvode_handles.cpp src/sim/integrator_cvode.cpp src/sim/integrator_odeint.cpp
           src/sim/closed_loop.cpp src/sim/simulate.cpp
           src/sim/sim_config.cpp src/sim/trajectory.cpp
-  DEPS smclab_control SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
-       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+  DEPS smclab_control ${SMCLAB_SUNDIALS_LIBS})
 # Boost 1.74's uBLAS (rosenbrock4's state type) uses std::allocator::construct, removed in C++20;
 # this one translation unit is compiled as C++17 (fixed upstream in Boost 1.75).
 set_source_files_properties(src/sim/integrator_odeint.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
