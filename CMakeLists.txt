@@ -77,6 +77,7 @@ smclab_module(control
   DEPS smclab_plant)
 smclab_module(sim
   SOURCES src/sim/cvode_handles.cpp src/sim/integrator_cvode.cpp src/sim/integrator_odeint.cpp
+          src/sim/integrator_arkode.cpp src/sim/integrator_auto.cpp
           src/sim/closed_loop.cpp src/sim/simulate.cpp
           src/sim/sim_config.cpp src/sim/trajectory.cpp
   DEPS smclab_control ${SMCLAB_SUNDIALS_LIBS})

@@ -143,8 +143,10 @@ int main(int argc, char** argv) {
   char hset[64];
   std::snprintf(hset, sizeof hset, "solver.h=%.17g", h);
   const std::map<std::string, std::vector<std::string>> peers = {
+      {"auto", {"solver.method=auto"}},
       {"bdf", {"solver.method=bdf"}},
       {"adams", {"solver.method=adams"}},
+      {"erk", {"solver.method=erk"}},
       {"dopri5", {"solver.method=dopri5"}},
       {"rosenbrock4", {"solver.method=rosenbrock4"}},
       {"rk4", {"solver.method=rk4", hset}}};

@@ -110,6 +110,10 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
                  {"events", st.events},
                  {"events_robust", st.events_robust},
                  {"events_coulomb", st.events_coulomb},
+                 {"method_switches", st.method_switches},
+                 {"stiffness_rhs_evals", st.stiffness_rhs_evals},
+                 {"t_explicit", st.t_explicit},
+                 {"t_stiff", st.t_stiff},
                  {"last_flag", s.flag}};
   ordered_json cfg = ordered_json::object();
   for (const auto& [k, v] : config.values()) {

@@ -93,6 +93,10 @@ SolverStats& SolverStats::operator+=(const SolverStats& o) {
   events += o.events;
   events_robust += o.events_robust;
   events_coulomb += o.events_coulomb;
+  method_switches += o.method_switches;
+  stiffness_rhs_evals += o.stiffness_rhs_evals;
+  t_explicit += o.t_explicit;
+  t_stiff += o.t_stiff;
   return *this;
 }
 

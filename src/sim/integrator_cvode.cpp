@@ -48,6 +48,16 @@ class CvodeIntegrator final : public Integrator {
   }
   void Collect(SolverStats* total) const override { solver_->Collect(total); }
   const IntegratorFailure& failure() const override { return failure_; }
+  double CurrentStep() const override {
+    double h = 0.0;
+    CVodeGetCurrentStep(solver_->mem(), &h);
+    return h;
+  }
+  long StepsSinceInit() const override {
+    long n = 0;
+    CVodeGetNumSteps(solver_->mem(), &n);
+    return n;
+  }
 
  private:
   static int Rhs(double t, N_Vector y, N_Vector ydot, void* self) {
@@ -77,6 +87,18 @@ class CvodeIntegrator final : public Integrator {
 std::unique_ptr<Integrator> MakeOdeintIntegrator(const SolverOptions& options, OdeSystem* system,
                                                  int num_states, int num_roots, double t0,
                                                  const double* z0);
+std::unique_ptr<Integrator> MakeErkIntegrator(const SolverOptions& options, OdeSystem* system,
+                                              int num_states, int num_roots, double t0,
+                                              const double* z0);
+std::unique_ptr<Integrator> MakeAutoIntegrator(const SolverOptions& options, OdeSystem* system,
+                                               int num_states, int num_roots, double t0,
+                                               const double* z0);
+
+std::unique_ptr<Integrator> MakeCvodeIntegrator(const SolverOptions& options, OdeSystem* system,
+                                                int num_states, int num_roots, double t0,
+                                                const double* z0) {
+  return std::make_unique<CvodeIntegrator>(options, system, num_states, num_roots, t0, z0);
+}
 
 std::unique_ptr<Integrator> MakeIntegrator(const SolverOptions& options, OdeSystem* system,
                                            int num_states, int num_roots, double t0,
@@ -85,6 +107,12 @@ std::unique_ptr<Integrator> MakeIntegrator(const SolverOptions& options, OdeSyst
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
   if (options.is_cvode()) {
     return std::make_unique<CvodeIntegrator>(options, system, num_states, num_roots, t0, z0);
+  }
+  if (options.method == SolverOptions::Method::kErk) {
+    return MakeErkIntegrator(options, system, num_states, num_roots, t0, z0);
+  }
+  if (options.method == SolverOptions::Method::kAuto) {
+    return MakeAutoIntegrator(options, system, num_states, num_roots, t0, z0);
   }
   return MakeOdeintIntegrator(options, system, num_states, num_roots, t0, z0);
 }

@@ -21,6 +21,10 @@ const char* ToString(SolverOptions::Method m) {
       return "rosenbrock4";
     case SolverOptions::Method::kRk4:
       return "rk4";
+    case SolverOptions::Method::kErk:
+      return "erk";
+    case SolverOptions::Method::kAuto:
+      return "auto";
   }
   return "?";
 }
@@ -54,9 +58,11 @@ bool SolverOptions::IsValid(std::string* why) const {
   if (!(fixed_step > 0.0) || !std::isfinite(fixed_step)) {
     return Fail(why, "solver.h", Str(fixed_step), "must be a finite number > 0");
   }
-  const int cap = method == Method::kBdf ? 5 : (method == Method::kAdams ? 12 : 0);
+  // auto hands max_order to its BDF side.
+  const int cap =
+      (method == Method::kBdf || method == Method::kAuto) ? 5 : (method == Method::kAdams ? 12 : 0);
   if (max_order < 0 || max_order > cap) {
-    if (!is_cvode()) {
+    if (!is_cvode() && method != Method::kAuto) {
       return Fail(why, "solver.max_order", Str(max_order),
                   std::string("is a CVODE option; must be 0 for ") + ToString(method));
     }
@@ -107,8 +113,10 @@ void RegisterSimParams(core::ParamRegistry* r) {
   r->Add({"sim.Ts", "1e-3", "s", "controller sample time for sim.mode=sampled"});
   r->Add({"sim.blowup", "1e6", "-", "a state entry beyond +-blowup ends the run as failed"});
   r->Add({"solver.method", "bdf", "-",
-          "CVODE: bdf (stiff: Newton, dense LU) | adams (non-stiff); Boost.Odeint peers for "
-          "comparison: dopri5 | rosenbrock4 (stiff) | rk4 (fixed step solver.h)"});
+          "auto (ARKODE explicit Dormand-Prince 5(4), CVODE BDF while stiff, switched within a "
+          "run) | CVODE: bdf (stiff: Newton, dense LU) | adams (non-stiff) | ARKODE: erk "
+          "(Dormand-Prince 5(4)); Boost.Odeint peers for comparison: dopri5 | rosenbrock4 "
+          "(stiff) | rk4 (fixed step solver.h)"});
   r->Add({"solver.rtol", "1e-6", "-", "relative tolerance (not used by rk4)"});
   r->Add({"solver.atol", "1e-8", "-", "absolute tolerance, every state (not used by rk4)"});
   r->Add({"solver.h", "1e-4", "s", "fixed step of solver.method=rk4"});
@@ -146,9 +154,13 @@ SimOptions SimOptionsFromConfig(const core::Config& c) {
     o.solver.method = SolverOptions::Method::kRosenbrock4;
   } else if (method == "rk4") {
     o.solver.method = SolverOptions::Method::kRk4;
+  } else if (method == "erk") {
+    o.solver.method = SolverOptions::Method::kErk;
+  } else if (method == "auto") {
+    o.solver.method = SolverOptions::Method::kAuto;
   } else {
     throw ConfigError("solver.method", method,
-                      "must be one of bdf, adams, dopri5, rosenbrock4, rk4");
+                      "must be one of auto, bdf, adams, erk, dopri5, rosenbrock4, rk4");
   }
   o.solver.fixed_step = c.GetDouble("solver.h", Range::Positive());
   o.solver.rtol = c.GetDouble("solver.rtol", Range{0.0, 1.0, true, true});

@@ -136,8 +136,9 @@ TEST_P(EveryMethod, StepBudgetIsAFailureWithAReason) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMethods, EveryMethod,
-                         ::testing::Values(Method::kBdf, Method::kAdams, Method::kDopri5,
-                                           Method::kRosenbrock4, Method::kRk4),
+                         ::testing::Values(Method::kAuto, Method::kBdf, Method::kAdams,
+                                           Method::kErk, Method::kDopri5, Method::kRosenbrock4,
+                                           Method::kRk4),
                          [](const ::testing::TestParamInfo<Method>& i) {
                            return std::string(ToString(i.param));
                          });
@@ -179,7 +180,89 @@ TEST_P(PeerAgrees, WithCvodeOnThePaperScenarioSmoothAndWithEvents) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Peers, PeerAgrees,
-                         ::testing::Values("adams", "dopri5", "rosenbrock4", "rk4"));
+                         ::testing::Values("auto", "adams", "erk", "dopri5", "rosenbrock4", "rk4"));
+
+// --- solver.method = auto: stiffness detected and followed within a run --------------------
+
+/// y₀' = −λ(t)(y₀ − cos t) − sin t (exact solution cos t, whatever λ) with λ(t) = 1 + 10⁴ on
+/// t ∈ (2, 4) smoothly (a bump), and an oscillator y₁'' = −y₁ that keeps the explicit steps
+/// accuracy-limited elsewhere. Stiff in the middle only.
+class StiffInTheMiddle final : public OdeSystem {
+ public:
+  static double Lambda(double t) { return 1.0 + 1e4 * std::exp(-std::pow((t - 3.0) / 0.7, 8)); }
+  bool Rhs(double t, const double* z, double* zd) override {
+    zd[0] = -Lambda(t) * (z[0] - std::cos(t)) - std::sin(t);
+    zd[1] = z[2];
+    zd[2] = -z[1];
+    ++rhs;
+    return true;
+  }
+  void Roots(double, const double*, double*) override {}
+  long rhs{0};
+};
+
+struct AutoRun {
+  SolverStats stats;
+  double worst{0.0};  ///< max |y₀ − cos t| and |y₁ − cos t| on the outputs
+  long rhs{0};        ///< counted by the system itself
+};
+
+AutoRun RunStiffInTheMiddle(Method m) {
+  StiffInTheMiddle sys;
+  const double z0[3] = {1.0, 1.0, 0.0};
+  SolverOptions o = Options(m);
+  o.rtol = 1e-6;
+  o.atol = 1e-9;
+  auto integ = MakeIntegrator(o, &sys, 3, 0, 0.0, z0);
+  integ->SetStopTime(8.0);
+  AutoRun r;
+  double z[3];
+  double t = 0.0;
+  for (int k = 1; k <= 800; ++k) {
+    EXPECT_NE(integ->Advance(0.01 * k, z, &t), AdvanceResult::kFailure) << ToString(m);
+    r.worst = std::max({r.worst, std::abs(z[0] - std::cos(t)), std::abs(z[1] - std::cos(t))});
+  }
+  integ->Collect(&r.stats);
+  r.rhs = sys.rhs;
+  return r;
+}
+
+TEST(AutoMethod, SwitchesToBdfWhereStiffAndBack) {
+  const AutoRun a = RunStiffInTheMiddle(Method::kAuto);
+  const AutoRun erk = RunStiffInTheMiddle(Method::kErk);
+  const AutoRun bdf = RunStiffInTheMiddle(Method::kBdf);
+  // Into BDF in the stiff window and out of it after: at least two switches, and most of the
+  // 8 s explicit. The window where λ > 10³ is about (2.1, 3.9).
+  EXPECT_GE(a.stats.method_switches, 2);
+  EXPECT_GT(a.stats.t_stiff, 1.0);
+  EXPECT_LT(a.stats.t_stiff, 4.0);
+  EXPECT_NEAR(a.stats.t_stiff + a.stats.t_explicit, 8.0, 1e-9);
+  // Far cheaper than the explicit method alone (held at h·λ ≈ 3 through the window) and every
+  // evaluation accounted for, the stiffness estimates and BDF's Jacobians included.
+  EXPECT_LT(a.rhs, erk.rhs / 2) << "auto " << a.rhs << " erk " << erk.rhs << " bdf " << bdf.rhs;
+  EXPECT_EQ(a.rhs, a.stats.rhs_evals + a.stats.jac_rhs_evals);
+  EXPECT_GT(a.stats.stiffness_rhs_evals, 0);
+  // As accurate as the method in charge: BDF at rtol 1e-6 lets y₀ drift by ~1e-3 where λ falls
+  // steeply (t ≈ 4; the drift then decays at rate λ = 1), the explicit method does not (its
+  // stability-bound steps are tiny); auto is in BDF there.
+  EXPECT_LT(a.worst, 2.0 * bdf.worst) << "bdf " << bdf.worst << " erk " << erk.worst;
+}
+
+TEST(AutoMethod, StaysExplicitWhereNothingIsStiff) {
+  Oscillator sys;
+  const double z0[2] = {1.0, 0.0};
+  SolverOptions o = Options(Method::kAuto);
+  auto integ = MakeIntegrator(o, &sys, 2, 0, 0.0, z0);
+  integ->SetStopTime(50.0);
+  double z[2];
+  double t = 0.0;
+  for (int k = 1; k <= 500; ++k) ASSERT_NE(integ->Advance(0.1 * k, z, &t), AdvanceResult::kFailure);
+  SolverStats st;
+  integ->Collect(&st);
+  EXPECT_EQ(st.method_switches, 0);
+  EXPECT_DOUBLE_EQ(st.t_stiff, 0.0);
+  EXPECT_NEAR(z[0], std::cos(50.0), 1e-7);
+}
 
 }  // namespace
 }  // namespace smclab::sim

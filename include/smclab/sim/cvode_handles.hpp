@@ -19,19 +19,23 @@ void CheckCvodeFlag(int flag, const char* call);
 
 /// Counters of one CVODE run, summed over every re-initialisation.
 struct SolverStats {
-  long steps{0};              ///< Internal steps.
-  long rhs_evals{0};          ///< RHS evaluations by the integrator.
-  long jac_rhs_evals{0};      ///< RHS evaluations for difference-quotient Jacobians.
-  long jac_evals{0};          ///< Jacobian evaluations.
-  long lin_setups{0};         ///< Linear-solver setups (LU factorisations).
-  long err_test_fails{0};     ///< Local error test failures.
-  long nonlin_iters{0};       ///< Nonlinear (Newton / fixed-point) iterations.
-  long nonlin_conv_fails{0};  ///< Nonlinear convergence failures.
-  long root_evals{0};         ///< Root-function evaluations.
-  long restarts{0};           ///< Re-initialisations (at events, breakpoints and samples).
-  long events{0};             ///< Located sign flips (all switches).
-  long events_robust{0};      ///< ... of sgn(s) in the robust term.
-  long events_coulomb{0};     ///< ... of sgn(q̇) in Coulomb friction.
+  long steps{0};                ///< Internal steps.
+  long rhs_evals{0};            ///< RHS evaluations by the integrator.
+  long jac_rhs_evals{0};        ///< RHS evaluations for difference-quotient Jacobians.
+  long jac_evals{0};            ///< Jacobian evaluations.
+  long lin_setups{0};           ///< Linear-solver setups (LU factorisations).
+  long err_test_fails{0};       ///< Local error test failures.
+  long nonlin_iters{0};         ///< Nonlinear (Newton / fixed-point) iterations.
+  long nonlin_conv_fails{0};    ///< Nonlinear convergence failures.
+  long root_evals{0};           ///< Root-function evaluations.
+  long restarts{0};             ///< Re-initialisations (at events, breakpoints and samples).
+  long events{0};               ///< Located sign flips (all switches).
+  long events_robust{0};        ///< ... of sgn(s) in the robust term.
+  long events_coulomb{0};       ///< ... of sgn(q̇) in Coulomb friction.
+  long method_switches{0};      ///< solver.method=auto: switches between explicit and BDF.
+  long stiffness_rhs_evals{0};  ///< ... RHS evaluations of its stiffness estimates (in rhs_evals).
+  double t_explicit{0.0};       ///< ... simulated time integrated by the explicit method [s].
+  double t_stiff{0.0};          ///< ... simulated time integrated by BDF [s].
   SolverStats& operator+=(const SolverStats& o);
 };
 

@@ -13,7 +13,10 @@ namespace smclab::sim {
 /// controlled Dormand-Prince 5(4) with dense output, Rosenbrock 4(3) (stiff, difference-quotient
 /// Jacobian) with dense output, and classical RK4 at the fixed step `fixed_step`.
 struct SolverOptions {
-  enum class Method { kBdf, kAdams, kDopri5, kRosenbrock4, kRk4 };
+  /// kAuto: ARKODE's explicit Dormand-Prince 5(4) while its steps are limited by accuracy, CVODE
+  /// BDF while they are limited by stability, switching within a run (src/sim/integrator_auto.cpp).
+  /// kErk: ARKODE ERKStep, Dormand-Prince 5(4), alone.
+  enum class Method { kBdf, kAdams, kDopri5, kRosenbrock4, kRk4, kErk, kAuto };
   Method method{Method::kBdf};
   double rtol{1e-6};        ///< Relative tolerance.
   double atol{1e-8};        ///< Absolute tolerance, every state.
