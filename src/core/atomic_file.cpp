@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <vector>
 
 #include "smclab/core/error.hpp"
 
@@ -14,36 +15,64 @@ namespace smclab::core {
 
 namespace {
 
-/// Writes and flushes `tmp`; throws WriteError naming `path` (and removes tmp) on failure.
-void Stage(const std::string& tmp, const std::string& path, const std::string& contents) {
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw WriteError("cannot write '" + path + "': " + std::strerror(errno));
-  const char* p = contents.data();
-  std::size_t left = contents.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw WriteError("cannot write '" + path + "': " + std::strerror(err));
+/// A sink on a temporary file: 64 KiB buffer, write(2) in chunks, fsync and close in Finish().
+/// Removes the temporary when destroyed unfinished.
+class FileSink final : public OutputSink {
+ public:
+  FileSink(std::string tmp, std::string path) : tmp_(std::move(tmp)), path_(std::move(path)) {
+    fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw WriteError("cannot write '" + path_ + "': " + std::strerror(errno));
+    buf_.reserve(kChunk);
+  }
+  ~FileSink() override {
+    if (fd_ >= 0) ::close(fd_);
+    if (!finished_) ::unlink(tmp_.c_str());
+  }
+  FileSink(const FileSink&) = delete;
+  FileSink& operator=(const FileSink&) = delete;
+
+  void Write(const char* data, std::size_t size) override {
+    if (buf_.size() + size > kChunk) Flush();
+    if (size >= kChunk) {
+      WriteAll(data, size);
+    } else {
+      buf_.insert(buf_.end(), data, data + size);
     }
-    p += n;
-    left -= static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw WriteError("cannot write '" + path + "': " + std::strerror(err));
+  void Finish() {
+    Flush();
+    if (::fsync(fd_) != 0) Fail(errno);
+    const int fd = fd_;
+    fd_ = -1;
+    if (::close(fd) != 0) Fail(errno);
+    finished_ = true;
   }
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw WriteError("cannot write '" + path + "': " + std::strerror(err));
+
+ private:
+  static constexpr std::size_t kChunk = std::size_t{1} << 16;
+  void Flush() {
+    WriteAll(buf_.data(), buf_.size());
+    buf_.clear();
   }
-}
+  void WriteAll(const char* p, std::size_t left) {
+    while (left > 0) {
+      const ssize_t n = ::write(fd_, p, left);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        Fail(errno);
+      }
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+  }
+  [[noreturn]] void Fail(int err) {
+    throw WriteError("cannot write '" + path_ + "': " + std::strerror(err));
+  }
+  std::string tmp_, path_;
+  int fd_{-1};
+  bool finished_{false};
+  std::vector<char> buf_;
+};
 
 std::string TempName(const std::string& path) {
   return path + ".tmp." + std::to_string(::getpid());
@@ -56,21 +85,33 @@ void WriteFileAtomic(const std::string& path, const std::string& contents) {
 }
 
 void WriteFilesAtomic(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<StreamedFile> streams;
+  streams.reserve(files.size());
+  for (const auto& f : files) {
+    const std::string* contents = &f.second;
+    streams.push_back({f.first, [contents](OutputSink& out) { out.Write(*contents); }});
+  }
+  WriteStreamsAtomic(streams);
+}
+
+void WriteStreamsAtomic(const std::vector<StreamedFile>& files) {
   std::vector<std::string> staged;
   try {
-    for (const auto& [path, contents] : files) {
-      Stage(TempName(path), path, contents);
-      staged.push_back(TempName(path));
+    for (const StreamedFile& f : files) {
+      FileSink sink(TempName(f.path), f.path);
+      f.produce(sink);
+      sink.Finish();
+      staged.push_back(TempName(f.path));
     }
   } catch (...) {
     for (const std::string& t : staged) ::unlink(t.c_str());
     throw;
   }
   for (std::size_t i = 0; i < files.size(); ++i) {
-    if (::rename(staged[i].c_str(), files[i].first.c_str()) != 0) {
+    if (::rename(staged[i].c_str(), files[i].path.c_str()) != 0) {
       const int err = errno;
       for (std::size_t j = i; j < staged.size(); ++j) ::unlink(staged[j].c_str());
-      throw WriteError("cannot write '" + files[i].first + "': " + std::strerror(err));
+      throw WriteError("cannot write '" + files[i].path + "': " + std::strerror(err));
     }
   }
 }

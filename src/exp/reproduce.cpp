@@ -298,7 +298,9 @@ std::string Reproduce(const ReproduceOptions& opt) {
 
   // --- series for the figures ---------------------------------------------------------------
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    core::WriteFileAtomic(opt.out + "/series/" + rows[i].name + ".csv", res[i].traj.ToCsv());
+    const sim::Trajectory& traj = res[i].traj;
+    core::WriteStreamsAtomic({{opt.out + "/series/" + rows[i].name + ".csv",
+                               [&traj](core::OutputSink& o) { traj.WriteCsv(o); }}});
   }
 
   // --- table3.csv ----------------------------------------------------------------------------

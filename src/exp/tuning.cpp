@@ -115,9 +115,23 @@ double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t s
   sets.push_back("noise.seed=" + std::to_string(seed));
   if (!profile.empty()) sets.push_back("mass.profile=" + profile);
   for (const auto& a : Assignments(u)) sets.push_back(a);
-  const RunSetup setup = BuildRun(ResolveConfig(spec_.preset, spec_.config_files, sets));
-  const RunResult r = Execute(setup);
+  RunSetup setup = BuildRun(ResolveConfig(spec_.preset, spec_.config_files, sets));
   const double T = setup.sim.t_final;
+  if (spec_.w_chatter == 0.0 && spec_.w_effort == 0.0) {
+    // Score only: RMS1 + RMS2 from the tracking sums on the same grid, equal to simulate's
+    // metric bit for bit, with no trajectory and no second controller evaluation per grid point.
+    setup.sim.record_trajectory = false;
+    const sim::SimulationResult r = sim::Simulate(setup.scenario, *setup.controller, setup.sim);
+    const Vec2 rms = r.tracking.Rms();
+    if (r.summary.ok && r.tracking.n >= 1 && rms.allFinite()) {
+      *failed = false;
+      return rms[0] + rms[1];
+    }
+    *failed = true;
+    if (status) *status = r.summary.ok ? "non-finite-cost" : r.summary.status;
+    return r.summary.ok ? 2.0 * spec_.penalty : spec_.penalty * (1.0 + (T - r.summary.t_end) / T);
+  }
+  const RunResult r = Execute(setup);
   if (!r.sim.summary.ok || !r.has_metrics) {
     *failed = true;
     if (status) *status = r.sim.summary.status;

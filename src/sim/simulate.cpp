@@ -46,7 +46,8 @@ class Runner final : public OdeSystem {
     Trajectory& traj = result.trajectory;
     const double T = opt_.t_final;
     const long N = static_cast<long>(std::floor(T / opt_.dt_out + 1e-9));
-    traj.Reserve(static_cast<std::size_t>(N + 1));
+    if (opt_.record_trajectory) traj.Reserve(static_cast<std::size_t>(N + 1));
+    tracking_ = &result.tracking;
 
     double* z = z_.data();
     loop_.SetInitialState(z);
@@ -68,7 +69,11 @@ class Runner final : public OdeSystem {
     long k = 0;
     while (true) {
       while (k <= N && static_cast<double>(k) * opt_.dt_out <= t + Tol(t)) {
-        Record(static_cast<double>(k) * opt_.dt_out, t, &traj);
+        if (opt_.record_trajectory) {
+          Record(static_cast<double>(k) * opt_.dt_out, t, k, &traj);
+        } else {
+          RecordTracking(t, k, loop_.scenario().reference->Eval(t).q);
+        }
         ++k;
       }
       if (t >= T - Tol(T)) break;
@@ -298,9 +303,19 @@ class Runner final : public OdeSystem {
     while (static_cast<double>(sample_next_) * opt_.Ts <= t + Tol(t)) ++sample_next_;
   }
 
-  void Record(double t_grid, double t, Trajectory* traj) const {
+  /// The tracking sums at grid point k (k = 0 is not in the paper's RMS; ComputeMetrics skips it
+  /// too), e = q_d − q as Trajectory::e computes it.
+  void RecordTracking(double, long k, const Vec2& q_ref) {
+    if (k < 1) return;
+    const Vec2 e = q_ref - Vec2(z_[0], z_[1]);
+    for (int i = 0; i < 2; ++i) tracking_->sum_sq[i] += e[i] * e[i];
+    tracking_->n += 1;
+  }
+
+  void Record(double t_grid, double t, long k, Trajectory* traj) {
     const double* z = z_.data();
     LoopSample smp = loop_.CalcSample(t, z, seg_, nullptr);
+    RecordTracking(t, k, smp.ref.q);
     if (loop_.sampled()) smp.control.tau = seg_.tau_held;
     traj->t.push_back(t_grid);
     traj->q.emplace_back(z[0], z[1]);
@@ -332,6 +347,7 @@ class Runner final : public OdeSystem {
   std::size_t mass_idx_{0};
   long sample_next_{0};
   SolverStats stats_;
+  TrackingSums* tracking_{nullptr};
   double last_event_t_{-kInf};
   double bad_rhs_t_{0.0};
   int bad_rhs_index_{-1};
@@ -339,6 +355,12 @@ class Runner final : public OdeSystem {
 };
 
 }  // namespace
+
+Vec2 TrackingSums::Rms() const {
+  if (n == 0) return Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  return Vec2(std::sqrt(sum_sq[0] / static_cast<double>(n)),
+              std::sqrt(sum_sq[1] / static_cast<double>(n)));
+}
 
 SimulationResult Simulate(const plant::Scenario& scenario, const control::Controller& controller,
                           const SimOptions& options) {

@@ -37,6 +37,31 @@ TEST(TuningProblem, BaseGenesReproduceTheBaseConfiguration) {
   EXPECT_NEAR(via_genes, r.metrics.joint[0].rms + r.metrics.joint[1].rms, 1e-9);
 }
 
+// The score-only run (no trajectory, tracking sums on the grid) gives simulate's metric exactly,
+// smooth and with located sign events, for a training score and a weighted one alike.
+TEST(TuningProblem, ScoreOnlyRunEqualsTheFullRunsMetricBitForBit) {
+  for (const std::string sw : {"tanh", "sign"}) {
+    const std::vector<std::string> sets = {"sim.T=2", "controller.switching=" + sw};
+    const TuningProblem p(Spec("nnbtsmc", sets));
+    bool failed = true;
+    const double score = p.ScenarioCost(p.BaseGenes(), 7, &failed);
+    ASSERT_FALSE(failed);
+    std::vector<std::string> full_sets = sets;
+    full_sets.push_back("noise.seed=7");
+    for (const std::string& a : p.Assignments(p.BaseGenes())) full_sets.push_back(a);
+    RunSetup s = BuildRun(ResolveConfig("nnbtsmc", {}, full_sets));
+    const RunResult full = Execute(s);
+    EXPECT_EQ(score, full.metrics.joint[0].rms + full.metrics.joint[1].rms) << sw;
+    s.sim.record_trajectory = false;
+    const sim::SimulationResult lean = sim::Simulate(s.scenario, *s.controller, s.sim);
+    EXPECT_EQ(lean.trajectory.size(), 0u);
+    EXPECT_EQ(lean.tracking.n, static_cast<long>(full.sim.trajectory.size()) - 1);
+    EXPECT_EQ(lean.tracking.Rms()[0], full.metrics.joint[0].rms) << sw;
+    EXPECT_EQ(lean.tracking.Rms()[1], full.metrics.joint[1].rms) << sw;
+    EXPECT_EQ(lean.summary.stats.steps, full.sim.summary.stats.steps) << sw;
+  }
+}
+
 TEST(TuningProblem, AFewGenerationsBeatTheHandDefaultsOfNnbtsmc) {
   const TuningProblem p(Spec("nnbtsmc", {"sim.T=3", "switch.max_events=20000"}));
   const double hand = p.Evaluate(p.BaseGenes()).cost;

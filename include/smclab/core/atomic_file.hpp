@@ -1,8 +1,10 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -24,6 +26,27 @@ void WriteFileAtomic(const std::string& path, const std::string& contents);
 /// staged as a temporary first, and only when all are on disk are they renamed into place, so a
 /// failure (e.g. a full disk) leaves every earlier file as it was and no temporary behind.
 void WriteFilesAtomic(const std::vector<std::pair<std::string, std::string>>& files);
+
+/// Where a staged file's bytes go: Write appends them (buffered, written in 64 KiB chunks).
+/// Throws WriteError when the disk refuses them.
+class OutputSink {
+ public:
+  virtual ~OutputSink() = default;
+  virtual void Write(const char* data, std::size_t size) = 0;
+  void Write(std::string_view s) { Write(s.data(), s.size()); }
+};
+
+/// One file of a result, produced into its sink piece by piece, so that a large file (a run's
+/// time series) is never held whole in memory.
+struct StreamedFile {
+  std::string path;
+  std::function<void(OutputSink&)> produce;
+};
+
+/// WriteFilesAtomic for produced files: each is streamed into its temporary, and all are
+/// renamed into place only when every one is on disk. An exception from a producer or the disk
+/// removes every temporary and leaves the earlier files as they were.
+void WriteStreamsAtomic(const std::vector<StreamedFile>& files);
 
 /// Checks that `dir` exists or can be created and that a file can be created in it; throws
 /// InputError naming the folder otherwise. Returns true when it created the folder.

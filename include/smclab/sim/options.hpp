@@ -46,6 +46,10 @@ struct SimOptions {
   double blowup{1e6};  ///< A state entry beyond ±blowup ends the run as failed.
   SolverOptions solver;
   SwitchGuard guard;
+  /// False for a score-only run (tuning): nothing is recorded but the tracking sums on the same
+  /// grid (SimulationResult::tracking), so the controller is not evaluated again at the grid
+  /// points and no trajectory is stored. Not a configuration key.
+  bool record_trajectory{true};
   bool IsValid(std::string* why) const;
 };
 

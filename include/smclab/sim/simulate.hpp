@@ -21,8 +21,18 @@ struct IntegrationSummary {
   SolverStats stats;
 };
 
+/// Σ_k e_k² over the output grid points k >= 1 (the paper's RMS numerator), accumulated in grid
+/// order from the same values the trajectory holds, so that sqrt(sum_sq / n) equals
+/// metrics::ComputeMetrics' RMS bit for bit (tested).
+struct TrackingSums {
+  long n{0};                  ///< Grid points k >= 1 recorded.
+  Vec2 sum_sq{Vec2::Zero()};  ///< Σ e_{i,k}² per joint.
+  Vec2 Rms() const;           ///< sqrt(sum_sq / n); NaN when n = 0.
+};
+
 struct SimulationResult {
-  Trajectory trajectory;  ///< Up to t_end; complete when summary.ok.
+  Trajectory trajectory;  ///< Up to t_end; complete when summary.ok. Empty when not recorded.
+  TrackingSums tracking;  ///< Always filled, recorded trajectory or not.
   IntegrationSummary summary;
 };
 

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "smclab/core/atomic_file.hpp"
 #include "smclab/core/types.hpp"
 #include "smclab/plant/arm_params.hpp"
 
@@ -25,6 +26,8 @@ struct Trajectory {
   /// W1,W2 (qd = q_d, dq = q̇). Numbers in shortest round-trip form: identical runs give
   /// identical bytes.
   std::string ToCsv() const;
+  /// The same bytes, row by row into a sink (no whole-file string).
+  void WriteCsv(core::OutputSink& out) const;
 };
 
 }  // namespace smclab::sim
