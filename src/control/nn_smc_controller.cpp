@@ -82,6 +82,12 @@ void NnSmcController::DoCalc(const ControlInput& in, std::span<const double> x,
   out->tau = nn + params_.Kv.cwiseProduct(s) + v;  // (22)
 }
 
+Vec2 NnSmcController::DoCalcReferenceAcceleration(const ControlInput& in) const {
+  const Vec2 e = in.ref.q - in.q;
+  const Vec2 edot = in.ref.qd - in.qdot;
+  return in.ref.qdd + surface_.ShiftSlope(e, kReferenceAccelerationDeltaE).cwiseProduct(edot);
+}
+
 void NnSmcController::DoSetInitialStates(std::span<double> x) const {
   std::fill(x.begin(), x.end(), params_.W0);
 }

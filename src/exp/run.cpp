@@ -114,6 +114,10 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
                  {"stiffness_rhs_evals", st.stiffness_rhs_evals},
                  {"t_explicit", st.t_explicit},
                  {"t_stiff", st.t_stiff},
+                 {"switch_mode", sim::ToString(setup.sim.guard.mode)},
+                 {"t_sliding1", st.t_sliding1},
+                 {"t_sliding2", st.t_sliding2},
+                 {"t_sliding_both", st.t_sliding_both},
                  {"last_flag", s.flag}};
   ordered_json cfg = ordered_json::object();
   for (const auto& [k, v] : config.values()) {

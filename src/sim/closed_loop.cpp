@@ -3,14 +3,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "smclab/control/rbf_network.hpp"
 
 namespace smclab::sim {
 
 ClosedLoop::ClosedLoop(const plant::Scenario& scenario, const control::Controller& controller,
-                       bool sampled)
-    : scenario_(&scenario), controller_(&controller), sampled_(sampled) {
+                       bool sampled, bool filippov)
+    : scenario_(&scenario), controller_(&controller), sampled_(sampled), filippov_(filippov) {
   // In sampled-data mode the robust sign is sampled with the controller, never held.
   const bool robust = !sampled && controller.robust_switch() == core::SwitchKind::kSign;
   const bool coulomb = scenario.coulomb == core::SwitchKind::kSign && scenario.arm.params().Fc > 0;
@@ -44,34 +45,86 @@ control::ControlInput ClosedLoop::MakeInput(double t, const double* z,
   return in;
 }
 
-bool ClosedLoop::CalcRhs(double t, const double* z, const SegmentState& seg, double* zdot) const {
-  const control::ControlInput in = MakeInput(t, z, seg);
+LoopSolution ClosedLoop::Solve(double t, const double* z, const SegmentState& seg,
+                               double* xdot) const {
+  LoopSolution r;
+  control::ControlInput& in = r.input;
+  in = MakeInput(t, z, seg);
   const auto nx = static_cast<std::size_t>(controller_->num_states());
-  Vec2 tau;
+  std::array<double, 2 * control::kMaxNeurons> scratch{};
+  double* xd = xdot != nullptr ? xdot : scratch.data();
+  const std::array<bool, 2> slide{filippov_ && held_[kRobust1] && seg.mode[kRobust1] == 0.0,
+                                  filippov_ && held_[kRobust2] && seg.mode[kRobust2] == 0.0};
+  for (int i = 0; i < 2; ++i) {
+    if (slide[i]) in.robust_sign[i] = 0.0;
+  }
   if (sampled_) {
-    tau = seg.tau_held;
-    for (std::size_t i = 0; i < nx; ++i) zdot[4 + i] = 0.0;  // updated at the samples only
+    r.control.tau = seg.tau_held;  // s is not needed: nothing slides in sampled-data mode
+    for (std::size_t i = 0; i < nx; ++i) xd[i] = 0.0;  // updated at the samples only
   } else {
-    control::ControlOutput out;
-    controller_->Calc(in, {z + 4, nx}, {zdot + 4, nx}, &out);
-    tau = out.tau;
+    controller_->Calc(in, {z + 4, nx}, {xd, nx}, &r.control);
   }
   const Vec2 tau_d = scenario_->disturbance.At(t, seg.noise_k);
-  Vec2 qdd;
-  if (held_[kCoulomb1]) {
-    // Stick-slip: a joint whose Coulomb mode is 0 is held (Filippov solution of sgn at q̇ = 0).
-    const std::array<bool, 2> stuck{seg.mode[kCoulomb1] == 0.0, seg.mode[kCoulomb2] == 0.0};
-    const Vec2 c(seg.mode[kCoulomb1], seg.mode[kCoulomb2]);
-    qdd = scenario_->arm.CalcAccelerationStickSlip(in.q, in.qdot, in.masses, tau, c, stuck, tau_d,
-                                                   nullptr);
-  } else {
-    qdd = scenario_->arm.CalcAcceleration(in.q, in.qdot, in.masses, tau, in.friction, tau_d);
+  const bool stick_slip = held_[kCoulomb1];
+  const std::array<bool, 2> stuck{stick_slip && seg.mode[kCoulomb1] == 0.0,
+                                  stick_slip && seg.mode[kCoulomb2] == 0.0};
+  const Vec2 c(seg.mode[kCoulomb1], seg.mode[kCoulomb2]);
+  // q̈(τ) for this segment's active set (affine in τ), and the stuck joints' Coulomb torques.
+  auto accel = [&](const Vec2& tau, Vec2* f) {
+    if (stick_slip) {
+      return scenario_->arm.CalcAccelerationStickSlip(in.q, in.qdot, in.masses, tau, c, stuck,
+                                                      tau_d, f);
+    }
+    f->setZero();
+    return scenario_->arm.CalcAcceleration(in.q, in.qdot, in.masses, tau, in.friction, tau_d);
+  };
+  r.qdd = accel(r.control.tau, &r.stick_torque);
+  r.u = in.robust_sign;
+  if (!slide[0] && !slide[1]) return r;
+
+  // Equivalent control on the sliding surfaces (see the header).
+  const Vec2 b = controller_->robust_gain();
+  Mat2 A = Mat2::Zero();  // ∂q̈/∂u
+  Mat2 F = Mat2::Zero();  // ∂(stick torque)/∂u
+  for (int j = 0; j < 2; ++j) {
+    if (!slide[j]) continue;
+    Vec2 tau_j = r.control.tau;
+    tau_j[j] += b[j];
+    Vec2 f_j;
+    A.col(j) = accel(tau_j, &f_j) - r.qdd;
+    F.col(j) = f_j - r.stick_torque;
   }
+  const Vec2 rhs =
+      controller_->CalcReferenceAcceleration(in) - r.qdd + kSlidingDriftRate * r.control.s;
+  Vec2 u = Vec2::Zero();
+  if (slide[0] && slide[1]) {
+    const double det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);  // Cramer's rule, 2×2
+    if (det != 0.0) {
+      u = Vec2(A(1, 1) * rhs[0] - A(0, 1) * rhs[1], A(0, 0) * rhs[1] - A(1, 0) * rhs[0]) / det;
+    } else {
+      u.setConstant(std::numeric_limits<double>::infinity());
+    }
+  } else {
+    const int i = slide[0] ? 0 : 1;
+    // A_ii = 0: a stuck joint's surface cannot be held by its torque; the driver lets it go.
+    u[i] = A(i, i) != 0.0 ? rhs[i] / A(i, i) : std::numeric_limits<double>::infinity();
+  }
+  for (int i = 0; i < 2; ++i) {
+    if (slide[i]) r.u[i] = u[i];
+  }
+  r.control.tau += b.cwiseProduct(u);
+  r.qdd += A * u;
+  r.stick_torque += F * u;
+  return r;
+}
+
+bool ClosedLoop::CalcRhs(double t, const double* z, const SegmentState& seg, double* zdot) const {
+  const LoopSolution r = Solve(t, z, seg, zdot + 4);
   zdot[0] = z[2];
   zdot[1] = z[3];
-  zdot[2] = qdd[0];
-  zdot[3] = qdd[1];
-  const std::size_t n = 4 + nx;
+  zdot[2] = r.qdd[0];
+  zdot[3] = r.qdd[1];
+  const std::size_t n = 4 + static_cast<std::size_t>(controller_->num_states());
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(zdot[i])) return false;
   }
@@ -86,23 +139,7 @@ double ClosedLoop::StickTorque(int joint, double t, const double* z,
   const int n = num_states();
   std::copy(z, z + n, zz.begin());
   zz[2 + joint] = 0.0;
-  const control::ControlInput in = MakeInput(t, zz.data(), trial);
-  Vec2 tau;
-  if (sampled_) {
-    tau = seg.tau_held;
-  } else {
-    std::array<double, 2 * control::kMaxNeurons> xdot{};
-    const auto nx = static_cast<std::size_t>(controller_->num_states());
-    control::ControlOutput out;
-    controller_->Calc(in, {zz.data() + 4, nx}, {xdot.data(), nx}, &out);
-    tau = out.tau;
-  }
-  const std::array<bool, 2> stuck{trial.mode[kCoulomb1] == 0.0, trial.mode[kCoulomb2] == 0.0};
-  Vec2 f;
-  scenario_->arm.CalcAccelerationStickSlip(in.q, in.qdot, in.masses, tau,
-                                           Vec2(trial.mode[kCoulomb1], trial.mode[kCoulomb2]),
-                                           stuck, scenario_->disturbance.At(t, seg.noise_k), &f);
-  return f[joint];
+  return Solve(t, zz.data(), trial, nullptr).stick_torque[joint];
 }
 
 double ClosedLoop::SwitchValue(int c, double t, const double* z) const {
@@ -118,17 +155,25 @@ double ClosedLoop::SwitchValue(int c, double t, const double* z) const {
 LoopSample ClosedLoop::CalcSample(double t, const double* z, const SegmentState& seg,
                                   double* xdot_out) const {
   LoopSample out;
-  control::ControlInput in = MakeInput(t, z, seg);
-  if (sampled_ && controller_->robust_switch() == core::SwitchKind::kSign) {
-    const Vec2 s = controller_->CalcSurface(in);
-    for (int i = 0; i < 2; ++i) in.robust_sign[i] = (s[i] > 0.0) - (s[i] < 0.0);
+  if (sampled_) {
+    control::ControlInput in = MakeInput(t, z, seg);
+    if (controller_->robust_switch() == core::SwitchKind::kSign) {
+      const Vec2 s = controller_->CalcSurface(in);
+      for (int i = 0; i < 2; ++i) in.robust_sign[i] = (s[i] > 0.0) - (s[i] < 0.0);
+    }
+    const auto nx = static_cast<std::size_t>(controller_->num_states());
+    std::array<double, 2 * control::kMaxNeurons> scratch{};
+    double* xdot = xdot_out != nullptr ? xdot_out : scratch.data();
+    controller_->Calc(in, {z + 4, nx}, {xdot, nx}, &out.control);
+    out.ref = in.ref;
+    out.masses = in.masses;
+    out.tau_d = scenario_->disturbance.At(t, seg.noise_k);
+    return out;
   }
-  const auto nx = static_cast<std::size_t>(controller_->num_states());
-  std::array<double, 2 * control::kMaxNeurons> scratch{};
-  double* xdot = xdot_out != nullptr ? xdot_out : scratch.data();
-  controller_->Calc(in, {z + 4, nx}, {xdot, nx}, &out.control);
-  out.ref = in.ref;
-  out.masses = in.masses;
+  const LoopSolution r = Solve(t, z, seg, xdot_out);
+  out.control = r.control;
+  out.ref = r.input.ref;
+  out.masses = r.input.masses;
   out.tau_d = scenario_->disturbance.At(t, seg.noise_k);
   return out;
 }

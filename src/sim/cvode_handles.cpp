@@ -97,6 +97,9 @@ SolverStats& SolverStats::operator+=(const SolverStats& o) {
   stiffness_rhs_evals += o.stiffness_rhs_evals;
   t_explicit += o.t_explicit;
   t_stiff += o.t_stiff;
+  t_sliding1 += o.t_sliding1;
+  t_sliding2 += o.t_sliding2;
+  t_sliding_both += o.t_sliding_both;
   return *this;
 }
 

@@ -28,6 +28,9 @@ const char* ToString(SolverOptions::Method m) {
   }
   return "?";
 }
+const char* ToString(SwitchGuard::Mode m) {
+  return m == SwitchGuard::Mode::kFilippov ? "filippov" : "hysteresis";
+}
 const char* ToString(SimOptions::Mode m) {
   return m == SimOptions::Mode::kContinuous ? "continuous" : "sampled";
 }
@@ -112,7 +115,7 @@ void RegisterSimParams(core::ParamRegistry* r) {
           "hold, discrete adaptation)"});
   r->Add({"sim.Ts", "1e-3", "s", "controller sample time for sim.mode=sampled"});
   r->Add({"sim.blowup", "1e6", "-", "a state entry beyond +-blowup ends the run as failed"});
-  r->Add({"solver.method", "bdf", "-",
+  r->Add({"solver.method", "auto", "-",
           "auto (ARKODE explicit Dormand-Prince 5(4), CVODE BDF while stiff, switched within a "
           "run) | CVODE: bdf (stiff: Newton, dense LU) | adams (non-stiff) | ARKODE: erk "
           "(Dormand-Prince 5(4)); Boost.Odeint peers for comparison: dopri5 | rosenbrock4 "
@@ -123,9 +126,14 @@ void RegisterSimParams(core::ParamRegistry* r) {
   r->Add({"solver.max_step", "0", "s", "largest internal step (0 = no limit)"});
   r->Add({"solver.max_steps", "5000", "-", "largest number of steps between two outputs"});
   r->Add({"solver.max_order", "0", "-", "largest method order (0 = CVODE default)"});
+  r->Add({"switch.mode", "filippov", "-",
+          "exact robust sign: filippov (slides on s_i = 0 with the equivalent control; events at "
+          "entry and exit only) | hysteresis (a relay with band switch.hysteresis and "
+          "switch.dwell; chatters at a rate the band sets)"});
   r->Add({"switch.hysteresis", "1e-3", "rad/s",
-          "hysteresis band delta of every exact sign held as a mode (robust term, Coulomb)"});
-  r->Add({"switch.dwell", "0", "s", "minimum time between two flips of one exact sign"});
+          "switch.mode=hysteresis: band delta of the exact robust sign"});
+  r->Add({"switch.dwell", "0", "s",
+          "switch.mode=hysteresis: minimum time between two flips of the exact robust sign"});
   r->Add({"switch.max_events", "200000", "-", "event budget; past it the run fails (Zeno guard)"});
 }
 
@@ -168,6 +176,14 @@ SimOptions SimOptionsFromConfig(const core::Config& c) {
   o.solver.max_step = c.GetDouble("solver.max_step", Range::NonNegative());
   o.solver.max_steps = c.GetInt("solver.max_steps", 1, 100000000);
   o.solver.max_order = c.GetInt("solver.max_order", 0, 12);
+  const std::string& smode = c.GetString("switch.mode");
+  if (smode == "filippov") {
+    o.guard.mode = SwitchGuard::Mode::kFilippov;
+  } else if (smode == "hysteresis") {
+    o.guard.mode = SwitchGuard::Mode::kHysteresis;
+  } else {
+    throw ConfigError("switch.mode", smode, "must be one of filippov, hysteresis");
+  }
   o.guard.hysteresis = c.GetDouble("switch.hysteresis", Range::NonNegative());
   o.guard.dwell = c.GetDouble("switch.dwell", Range::NonNegative());
   o.guard.max_events = c.GetInt("switch.max_events", 0, 2000000000);

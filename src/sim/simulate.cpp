@@ -33,7 +33,11 @@ std::string At(double t) {
 class Runner final : public OdeSystem {
  public:
   Runner(const ClosedLoop& loop, const SimOptions& opt)
-      : loop_(loop), opt_(opt), n_(loop.num_states()), z_(static_cast<std::size_t>(n_)) {
+      : loop_(loop),
+        opt_(opt),
+        n_(loop.num_states()),
+        z_(static_cast<std::size_t>(n_)),
+        filippov_(loop.filippov()) {
     for (int c = 0; c < kNumChannels; ++c) {
       if (loop.IsHeld(c)) root_channel_.push_back(c);
     }
@@ -61,6 +65,7 @@ class Runner final : public OdeSystem {
     }
     if (loop_.sampled()) TakeSample(0.0);
     if (!SettleStick(0.0, &sum)) return result;
+    if (!SettleSliding(0.0, &sum)) return result;
 
     solver_ = MakeIntegrator(opt_.solver, this, n_, static_cast<int>(root_channel_.size()), 0.0, z);
     SetRootDirections();
@@ -103,6 +108,7 @@ class Runner final : public OdeSystem {
         if (!ApplyBreaks(t, T, &sum)) break;
       }
     }
+    AccountSliding(t);
     solver_->Collect(&stats_);
     sum.stats = stats_;
     sum.t_end = t;
@@ -126,9 +132,19 @@ class Runner final : public OdeSystem {
 
   void Roots(double t, const double* z, double* g) override {
     Runner* r = this;
+    // Filippov: a sliding surface is left where the equivalent control reaches ±1.
+    Vec2 u = Vec2::Ones();
+    if (filippov_ && (seg_.mode[kRobust1] == 0.0 || seg_.mode[kRobust2] == 0.0)) {
+      u = loop_.Solve(t, z, seg_, nullptr).u;
+    }
     for (std::size_t i = 0; i < r->root_channel_.size(); ++i) {
       const int c = r->root_channel_[i];
       const double mode = r->seg_.mode[c];
+      if (filippov_ && c < kCoulomb1) {
+        g[i] = mode != 0.0 ? loop_.SwitchValue(c, t, z)
+                           : (std::isfinite(u[c]) ? 1.0 - std::abs(u[c]) : -1.0);
+        continue;
+      }
       // Mode +1 flips when the value falls below −δ, mode −1 when it rises above +δ. A switch
       // within its dwell returns a constant: it cannot flip until the dwell ends (a stop time).
       if (c >= kCoulomb1) {
@@ -188,10 +204,11 @@ class Runner final : public OdeSystem {
 
   /// Sets a switch's mode and accounts the event (dwell lock, Zeno and budget guards).
   bool SetMode(int c, double mode, double t, IntegrationSummary* sum) {
+    AccountSliding(t);
     seg_.mode[c] = mode;
     stats_.events += 1;
     (c >= kCoulomb1 ? stats_.events_coulomb : stats_.events_robust) += 1;
-    if (c < kCoulomb1 && opt_.guard.dwell > 0.0) {
+    if (c < kCoulomb1 && !filippov_ && opt_.guard.dwell > 0.0) {
       seg_.locked[c] = true;
       unlock_at_[c] = t + opt_.guard.dwell;
     }
@@ -223,12 +240,14 @@ class Runner final : public OdeSystem {
       if (found[i] == 0) continue;
       const int c = root_channel_[i];
       if (c < kCoulomb1) {
-        if (!SetMode(c, -seg_.mode[c], t, sum)) return false;
+        if (!(filippov_ ? ResolveSliding(c, t, sum) : SetMode(c, -seg_.mode[c], t, sum))) {
+          return false;
+        }
       } else if (!ResolveCoulomb(c, t, sum)) {
         return false;
       }
     }
-    if (!SettleStick(t, sum)) return false;
+    if (!SettleStick(t, sum) || !SettleSliding(t, sum) || !SettleStick(t, sum)) return false;
     solver_->ReInit(t, z_.data(), &stats_);
     SetRootDirections();
     return true;
@@ -244,6 +263,63 @@ class Runner final : public OdeSystem {
       return SetMode(c, 0.0, t, sum);
     }
     return SetMode(c, f < 0.0 ? -1.0 : 1.0, t, sum);
+  }
+
+  /// Filippov, at a root of robust channel c. Sliding (mode 0): the equivalent control reached ±1,
+  /// leave to that side. Switching (±1): s_c crossed 0; slide if the equivalent control that
+  /// holds s_c = 0 (with the other surface as it is) lies in [−1, 1], i.e. both sides' fields
+  /// point into the surface, else cross to the other sign.
+  bool ResolveSliding(int c, double t, IntegrationSummary* sum) {
+    if (seg_.mode[c] == 0.0) {
+      const double u = loop_.Solve(t, z_.data(), seg_, nullptr).u[c];
+      return SetMode(c, u >= 0.0 ? 1.0 : -1.0, t, sum);
+    }
+    SegmentState trial = seg_;
+    trial.mode[c] = 0.0;
+    const Vec2 u = loop_.Solve(t, z_.data(), trial, nullptr).u;
+    bool holds = std::abs(u[c]) <= 1.0;
+    for (int j = kRobust1; j <= kRobust2; ++j) {
+      if (j != c && trial.mode[j] == 0.0) holds = holds && std::abs(u[j]) <= 1.0;
+    }
+    if (!holds) return SetMode(c, -seg_.mode[c], t, sum);
+    ProjectOnSurface(c, t);
+    return SetMode(c, 0.0, t, sum);
+  }
+
+  /// s_c = 0 exactly: q̇_c moved by s_c (s = q̇_d − q̇ + σ(e), so ∂s_c/∂q̇_c = −1). Removes the
+  /// root tolerance at entry and the integration drift at every restart.
+  void ProjectOnSurface(int c, double t) {
+    double* z = z_.data();
+    if (loop_.IsHeld(kCoulomb1 + c) && seg_.mode[kCoulomb1 + c] == 0.0) return;  // stuck
+    z[2 + c] += loop_.SwitchValue(c, t, z);
+  }
+
+  /// At a restart: a sliding surface whose equivalent control is outside [−1, 1] now (a jump of
+  /// τ_d, a mass breakpoint, a Coulomb mode change) is left at once; the others are projected.
+  bool SettleSliding(double t, IntegrationSummary* sum) {
+    if (!filippov_) return true;
+    for (int c = kRobust1; c <= kRobust2; ++c) {
+      if (!loop_.IsHeld(c) || seg_.mode[c] != 0.0) continue;
+      const double u = loop_.Solve(t, z_.data(), seg_, nullptr).u[c];
+      if (std::abs(u) <= 1.0) {
+        ProjectOnSurface(c, t);
+      } else if (!SetMode(c, u >= 0.0 ? 1.0 : -1.0, t, sum)) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  /// Time on each sliding surface, and on both at once, up to t.
+  void AccountSliding(double t) {
+    const double dt = t - t_sliding_from_;
+    t_sliding_from_ = t;
+    if (!filippov_ || dt <= 0.0) return;
+    const bool s1 = loop_.IsHeld(kRobust1) && seg_.mode[kRobust1] == 0.0;
+    const bool s2 = loop_.IsHeld(kRobust2) && seg_.mode[kRobust2] == 0.0;
+    if (s1) stats_.t_sliding1 += dt;
+    if (s2) stats_.t_sliding2 += dt;
+    if (s1 && s2) stats_.t_sliding_both += dt;
   }
 
   /// A stuck joint whose holding torque exceeds F_c right now (after a jump of τ_d, of τ at a
@@ -285,7 +361,7 @@ class Runner final : public OdeSystem {
     if (loop_.sampled() && static_cast<double>(sample_next_) * opt_.Ts <= t + Tol(t)) {
       TakeSample(t);
     }
-    if (!SettleStick(t, sum)) return false;
+    if (!SettleStick(t, sum) || !SettleSliding(t, sum) || !SettleStick(t, sum)) return false;
     if (t < T - Tol(T)) {
       solver_->ReInit(t, z_.data(), &stats_);
       SetRootDirections();
@@ -348,6 +424,8 @@ class Runner final : public OdeSystem {
   long sample_next_{0};
   SolverStats stats_;
   TrackingSums* tracking_{nullptr};
+  bool filippov_;
+  double t_sliding_from_{0.0};
   double last_event_t_{-kInf};
   double bad_rhs_t_{0.0};
   int bad_rhs_index_{-1};
@@ -366,7 +444,8 @@ SimulationResult Simulate(const plant::Scenario& scenario, const control::Contro
                           const SimOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
-  const ClosedLoop loop(scenario, controller, options.mode == SimOptions::Mode::kSampled);
+  const ClosedLoop loop(scenario, controller, options.mode == SimOptions::Mode::kSampled,
+                        options.guard.mode == SwitchGuard::Mode::kFilippov);
   Runner runner(loop, options);
   return runner.Run();
 }

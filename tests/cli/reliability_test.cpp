@@ -302,15 +302,15 @@ TEST_P(NumericalFault, EndsWithAStatedReasonAndPartialResultsMarked) {
 INSTANTIATE_TEST_SUITE_P(
     Faults, NumericalFault,
     ::testing::Values(
-        // an exact sign without hysteresis or dwell: ideal sliding, Zeno
-        FaultCase{"--set switch.hysteresis=0", "zeno"},
-        // tolerances CVODE cannot meet
-        FaultCase{"--set solver.rtol=1e-16 --set solver.atol=1e-300", "cvode-failure"},
+        // a relay without hysteresis or dwell: ideal sliding, Zeno
+        FaultCase{"--set switch.mode=hysteresis --set switch.hysteresis=0", "zeno"},
+        // tolerances the solver cannot meet
+        FaultCase{"--set solver.rtol=1e-16 --set solver.atol=1e-300", "solver-failure"},
         // a mass so small that M is numerically singular: M^-1 overflows
         FaultCase{"--set mass.profile=constant --set mass.m1=1e-300 --set mass.m2=1e-300",
-                  "cvode-failure"},
+                  "solver-failure"},
         // gains that destabilise a 1 kHz sampled-data loop
-        FaultCase{"--set sim.mode=sampled --set controller.Kv=5e4", "cvode-failure"},
+        FaultCase{"--set sim.mode=sampled --set controller.Kv=5e4", "solver-failure"},
         // a state bound hit
         FaultCase{"--set sim.blowup=0.5", "blow-up"},
         // the event budget

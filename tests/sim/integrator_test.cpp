@@ -148,10 +148,16 @@ INSTANTIATE_TEST_SUITE_P(AllMethods, EveryMethod,
 class PeerAgrees : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(PeerAgrees, WithCvodeOnThePaperScenarioSmoothAndWithEvents) {
-  for (const std::string sw : {"tanh", "sign"}) {
+  for (const std::string sw : {"tanh", "sign", "relay"}) {
+    // sign: Filippov sliding; relay: the exact sign with hysteresis (chattering, many events).
     const std::vector<std::string> common = {
-        "controller.switching=" + sw, "sim.T=2",       "solver.rtol=1e-9",
-        "solver.atol=1e-11",          "solver.h=2e-5", "solver.max_steps=1000000"};
+        "controller.switching=" + std::string(sw == "tanh" ? "tanh" : "sign"),
+        "switch.mode=" + std::string(sw == "relay" ? "hysteresis" : "filippov"),
+        "sim.T=2",
+        "solver.rtol=1e-9",
+        "solver.atol=1e-11",
+        "solver.h=2e-5",
+        "solver.max_steps=1000000"};
     auto with = [&](const std::string& m) {
       std::vector<std::string> sets = common;
       sets.push_back("solver.method=" + m);
@@ -170,8 +176,8 @@ TEST_P(PeerAgrees, WithCvodeOnThePaperScenarioSmoothAndWithEvents) {
     // Events are located by each method to its own time tolerance; the trajectories agree to
     // far better than the tracking errors (1e-2 rad) the metrics report.
     EXPECT_LT(worst, sw == "tanh" ? 1e-6 : 1e-5) << sw << ": max |Δq| = " << worst;
-    if (sw == "sign") {
-      EXPECT_GT(peer.summary.stats.events, 100);
+    if (sw != "tanh") {
+      EXPECT_GT(peer.summary.stats.events, sw == "relay" ? 100 : 5);
       EXPECT_NEAR(static_cast<double>(peer.summary.stats.events),
                   static_cast<double>(ref.summary.stats.events),
                   0.02 * static_cast<double>(ref.summary.stats.events));

@@ -42,7 +42,9 @@ TEST_P(PresetTracks, TracksWithDefaultsAndReportsStatistics) {
   const SolverStats& st = r.sim.summary.stats;
   EXPECT_GT(st.steps, 0);
   EXPECT_GT(st.rhs_evals, st.steps / 2);
-  EXPECT_GT(st.jac_evals, 0);   // BDF + Newton by default
+  // solver.method = auto by default: every second of the run is accounted to one of its methods.
+  EXPECT_NEAR(st.t_explicit + st.t_stiff, 20.0, 1e-9);
+  EXPECT_EQ(st.t_stiff > 0.0, st.jac_evals > 0);  // BDF (Newton, dense LU) only when stiff
   EXPECT_GE(st.restarts, 199);  // at least every disturbance sample (10 Hz over 20 s)
 }
 
@@ -146,7 +148,8 @@ TEST(Simulate, SmoothSwitchApproachesEventLocatedSign) {
     EXPECT_TRUE(r.summary.ok) << r.summary.message;
     return r;
   };
-  const SimulationResult sign = run({"controller.switching=sign", "switch.hysteresis=1e-4"});
+  const SimulationResult sign =
+      run({"controller.switching=sign", "switch.mode=hysteresis", "switch.hysteresis=1e-4"});
   EXPECT_GT(sign.summary.stats.events_robust, 10);
   double prev = 1e9;
   for (const char* eps : {"0.1", "0.01", "0.001"}) {
@@ -227,16 +230,28 @@ TEST(Simulate, BlowUpIsReportedNotThrown) {
 }
 
 TEST(Simulate, CvodeFailureIsReported) {
-  const exp::RunSetup setup = MakeSetup("nnbsmc", {"solver.max_steps=1", "sim.dt_out=0.5"});
+  const exp::RunSetup setup =
+      MakeSetup("nnbsmc", {"solver.method=bdf", "solver.max_steps=1", "sim.dt_out=0.5"});
   const SimulationResult r = Simulate(setup.scenario, *setup.controller, setup.sim);
   EXPECT_FALSE(r.summary.ok);
   EXPECT_EQ(r.summary.status, "cvode-failure");
   EXPECT_NE(r.summary.message.find("CV_TOO_MUCH_WORK"), std::string::npos) << r.summary.message;
 }
 
+TEST(Simulate, ArkodeFailureIsReported) {
+  for (const std::string m : {"auto", "erk"}) {
+    const exp::RunSetup setup =
+        MakeSetup("nnbsmc", {"solver.method=" + m, "solver.max_steps=1", "sim.dt_out=0.5"});
+    const SimulationResult r = Simulate(setup.scenario, *setup.controller, setup.sim);
+    EXPECT_FALSE(r.summary.ok);
+    EXPECT_EQ(r.summary.status, "solver-failure");
+    EXPECT_NE(r.summary.message.find("ARK_TOO_MUCH_WORK"), std::string::npos) << r.summary.message;
+  }
+}
+
 TEST(Simulate, UnguardedIdealSlidingEndsWithAReason) {
-  const exp::RunSetup setup =
-      MakeSetup("nnbtsmc", {"switch.hysteresis=0", "switch.dwell=0", "switch.max_events=3000"});
+  const exp::RunSetup setup = MakeSetup("nnbtsmc", {"switch.mode=hysteresis", "switch.hysteresis=0",
+                                                    "switch.dwell=0", "switch.max_events=3000"});
   const SimulationResult r = Simulate(setup.scenario, *setup.controller, setup.sim);
   EXPECT_FALSE(r.summary.ok);
   EXPECT_TRUE(r.summary.status == "zeno" || r.summary.status == "event-budget")
@@ -244,7 +259,8 @@ TEST(Simulate, UnguardedIdealSlidingEndsWithAReason) {
 }
 
 TEST(Simulate, DwellBoundsTheSwitchingRate) {
-  const exp::RunSetup setup = MakeSetup("nnbtsmc", {"switch.dwell=0.01", "sim.T=5"});
+  const exp::RunSetup setup =
+      MakeSetup("nnbtsmc", {"switch.mode=hysteresis", "switch.dwell=0.01", "sim.T=5"});
   const SimulationResult r = Simulate(setup.scenario, *setup.controller, setup.sim);
   ASSERT_TRUE(r.summary.ok) << r.summary.message;
   // At most one flip per 10 ms per switch (2 switches over 5 s), and some.

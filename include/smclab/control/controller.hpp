@@ -52,6 +52,18 @@ class Controller {
   /// x(0).
   void SetInitialStates(std::span<double> x) const;
 
+  /// b of the robust term: τ depends on ControlInput::robust_sign u affinely, τ(u) = τ(0) + b ⊙ u
+  /// (zero for a law without one). The simulator's Filippov sliding (DESIGN §3) relies on it.
+  Vec2 robust_gain() const { return DoRobustGain(); }
+  /// Reference acceleration q̈_r = q̈_d + σ'(e) ė, so that ṡ = q̈_r − q̈ (DESIGN §2); the slope
+  /// σ' is guarded at |e| >= kReferenceAccelerationDeltaE (erratum E4). Used for the equivalent
+  /// control of Filippov sliding, never by the control law.
+  Vec2 CalcReferenceAcceleration(const ControlInput& in) const {
+    return DoCalcReferenceAcceleration(in);
+  }
+  /// The E4 guard of CalcReferenceAcceleration [rad].
+  static constexpr double kReferenceAccelerationDeltaE = 1e-6;
+
  protected:
   Controller(std::string name, int num_states, core::SwitchKind robust_switch);
 
@@ -60,6 +72,8 @@ class Controller {
                       ControlOutput* out) const = 0;
   virtual Vec2 DoCalcSurface(const ControlInput& in) const = 0;
   virtual void DoSetInitialStates(std::span<double> x) const;
+  virtual Vec2 DoRobustGain() const { return Vec2::Zero(); }
+  virtual Vec2 DoCalcReferenceAcceleration(const ControlInput& in) const { return in.ref.qdd; }
 
   std::string name_;
   int num_states_;

@@ -41,6 +41,8 @@ class NnSmcController final : public Controller {
               ControlOutput* out) const override;
   Vec2 DoCalcSurface(const ControlInput& in) const override;
   void DoSetInitialStates(std::span<double> x) const override;
+  Vec2 DoRobustGain() const override { return params_.b; }
+  Vec2 DoCalcReferenceAcceleration(const ControlInput& in) const override;
 
   NnSmcParams params_;
   RbfNetwork rbf_;

@@ -18,10 +18,22 @@ enum Channel : int { kRobust1 = 0, kRobust2 = 1, kCoulomb1 = 2, kCoulomb2 = 3, k
 struct SegmentState {
   long noise_k{0};
   int mass_piece{0};
-  /// Held sgn values: ±1; a Coulomb switch is 0 while its joint sticks (q̇_i ≡ 0).
+  /// Held sgn values: ±1; a Coulomb switch is 0 while its joint sticks (q̇_i ≡ 0), a robust
+  /// switch is 0 while the solution slides on s_i = 0 (Filippov, with the equivalent control).
   std::array<double, kNumChannels> mode{1.0, 1.0, 1.0, 1.0};
   std::array<bool, kNumChannels> locked{};  ///< Within a minimum dwell.
   Vec2 tau_held{Vec2::Zero()};              ///< Sampled-data torque.
+};
+
+/// The closed loop solved at one instant for one segment: the torque actually applied, the
+/// accelerations, the robust term's switch values (±1, or the equivalent control on a sliding
+/// surface) and the Coulomb torques of the stuck joints.
+struct LoopSolution {
+  control::ControlOutput control;  ///< τ applied (equivalent control included) and s.
+  Vec2 qdd{Vec2::Zero()};
+  Vec2 u{Vec2::Ones()};             ///< Robust switch values; u_eq,i ∈ [−1, 1] while sliding.
+  Vec2 stick_torque{Vec2::Zero()};  ///< Coulomb torque holding each stuck joint.
+  control::ControlInput input;
 };
 
 /// One instant of the closed loop, as recorded on the output grid.
@@ -38,12 +50,16 @@ struct LoopSample {
 /// comes in a SegmentState. Allocation-free.
 class ClosedLoop {
  public:
-  ClosedLoop(const plant::Scenario& scenario, const control::Controller& controller, bool sampled);
+  /// filippov: an exact robust sign may slide on s_i = 0 (mode 0 of its channel) with Utkin's
+  /// equivalent control (switch.mode = filippov); otherwise it is a relay with hysteresis.
+  ClosedLoop(const plant::Scenario& scenario, const control::Controller& controller, bool sampled,
+             bool filippov = false);
 
   int num_states() const { return 4 + controller_->num_states(); }
   const plant::Scenario& scenario() const { return *scenario_; }
   const control::Controller& controller() const { return *controller_; }
   bool sampled() const { return sampled_; }
+  bool filippov() const { return filippov_; }
 
   /// Is switch c an exact sign held as a mode (and so needs a root function)?
   bool IsHeld(int c) const { return held_[c]; }
@@ -51,6 +67,18 @@ class ClosedLoop {
   void SetInitialState(double* z) const;
   /// The controller's view of the state (true masses and friction included for oracles).
   control::ControlInput MakeInput(double t, const double* z, const SegmentState& seg) const;
+  /// τ, q̈ and the switch values at (t, z) for the segment, with Ŵ̇ into xdot (may be null).
+  ///
+  /// Filippov sliding (Filippov 1988; Utkin 1992; as event-driven sliding in Piiroinen &
+  /// Kuznetsov, ACM TOMS 34(3), 2008): on a sliding surface S (robust modes 0) the switch takes
+  /// the value u_S that keeps it there. τ is affine in u (τ = τ(0) + b ⊙ u) and so, for the
+  /// Coulomb active set of the segment, is q̈ = q̈(0) + A u; with ṡ = q̈_r − q̈ the condition
+  /// ṡ_S = −κ s_S (κ = kSlidingDriftRate corrects the integration drift off the surface) is the
+  /// 1×1 or 2×2 solve A_SS u_S = (q̈_r − q̈(0))_S + κ s_S − A_{S,S'} u_{S'}. The solution is not
+  /// clamped: |u_eq,i| > 1 means the surface can no longer hold (the driver's exit root).
+  LoopSolution Solve(double t, const double* z, const SegmentState& seg, double* xdot) const;
+  /// The drift correction of sliding: ṡ_i = −κ s_i on a sliding surface [1/s].
+  static constexpr double kSlidingDriftRate = 100.0;
   /// ż. Returns false when ż is not finite.
   bool CalcRhs(double t, const double* z, const SegmentState& seg, double* zdot) const;
   /// The value whose sign switch c takes: s_i or q̇_i.
@@ -66,6 +94,7 @@ class ClosedLoop {
   const plant::Scenario* scenario_;
   const control::Controller* controller_;
   bool sampled_;
+  bool filippov_;
   std::array<bool, kNumChannels> held_{};
 };
 

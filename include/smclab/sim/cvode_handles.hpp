@@ -36,6 +36,9 @@ struct SolverStats {
   long stiffness_rhs_evals{0};  ///< ... RHS evaluations of its stiffness estimates (in rhs_evals).
   double t_explicit{0.0};       ///< ... simulated time integrated by the explicit method [s].
   double t_stiff{0.0};          ///< ... simulated time integrated by BDF [s].
+  double t_sliding1{0.0};       ///< switch.mode=filippov: time sliding on s_1 = 0 [s].
+  double t_sliding2{0.0};       ///< ... on s_2 = 0 [s].
+  double t_sliding_both{0.0};   ///< ... on both at once [s].
   SolverStats& operator+=(const SolverStats& o);
 };
 

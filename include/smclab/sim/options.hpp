@@ -17,7 +17,7 @@ struct SolverOptions {
   /// BDF while they are limited by stability, switching within a run (src/sim/integrator_auto.cpp).
   /// kErk: ARKODE ERKStep, Dormand-Prince 5(4), alone.
   enum class Method { kBdf, kAdams, kDopri5, kRosenbrock4, kRk4, kErk, kAuto };
-  Method method{Method::kBdf};
+  Method method{Method::kAuto};
   double rtol{1e-6};        ///< Relative tolerance.
   double atol{1e-8};        ///< Absolute tolerance, every state.
   double max_step{0.0};     ///< Largest step [s]; 0 = no limit.
@@ -29,11 +29,16 @@ struct SolverOptions {
   bool IsValid(std::string* why) const;
 };
 
-/// Guards for exact signs held as modes (DESIGN §3): a hysteresis band on every switch and a
-/// minimum dwell, so that ideal sliding cannot stall the run, and an event budget.
+/// How an exact robust sign meets ideal sliding, and the guards (DESIGN §3). kFilippov (the
+/// default): where both sides' fields point into s_i = 0 the solution slides on it with the
+/// equivalent control, events only at entry and exit. kHysteresis: a relay with a band δ and an
+/// optional dwell, which chatters at a rate the band sets (a stated model of a relay). The event
+/// budget applies to both.
 struct SwitchGuard {
-  double hysteresis{1e-3};  ///< Mode +1 flips when the switched value falls below −δ [rad/s].
-  double dwell{0.0};        ///< Minimum time between two flips of one switch [s].
+  enum class Mode { kFilippov, kHysteresis };
+  Mode mode{Mode::kFilippov};
+  double hysteresis{1e-3};  ///< kHysteresis: +1 flips when s falls below −δ [rad/s].
+  double dwell{0.0};        ///< kHysteresis: minimum time between two flips of one switch [s].
   long max_events{200000};  ///< Run fails ("Zeno or chattering budget") past this many events.
 };
 
@@ -59,5 +64,6 @@ SimOptions SimOptionsFromConfig(const core::Config& config);
 
 const char* ToString(SolverOptions::Method method);
 const char* ToString(SimOptions::Mode mode);
+const char* ToString(SwitchGuard::Mode mode);
 
 }  // namespace smclab::sim

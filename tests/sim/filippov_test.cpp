@@ -1,0 +1,135 @@
+// Filippov sliding of the exact robust sign (switch.mode = filippov, DESIGN §3): the equivalent
+// control holds the surface, the events are entries and exits, and the relay with hysteresis
+// and the smooth boundary layer both converge to it as their band shrinks.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim_test_util.hpp"
+#include "smclab/sim/closed_loop.hpp"
+#include "smclab/sim/simulate.hpp"
+
+namespace smclab::sim {
+namespace {
+
+using smclab::testing::MakeSetup;
+
+double MaxDq(const Trajectory& a, const Trajectory& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
+    worst = std::max(worst, (a.q[k] - b.q[k]).cwiseAbs().maxCoeff());
+  }
+  return worst;
+}
+
+SimulationResult RunPreset(const std::string& preset, const std::vector<std::string>& sets) {
+  const exp::RunSetup s = MakeSetup(preset, sets);
+  SimulationResult r = Simulate(s.scenario, *s.controller, s.sim);
+  EXPECT_TRUE(r.summary.ok) << r.summary.message;
+  return r;
+}
+
+// On a sliding surface the state stays on s_i = 0 (to the drift the correction allows), the
+// time recorded as sliding is the time the grid sees on the surface, both surfaces slide at
+// once for a while, and the events are entries and exits only.
+TEST(Filippov, HoldsTheSurfaceForTheTimeItReports) {
+  const SimulationResult r = RunPreset("nnbtsmc", {"switch.mode=filippov"});
+  const SolverStats& st = r.summary.stats;
+  const SimulationResult relay = RunPreset("nnbtsmc", {"switch.mode=hysteresis"});
+  EXPECT_LT(st.events_robust, 500);
+  EXPECT_GT(relay.summary.stats.events_robust, 20 * st.events_robust);
+  EXPECT_GT(st.t_sliding1, 0.5);
+  EXPECT_GT(st.t_sliding2, 0.5);
+  EXPECT_GT(st.t_sliding_both, 0.2);
+  EXPECT_LE(st.t_sliding_both, std::min(st.t_sliding1, st.t_sliding2));
+  const double dt = r.trajectory.t[1] - r.trajectory.t[0];
+  for (int i = 0; i < 2; ++i) {
+    // Grid time within 1e-4 rad/s of the surface: the integration error (rtol 1e-6) pushes the
+    // state off s_i = 0 by up to ~1e-5, the correction ṡ = −κ s brings it back in ~10 ms.
+    double on = 0.0;
+    for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
+      if (std::abs(r.trajectory.s[k][i]) < 1e-4) on += dt;
+    }
+    const double reported = i == 0 ? st.t_sliding1 : st.t_sliding2;
+    // Every second reported as sliding is on the surface (each entry and exit can shift the
+    // count by a grid step); crossings add a little time near s = 0 that is not sliding.
+    EXPECT_GE(on, reported - dt * static_cast<double>(st.events_robust)) << "surface " << i + 1;
+    EXPECT_LE(on, 1.1 * reported + 0.05) << "surface " << i + 1;
+  }
+}
+
+// The superposition the equivalent control rests on: τ affine in the switch value and q̈ affine
+// in τ. The solution's τ fed back to the plant directly gives the solution's q̈, and s moves
+// along that flow at the rate −κ s the drift correction asks for.
+TEST(Filippov, EquivalentControlMakesTheSurfaceInvariant) {
+  const exp::RunSetup s = MakeSetup("nnbtsmc", {"plant.coulomb=tanh"});
+  const ClosedLoop loop(s.scenario, *s.controller, false, true);
+  std::vector<double> z(static_cast<std::size_t>(loop.num_states()), 0.0);
+  loop.SetInitialState(z.data());
+  const double t = 0.7;
+  z[0] = 0.9;
+  z[1] = 0.2;
+  for (std::size_t i = 4; i < z.size(); ++i) z[i] = 0.05 * static_cast<double>(i % 5) - 0.1;
+  SegmentState seg;
+  seg.mode[kRobust1] = 0.0;  // sliding on s_1, switching on s_2
+  seg.mode[kRobust2] = -1.0;
+  // Put the state near s_1 = 0 (s_1 = 1e-4, to see the correction act).
+  z[2] = 0.0;
+  z[2] += loop.SwitchValue(kRobust1, t, z.data()) - 1e-4;
+  const LoopSolution sol = loop.Solve(t, z.data(), seg, nullptr);
+  EXPECT_NEAR(sol.control.s[0], 1e-4, 1e-12);
+  EXPECT_TRUE(std::isfinite(sol.u[0]));  // any value: this state is not one that slides
+  EXPECT_EQ(sol.u[1], -1.0);
+  // Direct: the plant driven by the solution's torque.
+  const Vec2 tau_d = s.scenario.disturbance.At(t, seg.noise_k);
+  const Vec2 qdd = s.scenario.arm.CalcAcceleration(sol.input.q, sol.input.qdot, sol.input.masses,
+                                                   sol.control.tau, sol.input.friction, tau_d);
+  EXPECT_NEAR((qdd - sol.qdd).cwiseAbs().maxCoeff(), 0.0, 1e-9 * (1.0 + qdd.norm()));
+  // ṡ_1 along the flow, by a central difference of s over ±h.
+  std::vector<double> zd(z.size()), zp(z.size()), zm(z.size());
+  ASSERT_TRUE(loop.CalcRhs(t, z.data(), seg, zd.data()));
+  const double h = 1e-6;
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    zp[i] = z[i] + h * zd[i];
+    zm[i] = z[i] - h * zd[i];
+  }
+  const double sdot = (loop.SwitchValue(kRobust1, t + h, zp.data()) -
+                       loop.SwitchValue(kRobust1, t - h, zm.data())) /
+                      (2 * h);
+  EXPECT_NEAR(sdot, -ClosedLoop::kSlidingDriftRate * 1e-4, 1e-5);
+}
+
+// The relay with hysteresis band δ chatters around the Filippov solution and converges to it as
+// δ → 0; so does the boundary layer tanh(s/ε) as ε → 0 (Utkin's regularisation).
+TEST(Filippov, RelayAndBoundaryLayerConvergeToItAsTheirBandShrinks) {
+  const std::vector<std::string> base{"sim.T=3", "noise.kind=off", "solver.rtol=1e-8",
+                                      "solver.atol=1e-10", "solver.max_steps=100000"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), base.begin(), base.end());
+    return RunPreset("nnbtsmc", extra);
+  };
+  const SimulationResult fil = with({"switch.mode=filippov"});
+  double prev = 1e9;
+  for (const char* band : {"1e-2", "1e-3", "1e-4"}) {
+    const double dev =
+        MaxDq(with({"switch.mode=hysteresis", std::string("switch.hysteresis=") + band}).trajectory,
+              fil.trajectory);
+    EXPECT_LT(dev, 0.5 * prev) << "band " << band;
+    prev = dev;
+  }
+  EXPECT_LT(prev, 1e-4);
+  prev = 1e9;
+  for (const char* eps : {"1e-1", "1e-2", "1e-3"}) {
+    const double dev =
+        MaxDq(with({"controller.switching=tanh", std::string("controller.eps=") + eps}).trajectory,
+              fil.trajectory);
+    EXPECT_LT(dev, 0.5 * prev) << "eps " << eps;
+    prev = dev;
+  }
+  EXPECT_LT(prev, 1e-3);
+}
+
+}  // namespace
+}  // namespace smclab::sim
