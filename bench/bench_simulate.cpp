@@ -25,8 +25,9 @@ namespace {
 
 using namespace smclab;
 
-exp::RunSetup Make(const std::string& preset, const std::vector<std::string>& sets) {
-  return exp::BuildRun(exp::ResolveConfig(preset, {}, sets));
+exp::RunSetup Make(const std::string& preset, const std::vector<std::string>& sets,
+                   const std::vector<std::string>& files = {}) {
+  return exp::BuildRun(exp::ResolveConfig(preset, files, sets));
 }
 
 /// Nanoseconds per closed-loop RHS evaluation (nnbtsmc, tanh, 7 neurons): median of 7 batches.
@@ -68,8 +69,10 @@ void Counters(benchmark::State& state, const sim::SimulationResult& r) {
 }
 
 void RunPaper(benchmark::State& state, const std::string& preset,
-              const std::vector<std::string>& sets, bool with_error) {
-  const exp::RunSetup setup = Make(preset, sets);
+              const std::vector<std::string>& sets, bool with_error, bool record = true,
+              const std::vector<std::string>& files = {}) {
+  exp::RunSetup setup = Make(preset, sets, files);
+  setup.sim.record_trajectory = record;
   sim::SimulationResult last;
   for (auto _ : state) {
     sim::SimulationResult r = sim::Simulate(setup.scenario, *setup.controller, setup.sim);
@@ -78,6 +81,10 @@ void RunPaper(benchmark::State& state, const std::string& preset,
     last = std::move(r);
   }
   Counters(state, last);
+  // The floor: every RHS evaluation, and one controller evaluation per recorded grid point
+  // (the torque and s the trajectory holds), at the measured RHS cost.
+  const double grid = record ? static_cast<double>(last.trajectory.size()) : 0.0;
+  state.counters["floor_ms"] = state.counters["rhs_floor_ms"] + grid * g_rhs_ns * 1e-6;
   if (with_error) state.counters["err_q"] = exp::MaxJointError(last.trajectory, g_reference);
 }
 
@@ -136,6 +143,29 @@ int main(int argc, char** argv) {
 
   auto ms = [](benchmark::internal::Benchmark* b) { b->Unit(benchmark::kMillisecond); };
   benchmark::RegisterBenchmark("BM_ClosedLoopRhs", BM_ClosedLoopRhs);
+  // The fast-closed-loop targets (README "Speed"), each with its floor_ms counter: the default
+  // paper run, the score-only run a tuning evaluation makes, the exact sign as Filippov sliding
+  // and as a relay, and the 1 kHz sampled-data loop; all with the default solver.method=auto.
+  struct Target {
+    std::string name, preset;
+    std::vector<std::string> sets;
+    bool record;
+    std::vector<std::string> files;
+  };
+  const std::string tuned = std::string(SMCLAB_SOURCE_DIR) + "/data/gains/nnbsmc.ini";
+  const std::vector<Target> targets = {
+      {"nnbsmc_paper", "nnbsmc", {}, true, {}},
+      {"nnbsmc_score_only", "nnbsmc", {}, false, {}},
+      {"nnbsmc_tuned_gains", "nnbsmc", {}, true, {tuned}},
+      {"nnbsmc_tuned_gains_score_only", "nnbsmc", {}, false, {tuned}},
+      {"nnbtsmc_sign_filippov", "nnbtsmc", {"switch.mode=filippov"}, true, {}},
+      {"nnbtsmc_sign_relay", "nnbtsmc", {"switch.mode=hysteresis"}, true, {}},
+      {"nnbsmc_sampled_1khz", "nnbsmc", {"sim.mode=sampled", "sim.Ts=1e-3"}, true, {}}};
+  for (const Target& tg : targets) {
+    ms(benchmark::RegisterBenchmark(("BM_Target/" + tg.name).c_str(), [tg](benchmark::State& st) {
+      RunPaper(st, tg.preset, tg.sets, false, tg.record, tg.files);
+    }));
+  }
   benchmark::RegisterBenchmark("BM_Metrics", BM_Metrics)->Unit(benchmark::kMillisecond);
 
   // The speed-target case and its peers: nnbtsmc, tanh robust term, rtol 1e-6 (atol 1e-8),
@@ -143,12 +173,9 @@ int main(int argc, char** argv) {
   char hset[64];
   std::snprintf(hset, sizeof hset, "solver.h=%.17g", h);
   const std::map<std::string, std::vector<std::string>> peers = {
-      {"auto", {"solver.method=auto"}},
-      {"bdf", {"solver.method=bdf"}},
-      {"adams", {"solver.method=adams"}},
-      {"erk", {"solver.method=erk"}},
-      {"dopri5", {"solver.method=dopri5"}},
-      {"rosenbrock4", {"solver.method=rosenbrock4"}},
+      {"auto", {"solver.method=auto"}},     {"bdf", {"solver.method=bdf"}},
+      {"adams", {"solver.method=adams"}},   {"erk", {"solver.method=erk"}},
+      {"dopri5", {"solver.method=dopri5"}}, {"rosenbrock4", {"solver.method=rosenbrock4"}},
       {"rk4", {"solver.method=rk4", hset}}};
   for (const auto& [name, sets] : peers) {
     std::vector<std::string> s = sets;
@@ -177,7 +204,8 @@ int main(int argc, char** argv) {
         ("BM_Probe_nnbtsmc_" + name).c_str(),
         [s](benchmark::State& st) { RunPaper(st, "nnbtsmc", s, false); }));
   }
-  // Every preset x switching option (smooth, event-located sign, sampled-data) x CVODE method.
+  // Every preset x switching option (smooth, event-located sign, sampled-data) x method (auto
+  // and the CVODE ones).
   const std::map<std::string, std::vector<std::string>> switching = {
       {"smooth", {"controller.switching=tanh"}},
       {"sign", {"controller.switching=sign"}},
@@ -190,7 +218,7 @@ int main(int argc, char** argv) {
     const std::map<std::string, std::vector<std::string>> none = {
         {"none", {}}, {"sampled", {"sim.mode=sampled", "sim.Ts=1e-3"}}};
     for (const auto& [sw, sw_sets] : robust ? switching : none) {
-      for (const std::string method : {"bdf", "adams"}) {
+      for (const std::string method : {"auto", "bdf", "adams"}) {
         std::vector<std::string> s = sw_sets;
         s.push_back("solver.method=" + method);
         const std::string name = "BM_Matrix/" + preset + "/" + sw + "/" + method;

@@ -17,6 +17,14 @@ target_link_libraries(smclab_tests PRIVATE smclab GTest::gtest_main)
 target_compile_definitions(smclab_tests PRIVATE SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(smclab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+# No allocation in the RHS or per step: every allocation of this binary is counted (operator new
+# replaced in the test, malloc/calloc/realloc wrapped at link time).
+add_executable(smclab_alloc_tests sim/allocation_test.cpp)
+target_link_libraries(smclab_alloc_tests PRIVATE smclab GTest::gtest_main)
+target_link_options(smclab_alloc_tests PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc
+                    -Wl,--wrap=realloc)
+gtest_discover_tests(smclab_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
 # The command line, end to end: exit codes, messages, files written or not.
 add_executable(smclab_cli_tests cli/cli_test.cpp cli/reliability_test.cpp)
 target_link_libraries(smclab_cli_tests PRIVATE GTest::gtest_main)

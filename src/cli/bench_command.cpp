@@ -18,7 +18,7 @@ int BenchCommand(int argc, char** argv) {
   po::options_description opts("smclab bench options");
   exp::BenchSpec spec;
   std::string out = "results/bench", configs, profiles = "constant,payload,heavy,sinusoid",
-              switching = "exact,smooth,sampled";
+              switching = "exact,relay,smooth,sampled";
   int threads = 0;
   U64 first_seed;
   opts.add_options()("help,h", "show this help")("out,o", po::value(&out)->default_value(out),

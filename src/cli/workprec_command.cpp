@@ -15,8 +15,9 @@ namespace smclab::cli {
 int WorkPrecCommand(int argc, char** argv) {
   po::options_description opts("smclab workprec options");
   exp::WorkPrecSpec spec;
-  std::string out = "results/workprec", cases = "smooth,events",
-              methods = "bdf,adams,dopri5,rosenbrock4,rk4", rtols = "1e-3,1e-4,1e-5,1e-6,1e-7,1e-8",
+  std::string out = "results/workprec", cases = "smooth,events,tuned,tanh-eps1e-4,coulomb-eps1e-5",
+              methods = "auto,bdf,adams,erk,dopri5,rosenbrock4,rk4",
+              rtols = "1e-3,1e-4,1e-5,1e-6,1e-7,1e-8",
               steps = "1e-3,5e-4,2.5e-4,1.25e-4,6.25e-5,3.125e-5";
   opts.add_options()("help,h", "show this help")(
       "controller,c", po::value(&spec.controller)->default_value("nnbtsmc"), "preset name")(
@@ -35,9 +36,10 @@ int WorkPrecCommand(int argc, char** argv) {
   po::variables_map vm;
   if (!ParseOptions("workprec", argc, argv, opts, &vm)) return kExitBadInput;
   if (vm.count("help")) {
-    std::cout << "usage: smclab workprec [--out results/workprec] [--cases smooth,events] "
-                 "[--methods ...]\n\n"
-              << opts << "\nwrites workprec.csv, workprec.md and workprec.png under --out.\n";
+    std::cout
+        << "usage: smclab workprec [--out results/workprec] [--cases smooth,events,tuned,...] "
+           "[--methods ...]\n\n"
+        << opts << "\nwrites workprec.csv, workprec.md and workprec.png under --out.\n";
     return kExitOk;
   }
   const bool quiet = vm.count("quiet") != 0;

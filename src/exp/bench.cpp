@@ -47,7 +47,12 @@ std::pair<std::string, std::vector<std::string>> SwitchingSets(const std::string
   const bool none = robust == "none";
   if (option == "exact") {
     if (none) return {"none", {}};
-    return {"exact", {"controller.switching=sign", "sim.mode=continuous"}};
+    return {"exact", {"controller.switching=sign", "switch.mode=filippov", "sim.mode=continuous"}};
+  }
+  if (option == "relay") {
+    if (none) return {"none", {}};
+    return {"relay",
+            {"controller.switching=sign", "switch.mode=hysteresis", "sim.mode=continuous"}};
   }
   if (option == "smooth") {
     if (none) return {"none", {}};
@@ -62,7 +67,8 @@ std::pair<std::string, std::vector<std::string>> SwitchingSets(const std::string
     if (!none) s.insert(s.begin(), "controller.switching=sign");
     return {"sampled", s};
   }
-  throw core::ConfigError("--switching", option, "must be a list of exact, smooth, sat, sampled");
+  throw core::ConfigError("--switching", option,
+                          "must be a list of exact, relay, smooth, sat, sampled");
 }
 
 std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<std::string>& b) {

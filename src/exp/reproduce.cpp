@@ -78,6 +78,33 @@ struct RowResult {
   int robust_failures{0};
 };
 
+/// What the Filippov row says about the relay row's chattering, from its numbers.
+std::string FilippovSentence(const RowResult* f, double tv_relay) {
+  if (f == nullptr || !f->has_metrics) return "";
+  const double tv = f->m.joint[0].tv_per_s + f->m.joint[1].tv_per_s;
+  const sim::SolverStats& st = f->summary.stats;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                " With the same gains and the sign as ideal Filippov sliding (row "
+                "NNBTSMCWGA-filippov, no band) the total variation is %.4g N·m/s (%.2g× the "
+                "relay's), with %ld located events and %.3g s / %.3g s of %.3g s on the sliding "
+                "surfaces s_1 = 0 / s_2 = 0.",
+                tv, tv / tv_relay, st.events_robust, st.t_sliding1, st.t_sliding2,
+                f->summary.t_end);
+  std::string out = buf;
+  if (tv < 0.3 * tv_relay) {
+    out += " The chattering is the relay's: in continuous time the law slides on its surfaces.";
+  } else {
+    out +=
+        " Most of it remains without any band: the equivalent control that would hold the "
+        "surfaces leaves [−1, 1] most of the time (sliding is short), so s keeps crossing zero "
+        "transversally — this chattering belongs to the continuous-time law with these gains "
+        "(a small b against the disturbance, the terminal surface's steep σ' near e = 0), not "
+        "to the relay model.";
+  }
+  return out;
+}
+
 double ReachTime(const sim::Trajectory& tr) {
   double worst = 0.0;
   for (int i = 0; i < 2; ++i) {
@@ -443,12 +470,16 @@ std::string Reproduce(const ReproduceOptions& opt) {
          " (the seed the gains were tuned on); robustness uses seeds " +
          std::to_string(opt.first_seed) + "–" + std::to_string(opt.first_seed + S - 1) +
          ", which no tuning saw.\n";
-  rep += "- Solver: CVODE " + base.GetString("solver.method") + ", rtol " +
+  rep += "- Solver: `solver.method = " + base.GetString("solver.method") +
+         "` (auto: ARKODE's explicit Dormand–Prince 5(4), CVODE BDF where the run is stiff), "
+         "rtol " +
          base.GetString("solver.rtol") + ", atol " + base.GetString("solver.atol") +
-         "; exact signs held as modes with roots located by CVODE, hysteresis band " +
+         "; exact signs held as modes with located roots. The robust sgn(s) is, per row, either "
+         "ideal Filippov sliding (`switch.mode = filippov`: the equivalent control holds s_i = "
+         "0, events at entry and exit only) or a relay with hysteresis band " +
          base.GetString("switch.hysteresis") +
-         " rad/s on sgn(s); disturbance samples and "
-         "mass breakpoints are stop times.\n";
+         " rad/s (`switch.mode = hysteresis`, the rows that model the paper's chattering); "
+         "disturbance samples and mass breakpoints are stop times.\n";
   if (!opt.sets.empty()) {
     rep += "- Settings given on the command line for every row:";
     for (const auto& s : opt.sets) rep += " `" + s + "`";
@@ -528,11 +559,15 @@ std::string Reproduce(const ReproduceOptions& opt) {
            "×; NNBTSMCWGA's solver located " +
            std::to_string(
                idx("NNBTSMCWGA") >= 0 ? res[idx("NNBTSMCWGA")].summary.stats.events_robust : 0) +
-           " flips of sgn(s). The chattering's amplitude and frequency depend on the hysteresis "
-           "band of the exact sign (" +
+           " flips of sgn(s). NNBTSMCWGA's sign is modelled as a relay with a hysteresis band "
+           "of " +
            base.GetString("switch.hysteresis") +
-           " rad/s), a modelling choice the paper does not make explicit (its Simulink solver "
-           "made one implicitly).\n";
+           " rad/s, a choice the paper does not make explicit (its Simulink solver made one "
+           "implicitly); the chattering's amplitude and frequency depend on it." +
+           FilippovSentence(
+               idx("NNBTSMCWGA-filippov") >= 0 ? &res[idx("NNBTSMCWGA-filippov")] : nullptr,
+               tv("NNBTSMCWGA")) +
+           "\n";
     const bool ga1 =
         rms("NNBSMCWGA", 0) < rms("NNBSMC", 0) && rms("NNBSMCWGA", 1) < rms("NNBSMC", 1);
     const bool ga2 =

@@ -29,14 +29,31 @@ std::string E(double x) {
   return buf;
 }
 
+constexpr const char* kCaseList = "smooth, events, tuned, tanh-eps1e-4, coulomb-eps1e-5";
+
+/// The settings of a case. The last three are stiff: the committed GA gains (K_v ≈ 500), a
+/// robust term tanh(s/ε) with ε = 1e-4 rad/s, Coulomb friction tanh(q̇/ε) with ε = 1e-5 rad/s.
 std::vector<std::string> CaseSets(const std::string& c) {
-  if (c == "smooth") return {"controller.switching=tanh", "plant.coulomb=tanh"};
+  if (c == "smooth" || c == "tuned") return {"controller.switching=tanh", "plant.coulomb=tanh"};
   if (c == "events") return {"controller.switching=sign", "plant.coulomb=sign"};
-  throw core::ConfigError("--cases", c, "must be a list of smooth, events");
+  if (c == "tanh-eps1e-4") {
+    return {"controller.switching=tanh", "controller.eps=1e-4", "plant.coulomb=tanh"};
+  }
+  if (c == "coulomb-eps1e-5") {
+    return {"controller.switching=tanh", "plant.coulomb=tanh", "plant.coulomb_eps=1e-5"};
+  }
+  throw core::ConfigError("--cases", c, std::string("must be a list of ") + kCaseList);
+}
+
+/// "tuned": the controller's committed gains file.
+std::vector<std::string> CaseFiles(const std::string& c, const std::string& controller) {
+  if (c != "tuned") return {};
+  return {std::string(SMCLAB_SOURCE_DIR) + "/data/gains/" + controller + ".ini"};
 }
 
 bool IsMethod(const std::string& m) {
-  return m == "bdf" || m == "adams" || m == "dopri5" || m == "rosenbrock4" || m == "rk4";
+  return m == "auto" || m == "bdf" || m == "adams" || m == "erk" || m == "dopri5" ||
+         m == "rosenbrock4" || m == "rk4";
 }
 
 struct Timed {
@@ -89,7 +106,7 @@ void ValidateWorkPrecision(const WorkPrecSpec& spec) {
   for (const std::string& m : spec.methods) {
     if (!IsMethod(m)) {
       throw core::ConfigError("--methods", m,
-                              "must be a list of bdf, adams, dopri5, rosenbrock4, rk4");
+                              "must be a list of auto, bdf, adams, erk, dopri5, rosenbrock4, rk4");
     }
   }
   for (double r : spec.rtols) {
@@ -103,7 +120,8 @@ void ValidateWorkPrecision(const WorkPrecSpec& spec) {
   }
   const std::vector<std::string> common = Join(spec.sets, {"solver.max_steps=1000000"});
   for (const std::string& c : spec.cases) {
-    (void)BuildRun(ResolveConfig(spec.controller, {}, Join(CaseSets(c), common)));
+    (void)BuildRun(
+        ResolveConfig(spec.controller, CaseFiles(c, spec.controller), Join(CaseSets(c), common)));
   }
 }
 
@@ -115,7 +133,8 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
   for (const std::string& c : spec.cases) {
     const std::vector<std::string> base = Join(CaseSets(c), common);
     auto setup_for = [&](const std::vector<std::string>& extra) {
-      return BuildRun(ResolveConfig(spec.controller, {}, Join(base, extra)));
+      return BuildRun(
+          ResolveConfig(spec.controller, CaseFiles(c, spec.controller), Join(base, extra)));
     };
     const std::string rt = "solver.rtol=" + G(spec.ref_rtol);
     const std::string at = "solver.atol=" + G(spec.ref_rtol * spec.atol_ratio);
@@ -203,6 +222,24 @@ std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult
         md << best->method << " | " << G(best->tol) << " | " << E(best->err_q) << " | "
            << E(best->time_ms) << " | " << best->rhs << " |\n";
       }
+    }
+    // solver.method = auto against the best fixed method at each accuracy target.
+    md << "\nauto against the fastest fixed method reaching the same accuracy (ratios > 1: auto "
+          "costs more):\n\n"
+       << "| target max error [rad] | fastest fixed | auto time / fixed time | auto RHS / fixed "
+          "RHS |\n|---|---|---|---|\n";
+    for (double target : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6}) {
+      const WorkPrecRow* fixed = nullptr;
+      const WorkPrecRow* autom = nullptr;
+      for (const WorkPrecRow& row : r.rows) {
+        if (row.case_name != c || !row.ok || !(row.err_q <= target)) continue;
+        const WorkPrecRow*& slot = row.method == "auto" ? autom : fixed;
+        if (slot == nullptr || row.time_ms < slot->time_ms) slot = &row;
+      }
+      if (fixed == nullptr || autom == nullptr) continue;
+      md << "| " << E(target) << " | " << fixed->method << " " << G(fixed->tol) << " | "
+         << E(autom->time_ms / fixed->time_ms) << " | "
+         << E(static_cast<double>(autom->rhs) / static_cast<double>(fixed->rhs)) << " |\n";
     }
     md << "\nEvery point:\n\n"
        << "| method | rtol or h | status | error [rad] | RMS error [rad] | time [ms] | steps | "

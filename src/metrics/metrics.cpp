@@ -22,10 +22,15 @@ double HighFrequencyRatio(const std::vector<double>& x, double dt, double cutoff
   // more finely; the energy ratio is that of the window's DTFT.
   std::size_t m = 1;
   while (m < n) m <<= 1;
-  std::vector<double> centred(m, 0.0);
+  // One FFT object (and so one cached kissfft plan per size) and buffers per thread, reused by
+  // every run: a tuning or benchmark thread computes thousands of same-length spectra. The half
+  // spectrum of the real input is all the ratio needs.
+  thread_local Eigen::FFT<double> fft;
+  thread_local std::vector<double> centred;
+  thread_local std::vector<std::complex<double>> spec;
+  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  centred.assign(m, 0.0);
   for (std::size_t k = 0; k < n; ++k) centred[k] = x[k] - mean;
-  Eigen::FFT<double> fft;
-  std::vector<std::complex<double>> spec;
   fft.fwd(spec, centred);
   double total = 0.0, high = 0.0;
   for (std::size_t k = 1; k <= m / 2; ++k) {

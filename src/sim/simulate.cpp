@@ -20,6 +20,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Consecutive events this close in time (relative) with no progress count towards Zeno.
 constexpr double kZenoTol = 1e-12;
 constexpr int kZenoCount = 100;
+/// Filippov: a surface is entered only where |u_eq| <= 1 − this (see ResolveSliding).
+constexpr double kSlidingEntryMargin = 1e-4;
 
 double Tol(double t) { return TimeTolerance(t); }
 
@@ -277,7 +279,11 @@ class Runner final : public OdeSystem {
     SegmentState trial = seg_;
     trial.mode[c] = 0.0;
     const Vec2 u = loop_.Solve(t, z_.data(), trial, nullptr).u;
-    bool holds = std::abs(u[c]) <= 1.0;
+    // Entry needs a margin: just after an exit (|u_eq| = 1, a tangential departure) round-off
+    // can bring s back across 0 at once, and entering there would exit again at once, a
+    // Zeno-like cycle of entries and exits with no progress. With the margin that crossing is
+    // an ordinary flip, and the solution leaves.
+    bool holds = std::abs(u[c]) <= 1.0 - kSlidingEntryMargin;
     for (int j = kRobust1; j <= kRobust2; ++j) {
       if (j != c && trial.mode[j] == 0.0) holds = holds && std::abs(u[j]) <= 1.0;
     }

@@ -405,12 +405,12 @@ TEST(Cli, BenchTinyMatrixEndToEnd) {
 TEST(Cli, WorkPrecEndToEnd) {
   const fs::path out = FreshDir("workprec");
   const Outcome r = RunSmclab(
-      "workprec --set sim.T=0.5 --rtols 1e-3,1e-6 --steps 1e-3,2.5e-4 --repeats 1 --quiet "
-      "--out " +
+      "workprec --set sim.T=0.5 --cases smooth,events --rtols 1e-3,1e-6 --steps 1e-3,2.5e-4 "
+      "--repeats 1 --quiet --out " +
       out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = ParseCsv(Slurp(out / "workprec.csv"));
-  ASSERT_EQ(rows.size(), 1u + 2u * 5u * 2u);
+  ASSERT_EQ(rows.size(), 1u + 2u * 7u * 2u);  // 2 cases x 7 methods (the default list) x 2
   EXPECT_EQ(rows[0][0], "case");
   for (std::size_t i = 1; i < rows.size(); ++i) {
     EXPECT_EQ(rows[i][3], "1") << rows[i][1] << " " << rows[i][2];

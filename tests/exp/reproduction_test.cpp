@@ -62,7 +62,7 @@ class CommittedReproduction : public ::testing::Test {
 std::map<std::string, std::map<std::string, std::string>> CommittedReproduction::table_;
 
 TEST_F(CommittedReproduction, HasEveryRowWithThePapersValues) {
-  EXPECT_EQ(table_.size(), 10u);
+  EXPECT_EQ(table_.size(), 11u);
   EXPECT_EQ(V("NNBSMC", "paper_rms1"), 0.103);
   EXPECT_EQ(V("NNBTSMCWGA", "paper_rms2"), 5.7179e-4);
   for (const auto& [row, cols] : table_) EXPECT_EQ(cols.at("status"), "ok") << row;

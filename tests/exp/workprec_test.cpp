@@ -14,18 +14,19 @@ namespace {
 TEST(WorkPrecision, ErrorFallsAsTheToleranceTightensForEveryMethod) {
   WorkPrecSpec spec;
   spec.sets = {"sim.T=1"};
+  spec.cases = {"smooth", "events"};  // the stiff cases: WorkPrecision.StiffCasesRunAndAutoFollows
   spec.rtols = {1e-3, 1e-5, 1e-7};
   spec.steps = {1e-3, 2.5e-4, 6.25e-5};
   spec.repeats = 1;
   const WorkPrecResult r = RunWorkPrecision(spec);
   ASSERT_EQ(r.cases.size(), 2u);
-  ASSERT_EQ(r.rows.size(), 2u * 5u * 3u);
+  ASSERT_EQ(r.rows.size(), 2u * 7u * 3u);
   for (std::size_t c = 0; c < r.cases.size(); ++c) {
     EXPECT_LT(r.floor[c], 1e-8) << r.cases[c];  // two independent references agree
   }
   std::map<std::pair<std::string, std::string>, std::vector<const WorkPrecRow*>> by;
   for (const WorkPrecRow& row : r.rows) by[{row.case_name, row.method}].push_back(&row);
-  ASSERT_EQ(by.size(), 10u);
+  ASSERT_EQ(by.size(), 14u);
   for (const auto& [key, rows] : by) {
     ASSERT_EQ(rows.size(), 3u);
     for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -43,6 +44,34 @@ TEST(WorkPrecision, ErrorFallsAsTheToleranceTightensForEveryMethod) {
   }
   const std::string md = WorkPrecisionMarkdown(spec, r);
   EXPECT_NE(md.find("Fastest setting per accuracy target"), std::string::npos);
+}
+
+// The stiff cases build and run to the accuracy asked, and where the explicit method is
+// stability-limited auto needs far fewer RHS evaluations than erk alone at the same tolerance.
+TEST(WorkPrecision, StiffCasesRunAndAutoFollows) {
+  WorkPrecSpec spec;
+  spec.sets = {"sim.T=2"};
+  spec.cases = {"tanh-eps1e-4", "coulomb-eps1e-5"};
+  spec.methods = {"auto", "erk", "bdf"};
+  spec.rtols = {1e-6};
+  spec.repeats = 1;
+  const WorkPrecResult r = RunWorkPrecision(spec);
+  ASSERT_EQ(r.rows.size(), 2u * 3u);
+  std::map<std::pair<std::string, std::string>, const WorkPrecRow*> by;
+  for (const WorkPrecRow& row : r.rows) {
+    EXPECT_TRUE(row.ok) << row.case_name << " " << row.method << " " << row.status;
+    EXPECT_LT(row.err_q, 1e-3) << row.case_name << " " << row.method;
+    by[{row.case_name, row.method}] = &row;
+  }
+  // Coulomb tanh with ε = 1e-5 rad/s is stiff wherever a joint is near rest (∂F/∂q̇ = F_c/ε):
+  // the explicit method crawls there, auto does not. (The steep robust tanh is stiff only inside
+  // its 1e-4 rad/s layer, which a 2 s run barely visits.)
+  for (const std::string c : {"coulomb-eps1e-5"}) {
+    const WorkPrecRow* a = by[std::make_pair(c, std::string("auto"))];
+    const WorkPrecRow* e = by[std::make_pair(c, std::string("erk"))];
+    ASSERT_TRUE(a != nullptr && e != nullptr) << c;
+    EXPECT_LT(a->rhs, e->rhs / 2) << c;
+  }
 }
 
 TEST(WorkPrecision, BadInputIsRefusedNamingTheOption) {

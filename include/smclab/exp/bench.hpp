@@ -20,11 +20,12 @@ struct BenchSpec {
   std::uint64_t first_seed{3001};  ///< Held out from tuning (training 1, held-out 1001-1010).
   /// constant | payload (the default table) | heavy (data/mass_profile_heavy.csv) | sinusoid.
   std::vector<std::string> profiles{"constant", "payload", "heavy", "sinusoid"};
-  /// How the robust term's sign is treated: exact (event-located sign) | smooth (tanh, the
+  /// How the robust term's sign is treated: exact (the exact sign as Filippov sliding) | relay
+  /// (the exact sign as a relay with hysteresis band switch.hysteresis) | smooth (tanh, the
   /// configuration's controller.eps) | sat | sampled (exact sign, sampled-data controller at
   /// 1 ms with zero-order hold). A configuration without a robust term runs "none" once in
-  /// place of exact/smooth/sat.
-  std::vector<std::string> switching{"exact", "smooth", "sampled"};
+  /// place of exact/relay/smooth/sat.
+  std::vector<std::string> switching{"exact", "relay", "smooth", "sampled"};
   std::vector<std::string> sets;  ///< key=value for every run (e.g. sim.T=5).
   int threads{1};
   std::function<void(const std::string&)> progress;

@@ -20,8 +20,11 @@ struct WorkPrecSpec {
   std::vector<std::string> sets;
   /// "smooth": tanh robust term and tanh Coulomb friction (no events at all); "events": exact
   /// signs of the robust term and of Coulomb friction, held as modes and event-located.
-  std::vector<std::string> cases{"smooth", "events"};
-  std::vector<std::string> methods{"bdf", "adams", "dopri5", "rosenbrock4", "rk4"};
+  /// "tuned": the committed GA gains (data/gains/<controller>.ini) with tanh switching;
+  /// "tanh-eps1e-4", "coulomb-eps1e-5": a steep tanh robust term or Coulomb friction. The last
+  /// three are stiff.
+  std::vector<std::string> cases{"smooth", "events", "tuned", "tanh-eps1e-4", "coulomb-eps1e-5"};
+  std::vector<std::string> methods{"auto", "bdf", "adams", "erk", "dopri5", "rosenbrock4", "rk4"};
   std::vector<double> rtols{1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
   double atol_ratio{1e-2};
   std::vector<double> steps{1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5, 3.125e-5};  ///< rk4's h [s]
