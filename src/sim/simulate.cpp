@@ -22,6 +22,8 @@ constexpr double kZenoTol = 1e-12;
 constexpr int kZenoCount = 100;
 /// Filippov: a surface is entered only where |u_eq| <= 1 − this (see ResolveSliding).
 constexpr double kSlidingEntryMargin = 1e-4;
+/// Filippov: |s_j| within this counts as on surface j when surface c is entered [rad/s].
+constexpr double kOnSurfaceTol = 1e-6;
 
 double Tol(double t) { return TimeTolerance(t); }
 
@@ -278,6 +280,22 @@ class Runner final : public OdeSystem {
     }
     SegmentState trial = seg_;
     trial.mode[c] = 0.0;
+    // At the intersection of both surfaces (the other one switching but on it too), try sliding
+    // on both first: deciding one surface at a time there can cycle, each entry forcing the
+    // other surface's exit and back, with no progress in time.
+    const int j = 1 - c;
+    if (loop_.IsHeld(j) && trial.mode[j] != 0.0 &&
+        std::abs(loop_.SwitchValue(j, t, z_.data())) <= kOnSurfaceTol) {
+      SegmentState both = trial;
+      both.mode[j] = 0.0;
+      const Vec2 ub = loop_.Solve(t, z_.data(), both, nullptr).u;
+      if (std::abs(ub[0]) <= 1.0 - kSlidingEntryMargin &&
+          std::abs(ub[1]) <= 1.0 - kSlidingEntryMargin) {
+        ProjectOnSurface(c, t);
+        ProjectOnSurface(j, t);
+        return SetMode(c, 0.0, t, sum) && SetMode(j, 0.0, t, sum);
+      }
+    }
     const Vec2 u = loop_.Solve(t, z_.data(), trial, nullptr).u;
     // Entry needs a margin: just after an exit (|u_eq| = 1, a tangential departure) round-off
     // can bring s back across 0 at once, and entering there would exit again at once, a
