@@ -109,12 +109,17 @@ LoopSolution ClosedLoop::Solve(double t, const double* z, const SegmentState& se
     // A_ii = 0: a stuck joint's surface cannot be held by its torque; the driver lets it go.
     u[i] = A(i, i) != 0.0 ? rhs[i] / A(i, i) : std::numeric_limits<double>::infinity();
   }
+  // The switch value applied is u_eq clamped to [−1, 1]: between |u_eq| = 1 and the driver's
+  // exit threshold slightly above it the robust term is saturated, as the physical sign is.
+  Vec2 applied = Vec2::Zero();
   for (int i = 0; i < 2; ++i) {
-    if (slide[i]) r.u[i] = u[i];
+    if (!slide[i]) continue;
+    r.u[i] = u[i];
+    applied[i] = std::clamp(u[i], -1.0, 1.0);
   }
-  r.control.tau += b.cwiseProduct(u);
-  r.qdd += A * u;
-  r.stick_torque += F * u;
+  r.control.tau += b.cwiseProduct(applied);
+  r.qdd += A * applied;
+  r.stick_torque += F * applied;
   return r;
 }
 

@@ -20,8 +20,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Consecutive events this close in time (relative) with no progress count towards Zeno.
 constexpr double kZenoTol = 1e-12;
 constexpr int kZenoCount = 100;
-/// Filippov: a surface is entered only where |u_eq| <= 1 − this (see ResolveSliding).
-constexpr double kSlidingEntryMargin = 1e-4;
+/// Filippov: a sliding surface is left where |u_eq| reaches 1 + this (ClosedLoop applies u_eq
+/// clamped to [−1, 1] in between). Near |u_eq| = 1 the computed u_eq carries the integration
+/// noise of the state; deciding entry and exit at the same value makes the solution enter and
+/// leave again and again, or cross back and forth, every few 10⁻⁸ s. A surface is entered where
+/// |u_eq| <= 1 and left only past 1 + kSlidingExitMargin.
+constexpr double kSlidingExitMargin = 1e-3;
 /// Filippov: |s_j| within this counts as on surface j when surface c is entered [rad/s].
 constexpr double kOnSurfaceTol = 1e-6;
 
@@ -145,8 +149,9 @@ class Runner final : public OdeSystem {
       const int c = r->root_channel_[i];
       const double mode = r->seg_.mode[c];
       if (filippov_ && c < kCoulomb1) {
-        g[i] = mode != 0.0 ? loop_.SwitchValue(c, t, z)
-                           : (std::isfinite(u[c]) ? 1.0 - std::abs(u[c]) : -1.0);
+        g[i] = mode != 0.0
+                   ? loop_.SwitchValue(c, t, z)
+                   : (std::isfinite(u[c]) ? 1.0 + kSlidingExitMargin - std::abs(u[c]) : -1.0);
         continue;
       }
       // Mode +1 flips when the value falls below −δ, mode −1 when it rises above +δ. A switch
@@ -289,21 +294,18 @@ class Runner final : public OdeSystem {
       SegmentState both = trial;
       both.mode[j] = 0.0;
       const Vec2 ub = loop_.Solve(t, z_.data(), both, nullptr).u;
-      if (std::abs(ub[0]) <= 1.0 - kSlidingEntryMargin &&
-          std::abs(ub[1]) <= 1.0 - kSlidingEntryMargin) {
+      if (std::abs(ub[0]) <= 1.0 && std::abs(ub[1]) <= 1.0) {
         ProjectOnSurface(c, t);
         ProjectOnSurface(j, t);
         return SetMode(c, 0.0, t, sum) && SetMode(j, 0.0, t, sum);
       }
     }
     const Vec2 u = loop_.Solve(t, z_.data(), trial, nullptr).u;
-    // Entry needs a margin: just after an exit (|u_eq| = 1, a tangential departure) round-off
-    // can bring s back across 0 at once, and entering there would exit again at once, a
-    // Zeno-like cycle of entries and exits with no progress. With the margin that crossing is
-    // an ordinary flip, and the solution leaves.
-    bool holds = std::abs(u[c]) <= 1.0 - kSlidingEntryMargin;
+    bool holds = std::abs(u[c]) <= 1.0;
     for (int j = kRobust1; j <= kRobust2; ++j) {
-      if (j != c && trial.mode[j] == 0.0) holds = holds && std::abs(u[j]) <= 1.0;
+      if (j != c && trial.mode[j] == 0.0) {
+        holds = holds && std::abs(u[j]) <= 1.0 + kSlidingExitMargin;
+      }
     }
     if (!holds) return SetMode(c, -seg_.mode[c], t, sum);
     ProjectOnSurface(c, t);
@@ -325,7 +327,7 @@ class Runner final : public OdeSystem {
     for (int c = kRobust1; c <= kRobust2; ++c) {
       if (!loop_.IsHeld(c) || seg_.mode[c] != 0.0) continue;
       const double u = loop_.Solve(t, z_.data(), seg_, nullptr).u[c];
-      if (std::abs(u) <= 1.0) {
+      if (std::abs(u) <= 1.0 + kSlidingExitMargin) {
         ProjectOnSurface(c, t);
       } else if (!SetMode(c, u >= 0.0 ? 1.0 : -1.0, t, sum)) {
         return false;

@@ -64,7 +64,9 @@ TEST(Filippov, HoldsTheSurfaceForTheTimeItReports) {
 // in τ. The solution's τ fed back to the plant directly gives the solution's q̈, and s moves
 // along that flow at the rate −κ s the drift correction asks for.
 TEST(Filippov, EquivalentControlMakesTheSurfaceInvariant) {
-  const exp::RunSetup s = MakeSetup("nnbtsmc", {"plant.coulomb=tanh"});
+  // A large robust gain b, so that the equivalent control at this arbitrary state lies inside
+  // [−1, 1] (outside it the torque applies it clamped and the surface is not held).
+  const exp::RunSetup s = MakeSetup("nnbtsmc", {"plant.coulomb=tanh", "controller.b=1e4,1e4"});
   const ClosedLoop loop(s.scenario, *s.controller, false, true);
   std::vector<double> z(static_cast<std::size_t>(loop.num_states()), 0.0);
   loop.SetInitialState(z.data());
@@ -73,21 +75,25 @@ TEST(Filippov, EquivalentControlMakesTheSurfaceInvariant) {
   z[1] = 0.2;
   for (std::size_t i = 4; i < z.size(); ++i) z[i] = 0.05 * static_cast<double>(i % 5) - 0.1;
   SegmentState seg;
-  seg.mode[kRobust1] = 0.0;  // sliding on s_1, switching on s_2
-  seg.mode[kRobust2] = -1.0;
-  // Put the state near s_1 = 0 (s_1 = 1e-4, to see the correction act).
-  z[2] = 0.0;
-  z[2] += loop.SwitchValue(kRobust1, t, z.data()) - 1e-4;
+  seg.mode[kRobust1] = 0.0;  // sliding on both surfaces: the 2×2 solve
+  seg.mode[kRobust2] = 0.0;
+  // Put the state near both surfaces (s_i = ±1e-4, to see the correction act).
+  const Vec2 s_target(1e-4, -1e-4);
+  for (int i = 0; i < 2; ++i) {
+    z[2 + i] = 0.0;
+    z[2 + i] += loop.SwitchValue(kRobust1 + i, t, z.data()) - s_target[i];
+  }
   const LoopSolution sol = loop.Solve(t, z.data(), seg, nullptr);
-  EXPECT_NEAR(sol.control.s[0], 1e-4, 1e-12);
-  EXPECT_TRUE(std::isfinite(sol.u[0]));  // any value: this state is not one that slides
-  EXPECT_EQ(sol.u[1], -1.0);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(sol.control.s[i], s_target[i], 1e-12);
+    EXPECT_LT(std::abs(sol.u[i]), 1.0) << "surface " << i + 1;  // held, not saturated
+  }
   // Direct: the plant driven by the solution's torque.
   const Vec2 tau_d = s.scenario.disturbance.At(t, seg.noise_k);
   const Vec2 qdd = s.scenario.arm.CalcAcceleration(sol.input.q, sol.input.qdot, sol.input.masses,
                                                    sol.control.tau, sol.input.friction, tau_d);
   EXPECT_NEAR((qdd - sol.qdd).cwiseAbs().maxCoeff(), 0.0, 1e-9 * (1.0 + qdd.norm()));
-  // ṡ_1 along the flow, by a central difference of s over ±h.
+  // ṡ_i along the flow, by a central difference of s over ±h.
   std::vector<double> zd(z.size()), zp(z.size()), zm(z.size());
   ASSERT_TRUE(loop.CalcRhs(t, z.data(), seg, zd.data()));
   const double h = 1e-6;
@@ -95,10 +101,12 @@ TEST(Filippov, EquivalentControlMakesTheSurfaceInvariant) {
     zp[i] = z[i] + h * zd[i];
     zm[i] = z[i] - h * zd[i];
   }
-  const double sdot = (loop.SwitchValue(kRobust1, t + h, zp.data()) -
-                       loop.SwitchValue(kRobust1, t - h, zm.data())) /
-                      (2 * h);
-  EXPECT_NEAR(sdot, -ClosedLoop::kSlidingDriftRate * 1e-4, 1e-5);
+  for (int i = 0; i < 2; ++i) {
+    const double sdot = (loop.SwitchValue(kRobust1 + i, t + h, zp.data()) -
+                         loop.SwitchValue(kRobust1 + i, t - h, zm.data())) /
+                        (2 * h);
+    EXPECT_NEAR(sdot, -ClosedLoop::kSlidingDriftRate * s_target[i], 1e-5) << "surface " << i + 1;
+  }
 }
 
 // The relay with hysteresis band δ chatters around the Filippov solution and converges to it as
@@ -129,6 +137,20 @@ TEST(Filippov, RelayAndBoundaryLayerConvergeToItAsTheirBandShrinks) {
     prev = dev;
   }
   EXPECT_LT(prev, 1e-3);
+}
+
+// Where the equivalent control hovers at |u_eq| ≈ 1 (the robust gain just sufficient), entry and
+// exit decided at the same value made the solution cross or enter and leave every ~10⁻⁸ s: the
+// committed GA gains with the exact sign on seed 3002 ran into the event budget (200 000) at
+// t = 17.36 s. Exit a little past 1 (kSlidingExitMargin) ends that.
+TEST(Filippov, NoCyclingWhereTheEquivalentControlIsAtItsBound) {
+  const exp::RunSetup s = exp::BuildRun(exp::ResolveConfig(
+      "nnbsmc", {std::string(SMCLAB_SOURCE_DIR) + "/data/gains/nnbsmc.ini"},
+      {"controller.switching=sign", "noise.seed=3002", "mass.profile=constant"}));
+  const SimulationResult r = Simulate(s.scenario, *s.controller, s.sim);
+  ASSERT_TRUE(r.summary.ok) << r.summary.message;
+  EXPECT_LT(r.summary.stats.events_robust, 500);
+  EXPECT_GT(r.summary.stats.t_sliding1 + r.summary.stats.t_sliding2, 10.0);
 }
 
 }  // namespace

@@ -74,8 +74,9 @@ class ClosedLoop {
   /// the value u_S that keeps it there. τ is affine in u (τ = τ(0) + b ⊙ u) and so, for the
   /// Coulomb active set of the segment, is q̈ = q̈(0) + A u; with ṡ = q̈_r − q̈ the condition
   /// ṡ_S = −κ s_S (κ = kSlidingDriftRate corrects the integration drift off the surface) is the
-  /// 1×1 or 2×2 solve A_SS u_S = (q̈_r − q̈(0))_S + κ s_S − A_{S,S'} u_{S'}. The solution is not
-  /// clamped: |u_eq,i| > 1 means the surface can no longer hold (the driver's exit root).
+  /// 1×1 or 2×2 solve A_SS u_S = (q̈_r − q̈(0))_S + κ s_S − A_{S,S'} u_{S'}. LoopSolution::u is
+  /// the solution itself (|u_eq,i| > 1: the surface can no longer hold; the driver leaves it a
+  /// little past 1); the torque applies it clamped to [−1, 1].
   LoopSolution Solve(double t, const double* z, const SegmentState& seg, double* xdot) const;
   /// The drift correction of sliding: ṡ_i = −κ s_i on a sliding surface [1/s].
   static constexpr double kSlidingDriftRate = 100.0;
