@@ -160,7 +160,12 @@ int main(int argc, char** argv) {
       {"nnbsmc_tuned_gains_score_only", "nnbsmc", {}, false, {tuned}},
       {"nnbtsmc_sign_filippov", "nnbtsmc", {"switch.mode=filippov"}, true, {}},
       {"nnbtsmc_sign_relay", "nnbtsmc", {"switch.mode=hysteresis"}, true, {}},
-      {"nnbsmc_sampled_1khz", "nnbsmc", {"sim.mode=sampled", "sim.Ts=1e-3"}, true, {}}};
+      {"nnbsmc_sampled_1khz", "nnbsmc", {"sim.mode=sampled", "sim.Ts=1e-3"}, true, {}},
+      {"nnbsmc_sampled_1khz_bogacki_shampine",
+       "nnbsmc",
+       {"sim.mode=sampled", "sim.Ts=1e-3", "solver.erk_table=bogacki-shampine"},
+       true,
+       {}}};
   for (const Target& tg : targets) {
     ms(benchmark::RegisterBenchmark(("BM_Target/" + tg.name).c_str(), [tg](benchmark::State& st) {
       RunPaper(st, tg.preset, tg.sets, false, tg.record, tg.files);

@@ -39,11 +39,14 @@ class ErkIntegrator final : public Integrator {
       CheckArk(ERKStepSetErrHandlerFn(mem_, &ErkIntegrator::ErrHandler, this),
                "ERKStepSetErrHandlerFn");
       CheckArk(ERKStepSetUserData(mem_, this), "ERKStepSetUserData");
-      CheckArk(ERKStepSetTableNum(mem_, ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum");
+      const ARKODE_ERKTableID table = o.erk_table == SolverOptions::ErkTable::kBogackiShampine
+                                          ? ARKODE_BOGACKI_SHAMPINE_4_2_3
+                                          : ARKODE_DORMAND_PRINCE_7_4_5;
+      CheckArk(ERKStepSetTableNum(mem_, table), "ERKStepSetTableNum");
       CheckArk(ERKStepSStolerances(mem_, o.rtol, o.atol), "ERKStepSStolerances");
       // Cubic Hermite dense output (y and f at both ends of a step): ARKODE's default degree 5
-      // costs two more RHS evaluations in every step that holds a grid point (15 instead of
-      // 6.5 per step on the paper run) for no accuracy that the grid can see: at rtol 1e-6 the
+      // costs two more RHS evaluations in every step that holds a grid point (15 instead of 6.5
+      // per step on the paper run) for no accuracy that the grid can see: at rtol 1e-6 the
       // error is 1.2e-6 rad with degree 3 and 2.1e-6 with 5 (README "Speed").
       CheckArk(ERKStepSetInterpolantDegree(mem_, 3), "ERKStepSetInterpolantDegree");
       CheckArk(ERKStepSetMaxNumSteps(mem_, o.max_steps), "ERKStepSetMaxNumSteps");

@@ -123,6 +123,9 @@ void RegisterSimParams(core::ParamRegistry* r) {
   r->Add({"solver.rtol", "1e-6", "-", "relative tolerance (not used by rk4)"});
   r->Add({"solver.atol", "1e-8", "-", "absolute tolerance, every state (not used by rk4)"});
   r->Add({"solver.h", "1e-4", "s", "fixed step of solver.method=rk4"});
+  r->Add({"solver.erk_table", "dormand-prince", "-",
+          "explicit table of erk and of auto's explicit side: dormand-prince (5(4)) | "
+          "bogacki-shampine (3(2): cheaper for a 1 kHz sampled-data loop)"});
   r->Add({"solver.max_step", "0", "s", "largest internal step (0 = no limit)"});
   r->Add({"solver.max_steps", "5000", "-", "largest number of steps between two outputs"});
   r->Add({"solver.max_order", "0", "-", "largest method order (0 = CVODE default)"});
@@ -171,6 +174,14 @@ SimOptions SimOptionsFromConfig(const core::Config& c) {
                       "must be one of auto, bdf, adams, erk, dopri5, rosenbrock4, rk4");
   }
   o.solver.fixed_step = c.GetDouble("solver.h", Range::Positive());
+  const std::string& table = c.GetString("solver.erk_table");
+  if (table == "dormand-prince") {
+    o.solver.erk_table = SolverOptions::ErkTable::kDormandPrince;
+  } else if (table == "bogacki-shampine") {
+    o.solver.erk_table = SolverOptions::ErkTable::kBogackiShampine;
+  } else {
+    throw ConfigError("solver.erk_table", table, "must be one of dormand-prince, bogacki-shampine");
+  }
   o.solver.rtol = c.GetDouble("solver.rtol", Range{0.0, 1.0, true, true});
   o.solver.atol = c.GetDouble("solver.atol", Range::Positive());
   o.solver.max_step = c.GetDouble("solver.max_step", Range::NonNegative());

@@ -188,6 +188,32 @@ TEST_P(PeerAgrees, WithCvodeOnThePaperScenarioSmoothAndWithEvents) {
 INSTANTIATE_TEST_SUITE_P(Peers, PeerAgrees,
                          ::testing::Values("auto", "adams", "erk", "dopri5", "rosenbrock4", "rk4"));
 
+// Each of ARKODE's explicit tables (solver.erk_table) follows its tolerance, as the default does.
+TEST(ErkTables, EachFollowsItsTolerance) {
+  for (const auto table :
+       {SolverOptions::ErkTable::kDormandPrince, SolverOptions::ErkTable::kBogackiShampine}) {
+    ForcedOscillator sys;
+    const double z0[2] = {1.0, 0.0};
+    SolverOptions o = Options(Method::kErk);
+    o.rtol = 1e-8;
+    o.atol = 1e-10;
+    o.erk_table = table;
+    auto integ = MakeIntegrator(o, &sys, 2, 0, 0.0, z0);
+    integ->SetStopTime(10.0);
+    double z[2];
+    double t = 0.0;
+    double worst = 0.0;
+    for (int k = 1; k <= 100; ++k) {
+      ASSERT_NE(integ->Advance(0.1 * k, z, &t), AdvanceResult::kFailure);
+      worst = std::max(worst, std::abs(z[0] - (std::cos(t) + (std::sin(t) - t * std::cos(t)) / 2)));
+    }
+    SolverStats st;
+    integ->Collect(&st);
+    EXPECT_LT(worst, 1e-6) << static_cast<int>(table);
+    EXPECT_GT(st.steps, 0);
+  }
+}
+
 // --- solver.method = auto: stiffness detected and followed within a run --------------------
 
 /// y₀' = −λ(t)(y₀ − cos t) − sin t (exact solution cos t, whatever λ) with λ(t) = 1 + 10⁴ on
