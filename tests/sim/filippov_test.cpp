@@ -139,6 +139,40 @@ TEST(Filippov, RelayAndBoundaryLayerConvergeToItAsTheirBandShrinks) {
   EXPECT_LT(prev, 1e-3);
 }
 
+// An analytic check of the sliding motion (Utkin's reduced-order dynamics): on the linear surface
+// s = ė + Λe = 0 the error obeys ė = −Λe, so on every sliding stretch e(t) = e(t₀)·e^{−Λ(t−t₀)}
+// whatever the arm, the network and the disturbance do. b = 20 N·m holds both surfaces for
+// seconds.
+TEST(Filippov, SlidingMotionIsTheSurfacesOwnDynamics) {
+  const double Lambda = 5.0;
+  const SimulationResult r = RunPreset(
+      "nnbsmc", {"controller.switching=sign", "controller.b=20,20", "controller.Lambda=5,5"});
+  const Trajectory& tr = r.trajectory;
+  for (int i = 0; i < 2; ++i) {
+    // The longest stretch of grid points on the surface (|s_i| < 1e-5 rad/s).
+    std::size_t best0 = 0, best1 = 0, start = 0;
+    bool in = false;
+    for (std::size_t k = 0; k <= tr.size(); ++k) {
+      const bool on = k < tr.size() && std::abs(tr.s[k][i]) < 1e-5;
+      if (on && !in) start = k;
+      if (!on && in && k - start > best1 - best0) {
+        best0 = start;
+        best1 = k;
+      }
+      in = on;
+    }
+    const double t0 = tr.t[best0];
+    ASSERT_GT(tr.t[best1 - 1] - t0, 1.0) << "surface " << i + 1 << " slides for a second";
+    double worst = 0.0;
+    for (std::size_t k = best0; k < best1; ++k) {
+      const double predicted = tr.e(best0)[i] * std::exp(-Lambda * (tr.t[k] - t0));
+      worst = std::max(worst, std::abs(tr.e(k)[i] - predicted));
+    }
+    // |s| <= 1e-5 on the stretch bounds the deviation by 1e-5/Λ; it is far smaller.
+    EXPECT_LT(worst, 1e-6) << "surface " << i + 1 << " from t = " << t0;
+  }
+}
+
 // Where the equivalent control hovers at |u_eq| ≈ 1 (the robust gain just sufficient), entry and
 // exit decided at the same value made the solution cross or enter and leave every ~10⁻⁸ s: the
 // committed GA gains with the exact sign on seed 3002 ran into the event budget (200 000) at
