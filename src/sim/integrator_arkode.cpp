@@ -10,6 +10,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "integrator_factories.hpp"
 #include "smclab/sim/integrator.hpp"
 
 namespace smclab::sim {

@@ -21,16 +21,10 @@
 #include <cmath>
 #include <vector>
 
+#include "integrator_factories.hpp"
 #include "smclab/sim/integrator.hpp"
 
 namespace smclab::sim {
-
-std::unique_ptr<Integrator> MakeErkIntegrator(const SolverOptions& options, OdeSystem* system,
-                                              int num_states, int num_roots, double t0,
-                                              const double* z0);
-std::unique_ptr<Integrator> MakeCvodeIntegrator(const SolverOptions& options, OdeSystem* system,
-                                                int num_states, int num_roots, double t0,
-                                                const double* z0);
 
 namespace {
 

@@ -2,6 +2,7 @@
 #include <cstring>
 #include <limits>
 
+#include "integrator_factories.hpp"
 #include "smclab/sim/integrator.hpp"
 
 namespace smclab::sim {
@@ -83,16 +84,6 @@ class CvodeIntegrator final : public Integrator {
 };
 
 }  // namespace
-
-std::unique_ptr<Integrator> MakeOdeintIntegrator(const SolverOptions& options, OdeSystem* system,
-                                                 int num_states, int num_roots, double t0,
-                                                 const double* z0);
-std::unique_ptr<Integrator> MakeErkIntegrator(const SolverOptions& options, OdeSystem* system,
-                                              int num_states, int num_roots, double t0,
-                                              const double* z0);
-std::unique_ptr<Integrator> MakeAutoIntegrator(const SolverOptions& options, OdeSystem* system,
-                                               int num_states, int num_roots, double t0,
-                                               const double* z0);
 
 std::unique_ptr<Integrator> MakeCvodeIntegrator(const SolverOptions& options, OdeSystem* system,
                                                 int num_states, int num_roots, double t0,

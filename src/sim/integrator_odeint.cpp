@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "integrator_factories.hpp"
 #include "smclab/sim/integrator.hpp"
 
 namespace smclab::sim {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "sim_test_util.hpp"
@@ -101,10 +102,11 @@ class ForcedOscillator final : public OdeSystem {
   void Roots(double, const double*, double*) override {}
 };
 
-TEST_P(EveryMethod, NonAutonomousErrorFollowsTheTolerance) {
+/// Largest |x − x_exact| of the forced oscillator over 10 s at rtol 1e-8 (outputs every 0.1 s);
+/// +inf when the integrator fails.
+double ForcedOscillatorError(SolverOptions o) {
   ForcedOscillator sys;
   const double z0[2] = {1.0, 0.0};
-  SolverOptions o = Options(GetParam());
   o.rtol = 1e-8;
   o.atol = 1e-10;
   auto integ = MakeIntegrator(o, &sys, 2, 0, 0.0, z0);
@@ -113,12 +115,18 @@ TEST_P(EveryMethod, NonAutonomousErrorFollowsTheTolerance) {
   double t = 0.0;
   double worst = 0.0;
   for (int k = 1; k <= 100; ++k) {
-    ASSERT_NE(integ->Advance(0.1 * k, z, &t), AdvanceResult::kFailure);
+    if (integ->Advance(0.1 * k, z, &t) == AdvanceResult::kFailure) {
+      return std::numeric_limits<double>::infinity();
+    }
     worst = std::max(worst, std::abs(z[0] - (std::cos(t) + (std::sin(t) - t * std::cos(t)) / 2)));
   }
+  return worst;
+}
+
+TEST_P(EveryMethod, NonAutonomousErrorFollowsTheTolerance) {
   // Global error within a few hundred tolerances over 10 s (with d4's sign wrong, rosenbrock4's
   // was 1.2e-4 here).
-  EXPECT_LT(worst, 1e-6) << ToString(GetParam());
+  EXPECT_LT(ForcedOscillatorError(Options(GetParam())), 1e-6) << ToString(GetParam());
 }
 
 TEST_P(EveryMethod, StepBudgetIsAFailureWithAReason) {
@@ -192,25 +200,9 @@ INSTANTIATE_TEST_SUITE_P(Peers, PeerAgrees,
 TEST(ErkTables, EachFollowsItsTolerance) {
   for (const auto table :
        {SolverOptions::ErkTable::kDormandPrince, SolverOptions::ErkTable::kBogackiShampine}) {
-    ForcedOscillator sys;
-    const double z0[2] = {1.0, 0.0};
     SolverOptions o = Options(Method::kErk);
-    o.rtol = 1e-8;
-    o.atol = 1e-10;
     o.erk_table = table;
-    auto integ = MakeIntegrator(o, &sys, 2, 0, 0.0, z0);
-    integ->SetStopTime(10.0);
-    double z[2];
-    double t = 0.0;
-    double worst = 0.0;
-    for (int k = 1; k <= 100; ++k) {
-      ASSERT_NE(integ->Advance(0.1 * k, z, &t), AdvanceResult::kFailure);
-      worst = std::max(worst, std::abs(z[0] - (std::cos(t) + (std::sin(t) - t * std::cos(t)) / 2)));
-    }
-    SolverStats st;
-    integ->Collect(&st);
-    EXPECT_LT(worst, 1e-6) << static_cast<int>(table);
-    EXPECT_GT(st.steps, 0);
+    EXPECT_LT(ForcedOscillatorError(o), 1e-6) << static_cast<int>(table);
   }
 }
 
