@@ -117,31 +117,35 @@ double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t s
   for (const auto& a : Assignments(u)) sets.push_back(a);
   RunSetup setup = BuildRun(ResolveConfig(spec_.preset, spec_.config_files, sets));
   const double T = setup.sim.t_final;
+  sim::IntegrationSummary summary;
+  bool scored = false;  // the run finished with at least one grid point to score
+  double cost = 0.0;
   if (spec_.w_chatter == 0.0 && spec_.w_effort == 0.0) {
     // Score only: RMS1 + RMS2 from the tracking sums on the same grid, equal to simulate's
     // metric bit for bit, with no trajectory and no second controller evaluation per grid point.
     setup.sim.record_trajectory = false;
     const sim::SimulationResult r = sim::Simulate(setup.scenario, *setup.controller, setup.sim);
+    summary = r.summary;
+    scored = r.summary.ok && r.tracking.n >= 1;
     const Vec2 rms = r.tracking.Rms();
-    if (r.summary.ok && r.tracking.n >= 1 && rms.allFinite()) {
-      *failed = false;
-      return rms[0] + rms[1];
+    cost = rms[0] + rms[1];
+  } else {
+    const RunResult r = Execute(setup);
+    summary = r.sim.summary;
+    scored = r.sim.summary.ok && r.has_metrics;
+    if (scored) {
+      const auto& m = r.metrics;
+      cost = m.joint[0].rms + m.joint[1].rms;
+      cost += spec_.w_chatter * (m.joint[0].tv_per_s + m.joint[1].tv_per_s);
+      cost += spec_.w_effort * m.effort;
     }
-    *failed = true;
-    if (status) *status = r.summary.ok ? "non-finite-cost" : r.summary.status;
-    return r.summary.ok ? 2.0 * spec_.penalty : spec_.penalty * (1.0 + (T - r.summary.t_end) / T);
   }
-  const RunResult r = Execute(setup);
-  if (!r.sim.summary.ok || !r.has_metrics) {
+  if (!scored) {
     *failed = true;
-    if (status) *status = r.sim.summary.status;
+    if (status) *status = summary.status;
     // Graded so that the GA still sees which failures got further.
-    return spec_.penalty * (1.0 + (T - r.sim.summary.t_end) / T);
+    return spec_.penalty * (1.0 + (T - summary.t_end) / T);
   }
-  const auto& m = r.metrics;
-  double cost = m.joint[0].rms + m.joint[1].rms;
-  cost += spec_.w_chatter * (m.joint[0].tv_per_s + m.joint[1].tv_per_s);
-  cost += spec_.w_effort * m.effort;
   if (!std::isfinite(cost)) {
     *failed = true;
     if (status) *status = "non-finite-cost";

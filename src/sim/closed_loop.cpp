@@ -51,7 +51,9 @@ LoopSolution ClosedLoop::Solve(double t, const double* z, const SegmentState& se
   control::ControlInput& in = r.input;
   in = MakeInput(t, z, seg);
   const auto nx = static_cast<std::size_t>(controller_->num_states());
-  std::array<double, 2 * control::kMaxNeurons> scratch{};
+  // Not value-initialised: the controller (or the sampled branch) writes all nx entries, and the
+  // RHS passes its own ż, so zeroing 1 KiB per evaluation would be work on the hot path.
+  std::array<double, 2 * control::kMaxNeurons> scratch;
   double* xd = xdot != nullptr ? xdot : scratch.data();
   const std::array<bool, 2> slide{filippov_ && held_[kRobust1] && seg.mode[kRobust1] == 0.0,
                                   filippov_ && held_[kRobust2] && seg.mode[kRobust2] == 0.0};

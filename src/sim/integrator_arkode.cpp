@@ -110,11 +110,6 @@ class ErkIntegrator final : public Integrator {
     total->err_test_fails += now.etf - base_.etf;
     total->root_evals += now.g - base_.g;
   }
-  double CurrentStep() const override {
-    double h = 0.0;
-    ERKStepGetCurrentStep(mem_, &h);
-    return h;
-  }
   long StepsSinceInit() const override { return Counters().steps - base_.steps; }
   const IntegratorFailure& failure() const override { return failure_; }
 

@@ -96,7 +96,6 @@ class AutoIntegrator final : public Integrator {
     active_->Collect(total);
   }
   const IntegratorFailure& failure() const override { return active_->failure(); }
-  double CurrentStep() const override { return active_->CurrentStep(); }
   long StepsSinceInit() const override { return active_->StepsSinceInit(); }
 
  private:

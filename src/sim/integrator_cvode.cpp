@@ -49,11 +49,6 @@ class CvodeIntegrator final : public Integrator {
   }
   void Collect(SolverStats* total) const override { solver_->Collect(total); }
   const IntegratorFailure& failure() const override { return failure_; }
-  double CurrentStep() const override {
-    double h = 0.0;
-    CVodeGetCurrentStep(solver_->mem(), &h);
-    return h;
-  }
   long StepsSinceInit() const override {
     long n = 0;
     CVodeGetNumSteps(solver_->mem(), &n);

@@ -85,7 +85,7 @@ class Runner final : public OdeSystem {
         if (opt_.record_trajectory) {
           Record(static_cast<double>(k) * opt_.dt_out, t, k, &traj);
         } else {
-          RecordTracking(t, k, loop_.scenario().reference->Eval(t).q);
+          RecordTracking(k, loop_.scenario().reference->Eval(t).q);
         }
         ++k;
       }
@@ -301,12 +301,9 @@ class Runner final : public OdeSystem {
       }
     }
     const Vec2 u = loop_.Solve(t, z_.data(), trial, nullptr).u;
-    bool holds = std::abs(u[c]) <= 1.0;
-    for (int j = kRobust1; j <= kRobust2; ++j) {
-      if (j != c && trial.mode[j] == 0.0) {
-        holds = holds && std::abs(u[j]) <= 1.0 + kSlidingExitMargin;
-      }
-    }
+    // The other surface, if it slides, must still hold with c on its surface too.
+    const bool holds = std::abs(u[c]) <= 1.0 &&
+                       (trial.mode[j] != 0.0 || std::abs(u[j]) <= 1.0 + kSlidingExitMargin);
     if (!holds) return SetMode(c, -seg_.mode[c], t, sum);
     ProjectOnSurface(c, t);
     return SetMode(c, 0.0, t, sum);
@@ -407,7 +404,7 @@ class Runner final : public OdeSystem {
 
   /// The tracking sums at grid point k (k = 0 is not in the paper's RMS; ComputeMetrics skips it
   /// too), e = q_d − q as Trajectory::e computes it.
-  void RecordTracking(double, long k, const Vec2& q_ref) {
+  void RecordTracking(long k, const Vec2& q_ref) {
     if (k < 1) return;
     const Vec2 e = q_ref - Vec2(z_[0], z_[1]);
     for (int i = 0; i < 2; ++i) tracking_->sum_sq[i] += e[i] * e[i];
@@ -417,7 +414,7 @@ class Runner final : public OdeSystem {
   void Record(double t_grid, double t, long k, Trajectory* traj) {
     const double* z = z_.data();
     LoopSample smp = loop_.CalcSample(t, z, seg_, nullptr);
-    RecordTracking(t, k, smp.ref.q);
+    RecordTracking(k, smp.ref.q);
     if (loop_.sampled()) smp.control.tau = seg_.tau_held;
     traj->t.push_back(t_grid);
     traj->q.emplace_back(z[0], z[1]);

@@ -56,8 +56,6 @@ class Integrator {
   virtual void Collect(SolverStats* total) const = 0;
   /// After AdvanceResult::kFailure.
   virtual const IntegratorFailure& failure() const = 0;
-  /// The step the method will try next [s]; 0 when it does not say (fixed-step and odeint).
-  virtual double CurrentStep() const { return 0.0; }
   /// Internal steps since the last (re)initialisation.
   virtual long StepsSinceInit() const { return 0; }
 };
