@@ -99,6 +99,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"--controller nnbsmc --config /nonexistent.ini", "cannot be opened"},
         BadCase{"--controller nnbsmc --set noise.seed=-3", "'noise.seed' = '-3'"},
         BadCase{"--controller nnbsmc --set sim.mode=discrete", "'sim.mode'"},
+        BadCase{"--controller nnbsmc --set solver.method=lsoda", "'solver.method' = 'lsoda'"},
+        BadCase{"--controller nnbsmc --set switch.mode=relay", "'switch.mode' = 'relay'"},
+        BadCase{"--controller nnbsmc --set solver.erk_table=verner",
+                "'solver.erk_table' = 'verner'"},
         BadCase{"--set sim.T=1", "--controller is required"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       return "case" + std::to_string(info.index);
