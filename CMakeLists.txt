@@ -44,6 +44,19 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Link-time optimisation: the right-hand side crosses plant/, control/ and sim/ (a dozen small
+# calls per evaluation); inlining them across modules takes ~0.85x the time (README "Speed") and
+# leaves every output byte the same (no -ffast-math, no FMA contraction without -march).
+option(SMCLAB_LTO "Link-time optimisation for optimised builds" ON)
+if(SMCLAB_LTO AND NOT SMCLAB_SANITIZE AND NOT SMCLAB_FUZZ AND CMAKE_BUILD_TYPE MATCHES "Rel")
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT smclab_ipo_ok OUTPUT smclab_ipo_log LANGUAGES CXX)
+  if(smclab_ipo_ok)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+  else()
+    message(WARNING "smclab: link-time optimisation not supported here: ${smclab_ipo_log}")
+  endif()
+endif()
 if(SMCLAB_SANITIZE OR SMCLAB_FUZZ)
   # Undefined behaviour is an error, not a warning that scrolls by (.ci/sanitize, .ci/fuzz).
   set(SMCLAB_SAN_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
