@@ -104,6 +104,12 @@ bool SimOptions::IsValid(std::string* why) const {
   if (guard.max_events < 0) {
     return Fail(why, "switch.max_events", Str(guard.max_events), "must be >= 0");
   }
+  if (guard.zeno_events < 0 || guard.zeno_events > 10000000) {
+    return Fail(why, "switch.zeno_events", Str(guard.zeno_events), "must be in [0, 10000000]");
+  }
+  if (!(guard.zeno_window > 0.0) || !std::isfinite(guard.zeno_window)) {
+    return Fail(why, "switch.zeno_window", Str(guard.zeno_window), "must be a finite number > 0");
+  }
   return solver.IsValid(why);
 }
 
@@ -138,6 +144,10 @@ void RegisterSimParams(core::ParamRegistry* r) {
   r->Add({"switch.dwell", "0", "s",
           "switch.mode=hysteresis: minimum time between two flips of the exact robust sign"});
   r->Add({"switch.max_events", "200000", "-", "event budget; past it the run fails (Zeno guard)"});
+  r->Add({"switch.zeno_events", "1000", "-",
+          "switch.mode=filippov: the run fails (zeno) when more events than this fall within "
+          "switch.zeno_window, an accumulation point (0 = off)"});
+  r->Add({"switch.zeno_window", "1e-2", "s", "window of switch.zeno_events"});
 }
 
 SimOptions SimOptionsFromConfig(const core::Config& c) {
@@ -198,6 +208,8 @@ SimOptions SimOptionsFromConfig(const core::Config& c) {
   o.guard.hysteresis = c.GetDouble("switch.hysteresis", Range::NonNegative());
   o.guard.dwell = c.GetDouble("switch.dwell", Range::NonNegative());
   o.guard.max_events = c.GetInt("switch.max_events", 0, 2000000000);
+  o.guard.zeno_events = c.GetInt("switch.zeno_events", 0, 10000000);
+  o.guard.zeno_window = c.GetDouble("switch.zeno_window", Range{0.0, 1e6, true, false});
   std::string why;
   if (!o.IsValid(&why)) throw core::InputError(why);  // why names the key, value and range
   return o;

@@ -50,6 +50,11 @@ class Runner final : public OdeSystem {
       if (loop.IsHeld(c)) root_channel_.push_back(c);
     }
     unlock_at_.fill(kInf);
+    // Filippov only: there events are entries and exits, and a crowd of them is an accumulation
+    // point; a relay's (hysteresis) rate is set by its band, which the user chose.
+    if (filippov_ && !root_channel_.empty() && opt.guard.zeno_events > 0) {
+      event_ring_.assign(static_cast<std::size_t>(opt.guard.zeno_events), -kInf);
+    }
   }
 
   SimulationResult Run() {
@@ -233,6 +238,23 @@ class Runner final : public OdeSystem {
       zeno_run_ = 0;
     }
     last_event_t_ = t;
+    if (!event_ring_.empty()) {
+      // Accumulation: the flips of a Zeno point (e.g. the terminal surface at e = 0 with φ < 1/2,
+      // whose sliding motion needs unbounded torque) crowd into ever shorter intervals.
+      const std::size_t k = static_cast<std::size_t>(stats_.events - 1) % event_ring_.size();
+      const double oldest = event_ring_[k];
+      event_ring_[k] = t;
+      if (stats_.events > static_cast<long>(event_ring_.size()) &&
+          t - oldest <= opt_.guard.zeno_window) {
+        sum->status = "zeno";
+        std::ostringstream os;
+        os << "Zeno: more than switch.zeno_events = " << opt_.guard.zeno_events
+           << " sign flips within switch.zeno_window = " << opt_.guard.zeno_window << " s" << At(t)
+           << " (an accumulation point: the switching law cannot be resolved in continuous time)";
+        sum->message = os.str();
+        return false;
+      }
+    }
     if (opt_.guard.max_events > 0 && stats_.events > opt_.guard.max_events) {
       sum->status = "event-budget";
       sum->message = "more than switch.max_events = " + std::to_string(opt_.guard.max_events) +
@@ -453,6 +475,7 @@ class Runner final : public OdeSystem {
   double bad_rhs_t_{0.0};
   int bad_rhs_index_{-1};
   int zeno_run_{0};
+  std::vector<double> event_ring_;  ///< the last switch.zeno_events event times, cyclic
 };
 
 }  // namespace

@@ -103,6 +103,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"--controller nnbsmc --set switch.mode=relay", "'switch.mode' = 'relay'"},
         BadCase{"--controller nnbsmc --set solver.erk_table=verner",
                 "'solver.erk_table' = 'verner'"},
+        BadCase{"--controller nnbsmc --set switch.zeno_events=-1", "'switch.zeno_events' = '-1'"},
+        BadCase{"--controller nnbsmc --set switch.zeno_window=0", "'switch.zeno_window' = '0'"},
         BadCase{"--set sim.T=1", "--controller is required"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       return "case" + std::to_string(info.index);

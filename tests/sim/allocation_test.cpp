@@ -62,7 +62,7 @@ TEST(Allocation, CountsWhatItShould) {  // the counter itself: a negative check
 }
 
 TEST(Allocation, RightHandSideAllocatesNothing) {
-  for (const std::vector<std::string> sets :
+  for (const std::vector<std::string>& sets :
        {std::vector<std::string>{"controller.switching=tanh"},
         std::vector<std::string>{"controller.switching=sign"}}) {
     const exp::RunSetup s = MakeSetup("nnbtsmc", sets);
@@ -122,7 +122,9 @@ TEST(Allocation, NothingPerStepRestartOrEvent) {
       EXPECT_EQ(longer.allocations - shorter.allocations,
                 3 * (longer.jac_evals - shorter.jac_evals))
           << m << " " << sw;
-      if (m == "bdf") EXPECT_GT(longer.jac_evals, shorter.jac_evals);
+      if (m == "bdf") {
+        EXPECT_GT(longer.jac_evals, shorter.jac_evals);
+      }
     }
   }
 }

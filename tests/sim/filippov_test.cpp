@@ -187,5 +187,34 @@ TEST(Filippov, NoCyclingWhereTheEquivalentControlIsAtItsBound) {
   EXPECT_GT(r.summary.stats.t_sliding1 + r.summary.stats.t_sliding2, 10.0);
 }
 
+// The terminal surface with φ < 1/2 cannot be held near e = 0 by a bounded torque (its sliding
+// motion needs d/dt(Λ|e|^φ) ∝ |e|^(2φ−1), DESIGN E4): link 2 starts on e2 = 0 and the flips
+// crowd into ever shorter intervals. Found by the GA (sampled gains below): 200 000 events by
+// t = 0.057 s and 5 s of wall time before the accumulation guard; with it, "zeno" within the
+// first thousand or so events. The guard is Filippov's only: a relay chatters at its band's rate.
+TEST(Filippov, AnAccumulationPointFailsAsZenoBeforeTheEventBudget) {
+  const std::vector<std::string> gains = {
+      "controller.Kv=105.603,190.681",      "controller.b=0.361351,15.7548",
+      "controller.Lambda=0.695988,2.14382", "controller.phi=0.0581705,0.0920544",
+      "controller.Fw=3.48946,733.736",      "controller.width=1.23599",
+      "controller.spread=2.26721"};
+  auto run = [&](std::vector<std::string> extra) {
+    extra.insert(extra.begin(), gains.begin(), gains.end());
+    const exp::RunSetup s = MakeSetup("nnbtsmc", extra);
+    return Simulate(s.scenario, *s.controller, s.sim);
+  };
+  const SimulationResult r = run({});
+  EXPECT_EQ(r.summary.status, "zeno") << r.summary.message;
+  EXPECT_NE(r.summary.message.find("switch.zeno_events = 1000"), std::string::npos);
+  EXPECT_LT(r.summary.stats.events, 3000);
+  EXPECT_LT(r.summary.t_end, 0.05);
+  // Off, the same run goes on flipping until the (here lowered) event budget ends it.
+  const SimulationResult off = run({"switch.zeno_events=0", "switch.max_events=5000"});
+  EXPECT_EQ(off.summary.status, "event-budget") << off.summary.message;
+  // A tighter window lets the same crowd through for longer.
+  const SimulationResult narrow = run({"switch.zeno_window=1e-4", "switch.max_events=20000"});
+  EXPECT_GT(narrow.summary.stats.events, r.summary.stats.events);
+}
+
 }  // namespace
 }  // namespace smclab::sim

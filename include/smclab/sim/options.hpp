@@ -47,6 +47,12 @@ struct SwitchGuard {
   double hysteresis{1e-3};  ///< kHysteresis: +1 flips when s falls below −δ [rad/s].
   double dwell{0.0};        ///< kHysteresis: minimum time between two flips of one switch [s].
   long max_events{200000};  ///< Run fails ("Zeno or chattering budget") past this many events.
+  /// kFilippov: the run fails ("zeno") when more than zeno_events events fall within
+  /// zeno_window seconds of simulated time, an accumulation of switchings that no
+  /// continuous-time solution resolves (0 = off). The defaults sit ~3× above the densest
+  /// committed Filippov run (README "Zeno points").
+  long zeno_events{1000};
+  double zeno_window{1e-2};  ///< [s]
 };
 
 struct SimOptions {
