@@ -41,6 +41,13 @@ extern "C" void OnSigterm(int) {
   ::_exit(143);
 }
 
+/// A default shown in --help as written ("0.1", not "0.10000000000000001").
+std::string Short(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
 std::vector<std::uint64_t> Seeds(std::uint64_t first, int n) {
   std::vector<std::uint64_t> s;
   for (int i = 0; i < n; ++i) s.push_back(first + static_cast<std::uint64_t>(i));
@@ -50,53 +57,67 @@ std::vector<std::uint64_t> Seeds(std::uint64_t first, int n) {
 }  // namespace
 
 int TuneCommand(int argc, char** argv) {
+  // Options bind straight into the structs they configure, their defaults taken from them.
+  const tune::GaOptions ga_defaults;
+  const exp::TuneSpec spec_defaults;
+  const exp::TuneRunOptions run_defaults;
+  tune::GaOptions ga = ga_defaults;
+  exp::TuneSpec spec = spec_defaults;
+  exp::TuneRunOptions run = run_defaults;
   po::options_description opts("smclab tune options");
-  std::string controller, out, refine = "bobyqa", selection = "tournament", crossover = "blend",
-                               mutation = "gaussian";
-  std::vector<std::string> configs, sets, bounds;
+
+  std::string refine = tune::ToString(run_defaults.refine);
+  std::string selection = core::NameOf(tune::kSelectionNames, ga_defaults.selection);
+  std::string crossover = core::NameOf(tune::kCrossoverNames, ga_defaults.crossover);
+  std::string mutation = core::NameOf(tune::kMutationNames, ga_defaults.mutation);
   std::string profiles;
-  int population = 40, generations = 50, threads = 0, refine_evals = 200, stall = 0, elitism = 2,
-      train = 1, holdout = 10;
-  U64 seed{1}, train_first{1}, holdout_first{1001};
-  double w_chatter = 0.0, w_effort = 0.0, penalty = 10.0, mutation_prob = 0.1, mutation_scale = 0.1;
-  opts.add_options()("help,h", "show this help")("controller,c", po::value(&controller),
+  int threads = 0, train = 1, holdout = 10;
+  U64 seed{ga_defaults.seed}, train_first{1}, holdout_first{1001};
+  opts.add_options()("help,h", "show this help")("controller,c", po::value(&spec.preset),
                                                  "preset name (smclab list)")(
-      "config", po::value(&configs)->composing(), "INI file(s), merged in order")(
-      "set", po::value(&sets)->composing(), "key=value after the config files")(
-      "out,o", po::value(&out), "gains INI to write; history and checkpoint go next to it")(
-      "population", po::value(&population)->default_value(40), "GA population (>= 4)")(
-      "generations", po::value(&generations)->default_value(50), "GA generations (>= 1)")(
-      "stall", po::value(&stall)->default_value(0),
-      "stop after this many generations without improvement (0 = off)")(
-      "seed", po::value(&seed)->default_value(U64{1}), "GA seed")(
+      "config", po::value(&spec.config_files)->composing(), "INI file(s), merged in order")(
+      "set", po::value(&spec.sets)->composing(), "key=value after the config files")(
+      "out,o", po::value(&run.out), "gains INI to write; history and checkpoint go next to it")(
+      "population", po::value(&ga.population)->default_value(ga_defaults.population),
+      "GA population (>= 4)")(
+      "generations", po::value(&ga.generations)->default_value(ga_defaults.generations),
+      "GA generations (>= 1)")("stall", po::value(&ga.stall)->default_value(ga_defaults.stall),
+                               "stop after this many generations without improvement (0 = off)")(
+      "seed", po::value(&seed)->default_value(seed), "GA seed")(
       "threads", po::value(&threads)->default_value(0), "evaluation threads (0 = all cores)")(
-      "selection", po::value(&selection)->default_value("tournament"),
+      "selection", po::value(&selection)->default_value(selection),
       "tournament | threshold (the paper's)")(
-      "crossover", po::value(&crossover)->default_value("blend"), "blend (BLX-0.5) | sbx")(
-      "mutation", po::value(&mutation)->default_value("gaussian"), "gaussian | polynomial")(
-      "mutation-prob", po::value(&mutation_prob)->default_value(0.1),
-      "per-gene mutation probability")("mutation-scale",
-                                       po::value(&mutation_scale)->default_value(0.1),
-                                       "Gaussian sigma in unit space")(
-      "elitism", po::value(&elitism)->default_value(2), "best individuals kept unchanged")(
-      "refine", po::value(&refine)->default_value("bobyqa"),
-      "bobyqa | sbplx | neldermead | cobyla | none")(
-      "refine-evals", po::value(&refine_evals)->default_value(200), "NLopt evaluation budget")(
-      "bound", po::value(&bounds)->composing(),
-      "gene bounds name=lo:hi, e.g. Kv=1:400 or phi1=0.1:0.9")(
-      "train-seeds", po::value(&train)->default_value(1),
+      "crossover", po::value(&crossover)->default_value(crossover), "blend (BLX-0.5) | sbx")(
+      "mutation", po::value(&mutation)->default_value(mutation), "gaussian | polynomial")(
+      "mutation-prob",
+      po::value(&ga.mutation_prob)
+          ->default_value(ga_defaults.mutation_prob, Short(ga_defaults.mutation_prob)),
+      "per-gene mutation probability")(
+      "mutation-scale",
+      po::value(&ga.mutation_scale)
+          ->default_value(ga_defaults.mutation_scale, Short(ga_defaults.mutation_scale)),
+      "Gaussian sigma in unit space")(
+      "elitism", po::value(&ga.elitism)->default_value(ga_defaults.elitism),
+      "best individuals kept unchanged")("refine", po::value(&refine)->default_value(refine),
+                                         "bobyqa | sbplx | neldermead | cobyla | none")(
+      "refine-evals", po::value(&run.refine_evals)->default_value(run_defaults.refine_evals),
+      "NLopt evaluation budget")("bound", po::value(&spec.bounds)->composing(),
+                                 "gene bounds name=lo:hi, e.g. Kv=1:400 or phi1=0.1:0.9")(
+      "train-seeds", po::value(&train)->default_value(train),
       "training scenarios: noise seeds train-first ...")(
-      "train-first", po::value(&train_first)->default_value(U64{1}), "first training noise seed")(
+      "train-first", po::value(&train_first)->default_value(train_first),
+      "first training noise seed")(
       "train-profiles", po::value(&profiles),
       "mass profiles each seed runs with, comma-separated (e.g. table,constant,sinusoid); "
-      "default: the configured one")("holdout-seeds", po::value(&holdout)->default_value(10),
+      "default: the configured one")("holdout-seeds", po::value(&holdout)->default_value(holdout),
                                      "held-out scenarios scored after tuning")(
-      "holdout-first", po::value(&holdout_first)->default_value(U64{1001}),
-      "first held-out noise seed")("w-chatter", po::value(&w_chatter)->default_value(0.0),
-                                   "cost weight on TV(tau1)+TV(tau2) per second")(
-      "w-effort", po::value(&w_effort)->default_value(0.0),
+      "holdout-first", po::value(&holdout_first)->default_value(holdout_first),
+      "first held-out noise seed")(
+      "w-chatter", po::value(&spec.w_chatter)->default_value(spec_defaults.w_chatter),
+      "cost weight on TV(tau1)+TV(tau2) per second")(
+      "w-effort", po::value(&spec.w_effort)->default_value(spec_defaults.w_effort),
       "cost weight on the integral of tau'tau")(
-      "penalty", po::value(&penalty)->default_value(10.0),
+      "penalty", po::value(&spec.penalty)->default_value(spec_defaults.penalty),
       "cost of a failed run (times 1 + unfinished share)")(
       "resume", "continue from the checkpoint next to --out")(
       "list-genes", "print the controller's genes and default bounds, then exit")(
@@ -116,51 +137,24 @@ int TuneCommand(int argc, char** argv) {
     std::cerr << "smclab tune: error: " << msg << "\n";
     return kExitBadInput;
   };
-  if (controller.empty()) return fail("--controller is required (smclab list)");
+  if (spec.preset.empty()) return fail("--controller is required (smclab list)");
   if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (threads < 0) return fail("--threads " + std::to_string(threads) + ": must be >= 0");
-  if (refine_evals < 0) return fail("--refine-evals: must be >= 0");
+  if (run.refine_evals < 0) return fail("--refine-evals: must be >= 0");
   if (train < 1) return fail("--train-seeds " + std::to_string(train) + ": must be >= 1");
   if (holdout < 0) return fail("--holdout-seeds: must be >= 0");
 
-  tune::GaOptions ga;
-  exp::TuneSpec spec;
-  tune::RefineMethod method;
   std::unique_ptr<exp::TuningProblem> problem;
   std::string fingerprint;
+  const std::string& out = run.out;
   try {
-    ga.population = population;
-    ga.generations = generations;
-    ga.stall = stall;
     ga.seed = seed.value;
     ga.threads = threads;
-    ga.elitism = elitism;
-    ga.mutation_prob = mutation_prob;
-    ga.mutation_scale = mutation_scale;
-    if (selection == "tournament")
-      ga.selection = tune::GaOptions::Selection::kTournament;
-    else if (selection == "threshold")
-      ga.selection = tune::GaOptions::Selection::kThreshold;
-    else
-      return fail("--selection '" + selection + "': must be tournament or threshold");
-    if (crossover == "blend")
-      ga.crossover = tune::GaOptions::Crossover::kBlend;
-    else if (crossover == "sbx")
-      ga.crossover = tune::GaOptions::Crossover::kSbx;
-    else
-      return fail("--crossover '" + crossover + "': must be blend or sbx");
-    if (mutation == "gaussian")
-      ga.mutation = tune::GaOptions::Mutation::kGaussian;
-    else if (mutation == "polynomial")
-      ga.mutation = tune::GaOptions::Mutation::kPolynomial;
-    else
-      return fail("--mutation '" + mutation + "': must be gaussian or polynomial");
+    ga.selection = core::ParseName(tune::kSelectionNames, "--selection", selection);
+    ga.crossover = core::ParseName(tune::kCrossoverNames, "--crossover", crossover);
+    ga.mutation = core::ParseName(tune::kMutationNames, "--mutation", mutation);
     ga.Validate();
-    method = tune::ParseRefineMethod(refine);
-    spec.preset = controller;
-    spec.config_files = configs;
-    spec.sets = sets;
-    spec.bounds = bounds;
+    run.refine = tune::ParseRefineMethod(refine);
     spec.train_seeds = Seeds(train_first.value, train);
     spec.holdout_seeds = Seeds(holdout_first.value, holdout);
     for (auto s : spec.holdout_seeds) {
@@ -178,9 +172,6 @@ int TuneCommand(int argc, char** argv) {
       if (comma == std::string::npos) break;
       start = comma + 1;
     }
-    spec.w_chatter = w_chatter;
-    spec.w_effort = w_effort;
-    spec.penalty = penalty;
     problem = std::make_unique<exp::TuningProblem>(spec);
     if (vm.count("list-genes")) {
       for (const auto& g : problem->genes()) {
@@ -213,11 +204,7 @@ int TuneCommand(int argc, char** argv) {
     std::memcpy(g_term_msg, msg.data(), g_term_len);
     std::signal(SIGTERM, OnSigterm);
   }
-  exp::TuneRunOptions run;
   run.ga = ga;
-  run.refine = method;
-  run.refine_evals = refine_evals;
-  run.out = out;
   run.resume = vm.count("resume") != 0;
   run.progress = vm.count("quiet") == 0;
   run.stop = &g_stop;
@@ -245,7 +232,7 @@ int TuneCommand(int argc, char** argv) {
   if (run.progress || o.interrupted) {
     std::printf("%s: GA best %.6g after %d generations, %s -> %.6g (%ld evaluations)\n",
                 o.interrupted ? "interrupted" : "tuned", o.state.best_cost, o.state.generation + 1,
-                tune::ToString(method), o.refine.cost, o.refine.evaluations);
+                tune::ToString(run.refine), o.refine.cost, o.refine.evaluations);
     long failed = 0;
     for (const auto& g : o.state.history) failed += g.failures;
     std::printf("  failed candidates (penalised, not fatal): %ld of the GA's %ld evaluations\n",

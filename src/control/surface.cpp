@@ -8,27 +8,10 @@
 namespace smclab::control {
 
 SurfaceKind ParseSurfaceKind(const std::string& key, const std::string& value) {
-  if (value == "linear") return SurfaceKind::kLinear;
-  if (value == "terminal") return SurfaceKind::kTerminal;
-  if (value == "backstepping") return SurfaceKind::kBacksteppingLiteral;
-  if (value == "backstepping-odd") return SurfaceKind::kBacksteppingOdd;
-  throw core::ConfigError(key, value,
-                          "must be one of linear, terminal, backstepping, backstepping-odd");
+  return core::ParseName(kSurfaceKindNames, key, value);
 }
 
-const char* ToString(SurfaceKind kind) {
-  switch (kind) {
-    case SurfaceKind::kLinear:
-      return "linear";
-    case SurfaceKind::kTerminal:
-      return "terminal";
-    case SurfaceKind::kBacksteppingLiteral:
-      return "backstepping";
-    case SurfaceKind::kBacksteppingOdd:
-      return "backstepping-odd";
-  }
-  return "?";
-}
+const char* ToString(SurfaceKind kind) { return core::NameOf(kSurfaceKindNames, kind); }
 
 namespace {
 std::string Pair(const Vec2& v) {

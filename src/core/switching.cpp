@@ -8,29 +8,10 @@
 namespace smclab::core {
 
 SwitchKind ParseSwitchKind(const std::string& key, const std::string& value) {
-  if (value == "none") return SwitchKind::kNone;
-  if (value == "sign") return SwitchKind::kSign;
-  if (value == "sat") return SwitchKind::kSat;
-  if (value == "tanh") return SwitchKind::kTanh;
-  if (value == "sigmoid") return SwitchKind::kSigmoid;
-  throw ConfigError(key, value, "must be one of none, sign, sat, tanh, sigmoid");
+  return ParseName(kSwitchKindNames, key, value);
 }
 
-const char* ToString(SwitchKind kind) {
-  switch (kind) {
-    case SwitchKind::kNone:
-      return "none";
-    case SwitchKind::kSign:
-      return "sign";
-    case SwitchKind::kSat:
-      return "sat";
-    case SwitchKind::kTanh:
-      return "tanh";
-    case SwitchKind::kSigmoid:
-      return "sigmoid";
-  }
-  return "?";
-}
+const char* ToString(SwitchKind kind) { return NameOf(kSwitchKindNames, kind); }
 
 double Switch(SwitchKind kind, double x, double eps) {
   switch (kind) {

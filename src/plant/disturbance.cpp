@@ -8,23 +8,10 @@
 namespace smclab::plant {
 
 DisturbanceKind ParseDisturbanceKind(const std::string& key, const std::string& value) {
-  if (value == "off") return DisturbanceKind::kOff;
-  if (value == "held") return DisturbanceKind::kHeld;
-  if (value == "linear") return DisturbanceKind::kLinear;
-  throw core::ConfigError(key, value, "must be one of off, held, linear");
+  return core::ParseName(kDisturbanceKindNames, key, value);
 }
 
-const char* ToString(DisturbanceKind kind) {
-  switch (kind) {
-    case DisturbanceKind::kOff:
-      return "off";
-    case DisturbanceKind::kHeld:
-      return "held";
-    case DisturbanceKind::kLinear:
-      return "linear";
-  }
-  return "?";
-}
+const char* ToString(DisturbanceKind kind) { return core::NameOf(kDisturbanceKindNames, kind); }
 
 void DisturbanceParams::Validate() const {
   if (!(bound >= 0.0) || !std::isfinite(bound)) {

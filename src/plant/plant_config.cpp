@@ -68,17 +68,28 @@ std::uint64_t GetSeed(const core::Config& c, const std::string& key) {
   return x;
 }
 
+enum class MassProfileKind { kTable, kConstant, kSinusoid, kSteps };
+constexpr core::NameTable<MassProfileKind, 4> kMassProfileNames{
+    {{MassProfileKind::kTable, "table"},
+     {MassProfileKind::kConstant, "constant"},
+     {MassProfileKind::kSinusoid, "sinusoid"},
+     {MassProfileKind::kSteps, "steps"}}};
+enum class ReferenceKind { kPaper, kSetpoint };
+constexpr core::NameTable<ReferenceKind, 2> kReferenceNames{
+    {{ReferenceKind::kPaper, "paper"}, {ReferenceKind::kSetpoint, "setpoint"}}};
+
 std::shared_ptr<const MassProfile> MassesFromConfig(const core::Config& c) {
-  const std::string& kind = c.GetString("mass.profile");
+  const MassProfileKind kind =
+      core::ParseName(kMassProfileNames, "mass.profile", c.GetString("mass.profile"));
   const Masses base{c.GetDouble("mass.m1", Range::Positive()),
                     c.GetDouble("mass.m2", Range::Positive())};
-  if (kind == "table") {
+  if (kind == MassProfileKind::kTable) {
     const std::string& path = c.GetString("mass.table");
     if (path.empty()) throw ConfigError("mass.table", path, "must name a CSV file 't,m1,m2'");
     return TableMassProfile::FromCsv(ResolveDataPath(path));
   }
-  if (kind == "constant") return std::make_shared<ConstantMassProfile>(base);
-  if (kind == "sinusoid") {
+  if (kind == MassProfileKind::kConstant) return std::make_shared<ConstantMassProfile>(base);
+  if (kind == MassProfileKind::kSinusoid) {
     const Vec2 amp = c.GetVec2("mass.sin_amp", Range::NonNegative());
     const double f = c.GetDouble("mass.sin_freq", Range::Positive());
     auto p = std::make_shared<SinusoidalMassProfile>(base, amp[0], amp[1], f);
@@ -88,20 +99,18 @@ std::shared_ptr<const MassProfile> MassesFromConfig(const core::Config& c) {
     }
     return p;
   }
-  if (kind == "steps") {
-    const auto times = c.GetList("mass.step_times", Range::Positive());
-    const auto m1 = c.GetList("mass.step_m1", Range::Positive());
-    const auto m2 = c.GetList("mass.step_m2", Range::Positive());
-    if (m1.size() != times.size() || m2.size() != times.size()) {
-      throw ConfigError("mass.step_m1", c.GetString("mass.step_m1"),
-                        "mass.step_m1 and mass.step_m2 must have one value per step time (" +
-                            std::to_string(times.size()) + ")");
-    }
-    std::vector<Masses> values;
-    for (std::size_t k = 0; k < times.size(); ++k) values.push_back({m1[k], m2[k]});
-    return std::make_shared<StepMassProfile>(base, times, std::move(values));
+  // MassProfileKind::kSteps
+  const auto times = c.GetList("mass.step_times", Range::Positive());
+  const auto m1 = c.GetList("mass.step_m1", Range::Positive());
+  const auto m2 = c.GetList("mass.step_m2", Range::Positive());
+  if (m1.size() != times.size() || m2.size() != times.size()) {
+    throw ConfigError("mass.step_m1", c.GetString("mass.step_m1"),
+                      "mass.step_m1 and mass.step_m2 must have one value per step time (" +
+                          std::to_string(times.size()) + ")");
   }
-  throw ConfigError("mass.profile", kind, "must be one of table, constant, sinusoid, steps");
+  std::vector<Masses> values;
+  for (std::size_t k = 0; k < times.size(); ++k) values.push_back({m1[k], m2[k]});
+  return std::make_shared<StepMassProfile>(base, times, std::move(values));
 }
 
 }  // namespace
@@ -121,19 +130,18 @@ Scenario ScenarioFromConfig(const core::Config& c) {
   noise.seed = GetSeed(c, "noise.seed");
 
   Scenario s{TwoLinkArm(arm), MassesFromConfig(c), Disturbance(noise), nullptr};
-  const std::string& ref = c.GetString("ref.kind");
-  if (ref == "paper") {
+  if (core::ParseName(kReferenceNames, "ref.kind", c.GetString("ref.kind")) ==
+      ReferenceKind::kPaper) {
     s.reference = std::make_shared<PaperReference>();
-  } else if (ref == "setpoint") {
-    s.reference = std::make_shared<SetpointReference>(c.GetVec2("ref.setpoint"));
   } else {
-    throw ConfigError("ref.kind", ref, "must be one of paper, setpoint");
+    s.reference = std::make_shared<SetpointReference>(c.GetVec2("ref.setpoint"));
   }
   s.coulomb = core::ParseSwitchKind("plant.coulomb", c.GetString("plant.coulomb"));
   if (s.coulomb == core::SwitchKind::kNone) {
     throw ConfigError("plant.coulomb", "none",
-                      "must be one of sign, sat, tanh, sigmoid (set plant.Fc=0 to remove "
-                      "Coulomb friction)");
+                      "must be one of " +
+                          core::JoinNames(core::kSwitchKindNames, {core::SwitchKind::kNone}) +
+                          " (set plant.Fc=0 to remove Coulomb friction)");
   }
   s.coulomb_eps = c.GetDouble("plant.coulomb_eps", Range::Positive());
   s.q0 = c.GetVec2("plant.q0");

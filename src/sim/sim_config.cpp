@@ -9,32 +9,6 @@ namespace smclab::sim {
 using core::ConfigError;
 using core::Range;
 
-const char* ToString(SolverOptions::Method m) {
-  switch (m) {
-    case SolverOptions::Method::kBdf:
-      return "bdf";
-    case SolverOptions::Method::kAdams:
-      return "adams";
-    case SolverOptions::Method::kDopri5:
-      return "dopri5";
-    case SolverOptions::Method::kRosenbrock4:
-      return "rosenbrock4";
-    case SolverOptions::Method::kRk4:
-      return "rk4";
-    case SolverOptions::Method::kErk:
-      return "erk";
-    case SolverOptions::Method::kAuto:
-      return "auto";
-  }
-  return "?";
-}
-const char* ToString(SwitchGuard::Mode m) {
-  return m == SwitchGuard::Mode::kFilippov ? "filippov" : "hysteresis";
-}
-const char* ToString(SimOptions::Mode m) {
-  return m == SimOptions::Mode::kContinuous ? "continuous" : "sampled";
-}
-
 namespace {
 template <typename T>
 std::string Str(T x) {
@@ -154,57 +128,19 @@ SimOptions SimOptionsFromConfig(const core::Config& c) {
   SimOptions o;
   o.t_final = c.GetDouble("sim.T", Range{0.0, 1e6, true, false});
   o.dt_out = c.GetDouble("sim.dt_out", Range::Positive());
-  const std::string& mode = c.GetString("sim.mode");
-  if (mode == "continuous") {
-    o.mode = SimOptions::Mode::kContinuous;
-  } else if (mode == "sampled") {
-    o.mode = SimOptions::Mode::kSampled;
-  } else {
-    throw ConfigError("sim.mode", mode, "must be one of continuous, sampled");
-  }
+  o.mode = core::ParseName(kSimModeNames, "sim.mode", c.GetString("sim.mode"));
   o.Ts = c.GetDouble("sim.Ts", Range::Positive());
   o.blowup = c.GetDouble("sim.blowup", Range::Positive());
-  const std::string& method = c.GetString("solver.method");
-  if (method == "bdf") {
-    o.solver.method = SolverOptions::Method::kBdf;
-  } else if (method == "adams") {
-    o.solver.method = SolverOptions::Method::kAdams;
-  } else if (method == "dopri5") {
-    o.solver.method = SolverOptions::Method::kDopri5;
-  } else if (method == "rosenbrock4") {
-    o.solver.method = SolverOptions::Method::kRosenbrock4;
-  } else if (method == "rk4") {
-    o.solver.method = SolverOptions::Method::kRk4;
-  } else if (method == "erk") {
-    o.solver.method = SolverOptions::Method::kErk;
-  } else if (method == "auto") {
-    o.solver.method = SolverOptions::Method::kAuto;
-  } else {
-    throw ConfigError("solver.method", method,
-                      "must be one of auto, bdf, adams, erk, dopri5, rosenbrock4, rk4");
-  }
+  o.solver.method = core::ParseName(kMethodNames, "solver.method", c.GetString("solver.method"));
   o.solver.fixed_step = c.GetDouble("solver.h", Range::Positive());
-  const std::string& table = c.GetString("solver.erk_table");
-  if (table == "dormand-prince") {
-    o.solver.erk_table = SolverOptions::ErkTable::kDormandPrince;
-  } else if (table == "bogacki-shampine") {
-    o.solver.erk_table = SolverOptions::ErkTable::kBogackiShampine;
-  } else {
-    throw ConfigError("solver.erk_table", table, "must be one of dormand-prince, bogacki-shampine");
-  }
+  o.solver.erk_table =
+      core::ParseName(kErkTableNames, "solver.erk_table", c.GetString("solver.erk_table"));
   o.solver.rtol = c.GetDouble("solver.rtol", Range{0.0, 1.0, true, true});
   o.solver.atol = c.GetDouble("solver.atol", Range::Positive());
   o.solver.max_step = c.GetDouble("solver.max_step", Range::NonNegative());
   o.solver.max_steps = c.GetInt("solver.max_steps", 1, 100000000);
   o.solver.max_order = c.GetInt("solver.max_order", 0, 12);
-  const std::string& smode = c.GetString("switch.mode");
-  if (smode == "filippov") {
-    o.guard.mode = SwitchGuard::Mode::kFilippov;
-  } else if (smode == "hysteresis") {
-    o.guard.mode = SwitchGuard::Mode::kHysteresis;
-  } else {
-    throw ConfigError("switch.mode", smode, "must be one of filippov, hysteresis");
-  }
+  o.guard.mode = core::ParseName(kSwitchModeNames, "switch.mode", c.GetString("switch.mode"));
   o.guard.hysteresis = c.GetDouble("switch.hysteresis", Range::NonNegative());
   o.guard.dwell = c.GetDouble("switch.dwell", Range::NonNegative());
   o.guard.max_events = c.GetInt("switch.max_events", 0, 2000000000);

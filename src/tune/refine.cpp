@@ -7,30 +7,10 @@
 namespace smclab::tune {
 
 RefineMethod ParseRefineMethod(const std::string& n) {
-  if (n == "none") return RefineMethod::kNone;
-  if (n == "bobyqa") return RefineMethod::kBobyqa;
-  if (n == "sbplx") return RefineMethod::kSbplx;
-  if (n == "neldermead") return RefineMethod::kNelderMead;
-  if (n == "cobyla") return RefineMethod::kCobyla;
-  throw std::invalid_argument("--refine '" + n +
-                              "': must be one of bobyqa, sbplx, neldermead, cobyla, none");
+  return core::ParseName(kRefineMethodNames, "--refine", n);
 }
 
-const char* ToString(RefineMethod m) {
-  switch (m) {
-    case RefineMethod::kNone:
-      return "none";
-    case RefineMethod::kBobyqa:
-      return "bobyqa";
-    case RefineMethod::kSbplx:
-      return "sbplx";
-    case RefineMethod::kNelderMead:
-      return "neldermead";
-    case RefineMethod::kCobyla:
-      return "cobyla";
-  }
-  return "?";
-}
+const char* ToString(RefineMethod m) { return core::NameOf(kRefineMethodNames, m); }
 
 namespace {
 

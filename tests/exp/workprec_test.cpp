@@ -39,8 +39,12 @@ TEST(WorkPrecision, ErrorFallsAsTheToleranceTightensForEveryMethod) {
       }
     }
     EXPECT_LT(rows.back()->err_q, 1e-6) << key.first << " " << key.second;
-    if (key.first == "events") EXPECT_GT(rows.back()->events, 10) << key.second;
-    if (key.first == "smooth") EXPECT_EQ(rows.back()->events, 0) << key.second;
+    if (key.first == "events") {
+      EXPECT_GT(rows.back()->events, 10) << key.second;
+    }
+    if (key.first == "smooth") {
+      EXPECT_EQ(rows.back()->events, 0) << key.second;
+    }
   }
   const std::string md = WorkPrecisionMarkdown(spec, r);
   EXPECT_NE(md.find("Fastest setting per accuracy target"), std::string::npos);

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "smclab/core/names.hpp"
 #include "smclab/core/types.hpp"
 
 namespace smclab::control {
@@ -14,6 +15,12 @@ enum class SurfaceKind {
   kBacksteppingLiteral,  ///< σ = (1/Λ)|e|^φ + (1+λ)e, (27) as printed (erratum E2).
   kBacksteppingOdd,      ///< σ = (1/Λ)|e|^φ sgn(e) + (1+λ)e, the odd variant (E2).
 };
+
+inline constexpr core::NameTable<SurfaceKind, 4> kSurfaceKindNames{
+    {{SurfaceKind::kLinear, "linear"},
+     {SurfaceKind::kTerminal, "terminal"},
+     {SurfaceKind::kBacksteppingLiteral, "backstepping"},
+     {SurfaceKind::kBacksteppingOdd, "backstepping-odd"}}};
 
 SurfaceKind ParseSurfaceKind(const std::string& key, const std::string& value);
 const char* ToString(SurfaceKind kind);

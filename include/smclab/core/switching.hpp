@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "smclab/core/names.hpp"
+
 namespace smclab::core {
 
 /// Switching function sw(x) of a robust term b·sw(s) or of Coulomb friction F_c·sw(q̇).
@@ -14,6 +16,12 @@ enum class SwitchKind {
   kTanh,     ///< tanh(x/ε).
   kSigmoid,  ///< x/(|x| + ε).
 };
+
+inline constexpr NameTable<SwitchKind, 5> kSwitchKindNames{{{SwitchKind::kNone, "none"},
+                                                            {SwitchKind::kSign, "sign"},
+                                                            {SwitchKind::kSat, "sat"},
+                                                            {SwitchKind::kTanh, "tanh"},
+                                                            {SwitchKind::kSigmoid, "sigmoid"}}};
 
 /// Parses "none|sign|sat|tanh|sigmoid"; throws ConfigError naming `key` otherwise.
 SwitchKind ParseSwitchKind(const std::string& key, const std::string& value);

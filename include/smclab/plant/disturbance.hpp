@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <string>
 
+#include "smclab/core/names.hpp"
 #include "smclab/core/types.hpp"
 
 namespace smclab::plant {
@@ -22,6 +23,11 @@ struct DisturbanceParams {
   std::uint64_t seed{1};  ///< Seed of the counter-based generator.
   void Validate() const;  ///< Throws core::ConfigError naming the key.
 };
+
+inline constexpr core::NameTable<DisturbanceKind, 3> kDisturbanceKindNames{
+    {{DisturbanceKind::kOff, "off"},
+     {DisturbanceKind::kHeld, "held"},
+     {DisturbanceKind::kLinear, "linear"}}};
 
 DisturbanceKind ParseDisturbanceKind(const std::string& key, const std::string& value);
 const char* ToString(DisturbanceKind kind);

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "smclab/core/config.hpp"
+#include "smclab/core/names.hpp"
 
 namespace smclab::sim {
 
@@ -75,8 +76,27 @@ void RegisterSimParams(core::ParamRegistry* registry);
 /// Throws ConfigError naming the key.
 SimOptions SimOptionsFromConfig(const core::Config& config);
 
-const char* ToString(SolverOptions::Method method);
-const char* ToString(SimOptions::Mode mode);
-const char* ToString(SwitchGuard::Mode mode);
+/// The configuration's names (solver.method, solver.erk_table, switch.mode, sim.mode), in the
+/// order the "must be one of" messages list them.
+inline constexpr core::NameTable<SolverOptions::Method, 7> kMethodNames{
+    {{SolverOptions::Method::kAuto, "auto"},
+     {SolverOptions::Method::kBdf, "bdf"},
+     {SolverOptions::Method::kAdams, "adams"},
+     {SolverOptions::Method::kErk, "erk"},
+     {SolverOptions::Method::kDopri5, "dopri5"},
+     {SolverOptions::Method::kRosenbrock4, "rosenbrock4"},
+     {SolverOptions::Method::kRk4, "rk4"}}};
+inline constexpr core::NameTable<SolverOptions::ErkTable, 2> kErkTableNames{
+    {{SolverOptions::ErkTable::kDormandPrince, "dormand-prince"},
+     {SolverOptions::ErkTable::kBogackiShampine, "bogacki-shampine"}}};
+inline constexpr core::NameTable<SwitchGuard::Mode, 2> kSwitchModeNames{
+    {{SwitchGuard::Mode::kFilippov, "filippov"}, {SwitchGuard::Mode::kHysteresis, "hysteresis"}}};
+inline constexpr core::NameTable<SimOptions::Mode, 2> kSimModeNames{
+    {{SimOptions::Mode::kContinuous, "continuous"}, {SimOptions::Mode::kSampled, "sampled"}}};
+
+inline const char* ToString(SolverOptions::Method m) { return core::NameOf(kMethodNames, m); }
+inline const char* ToString(SolverOptions::ErkTable t) { return core::NameOf(kErkTableNames, t); }
+inline const char* ToString(SimOptions::Mode m) { return core::NameOf(kSimModeNames, m); }
+inline const char* ToString(SwitchGuard::Mode m) { return core::NameOf(kSwitchModeNames, m); }
 
 }  // namespace smclab::sim

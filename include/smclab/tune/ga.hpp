@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "smclab/core/names.hpp"
+
 namespace smclab::tune {
 
 /// Settings of the real-coded genetic algorithm (paper §3.3 and its Algorithm; the paper states
@@ -36,6 +38,15 @@ struct GaOptions {
   /// Throws std::invalid_argument naming the option (population < 4, generations < 1, ...).
   void Validate() const;
 };
+
+inline constexpr core::NameTable<GaOptions::Selection, 2> kSelectionNames{
+    {{GaOptions::Selection::kTournament, "tournament"},
+     {GaOptions::Selection::kThreshold, "threshold"}}};
+inline constexpr core::NameTable<GaOptions::Crossover, 2> kCrossoverNames{
+    {{GaOptions::Crossover::kBlend, "blend"}, {GaOptions::Crossover::kSbx, "sbx"}}};
+inline constexpr core::NameTable<GaOptions::Mutation, 2> kMutationNames{
+    {{GaOptions::Mutation::kGaussian, "gaussian"},
+     {GaOptions::Mutation::kPolynomial, "polynomial"}}};
 
 /// Per generation: the statistics the history file records.
 struct GenerationStats {

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "smclab/core/names.hpp"
 #include "smclab/tune/ga.hpp"
 
 namespace smclab::tune {
@@ -11,7 +12,14 @@ namespace smclab::tune {
 /// Bounded derivative-free local methods of NLopt used to refine the GA's best.
 enum class RefineMethod { kNone, kBobyqa, kSbplx, kNelderMead, kCobyla };
 
-/// "none|bobyqa|sbplx|neldermead|cobyla"; throws std::invalid_argument naming the value.
+inline constexpr core::NameTable<RefineMethod, 5> kRefineMethodNames{
+    {{RefineMethod::kBobyqa, "bobyqa"},
+     {RefineMethod::kSbplx, "sbplx"},
+     {RefineMethod::kNelderMead, "neldermead"},
+     {RefineMethod::kCobyla, "cobyla"},
+     {RefineMethod::kNone, "none"}}};
+
+/// "bobyqa|sbplx|neldermead|cobyla|none"; throws core::ConfigError("--refine", name, ...).
 RefineMethod ParseRefineMethod(const std::string& name);
 const char* ToString(RefineMethod method);
 
