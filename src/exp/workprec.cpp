@@ -51,11 +51,6 @@ std::vector<std::string> CaseFiles(const std::string& c, const std::string& cont
   return {std::string(SMCLAB_SOURCE_DIR) + "/data/gains/" + controller + ".ini"};
 }
 
-bool IsMethod(const std::string& m) {
-  return m == "auto" || m == "bdf" || m == "adams" || m == "erk" || m == "dopri5" ||
-         m == "rosenbrock4" || m == "rk4";
-}
-
 struct Timed {
   sim::SimulationResult result;
   double time_ms{0.0};
@@ -104,9 +99,9 @@ void ValidateWorkPrecision(const WorkPrecSpec& spec) {
   if (spec.cases.empty()) throw core::ConfigError("--cases", "", "must name a case");
   if (spec.methods.empty()) throw core::ConfigError("--methods", "", "must name a method");
   for (const std::string& m : spec.methods) {
-    if (!IsMethod(m)) {
+    if (!core::FindName(sim::kMethodNames, m)) {
       throw core::ConfigError("--methods", m,
-                              "must be a list of auto, bdf, adams, erk, dopri5, rosenbrock4, rk4");
+                              "must be a list of " + core::JoinNames(sim::kMethodNames));
     }
   }
   for (double r : spec.rtols) {
