@@ -1,7 +1,6 @@
 #include "smclab/control/presets.hpp"
 
-#include "smclab/control/baselines.hpp"
-#include "smclab/control/nn_smc_controller.hpp"
+#include "smclab/control/controller_spec.hpp"
 #include "smclab/core/error.hpp"
 
 namespace smclab::control {
@@ -101,96 +100,9 @@ void ApplyPreset(const Preset& preset, core::Config* config) {
   for (const auto& [k, v] : preset.values) config->Set(k, v, "preset " + preset.name);
 }
 
-std::vector<core::GeneSpec> DeclareGenes(const core::Config& c) {
-  std::vector<core::GeneSpec> genes;
-  auto pair = [&](const std::string& base, const std::string& key, double lo, double hi, bool log,
-                  Range domain) {
-    for (int j = 0; j < 2; ++j) {
-      genes.push_back({base + std::to_string(j + 1), key, j, lo, hi, log, domain});
-    }
-  };
-  const std::string& kind = c.GetString("controller.kind");
-  if (kind == "pd-gravity" || kind == "computed-torque") {
-    pair("Kp", "controller.Kp", 1.0, 2000.0, true, Range::Positive());
-    pair("Kd", "controller.Kd", 1.0, 500.0, true, Range::Positive());
-    return genes;
-  }
-  const SurfaceKind surface =
-      ParseSurfaceKind("controller.surface", c.GetString("controller.surface"));
-  const core::SwitchKind sw =
-      core::ParseSwitchKind("controller.switching", c.GetString("controller.switching"));
-  pair("Kv", "controller.Kv", 1.0, 500.0, true, Range::Positive());
-  if (sw != core::SwitchKind::kNone)
-    pair("b", "controller.b", 0.0, 20.0, false, Range::NonNegative());
-  pair("Lambda", "controller.Lambda", 0.1, 20.0, true, Range::Positive());
-  if (surface == SurfaceKind::kBacksteppingLiteral || surface == SurfaceKind::kBacksteppingOdd) {
-    pair("lambda", "controller.lambda", 0.0, 20.0, false, Range::NonNegative());
-  }
-  if (surface != SurfaceKind::kLinear) {
-    pair("phi", "controller.phi", 0.05, 0.95, false, Range::OpenUnit());
-  }
-  pair("Fw", "controller.Fw", 1.0, 1000.0, true, Range::NonNegative());
-  if (sw == core::SwitchKind::kSat || sw == core::SwitchKind::kTanh ||
-      sw == core::SwitchKind::kSigmoid) {
-    genes.push_back({"eps", "controller.eps", -1, 1e-3, 1.0, true, Range::Positive()});
-  }
-  genes.push_back({"width", "controller.width", -1, 0.5, 50.0, true, Range::Positive()});
-  genes.push_back({"spread", "controller.spread", -1, 0.0, 3.0, false, Range::NonNegative()});
-  return genes;
-}
-
-std::unique_ptr<Controller> ControllerFromConfig(const core::Config& c,
+std::unique_ptr<Controller> ControllerFromConfig(const core::Config& config,
                                                  const plant::Scenario& scenario) {
-  const std::string& kind = c.GetString("controller.kind");
-  if (kind == "pd-gravity" || kind == "computed-torque") {
-    PdParams p;
-    p.Kp = c.GetVec2("controller.Kp", Range::Positive());
-    p.Kd = c.GetVec2("controller.Kd", Range::Positive());
-    if (kind == "pd-gravity") return std::make_unique<PdGravityController>(p, scenario.arm);
-    return std::make_unique<ComputedTorqueController>(p, scenario.arm);
-  }
-  if (kind != "nn-smc") {
-    throw core::ConfigError("controller.kind", kind,
-                            "must be one of nn-smc, pd-gravity, computed-torque");
-  }
-  NnSmcParams p;
-  p.surface.kind = ParseSurfaceKind("controller.surface", c.GetString("controller.surface"));
-  p.surface.Lambda = c.GetVec2("controller.Lambda", Range::Positive());
-  p.surface.lambda = c.GetVec2("controller.lambda", Range::NonNegative());
-  if (p.surface.kind == SurfaceKind::kLinear) {
-    p.surface.phi = c.GetVec2("controller.phi");
-  } else {
-    try {
-      p.surface.phi = c.GetVec2("controller.phi", Range::OpenUnit());
-    } catch (const core::ConfigError&) {
-      throw core::ConfigError(
-          "controller.phi", c.GetString("controller.phi"),
-          std::string("must be in (0, 1) for the ") + ToString(p.surface.kind) + " surface");
-    }
-  }
-  p.robust = core::ParseSwitchKind("controller.switching", c.GetString("controller.switching"));
-  p.eps = c.GetDouble("controller.eps", Range::Positive());
-  p.Kv = c.GetVec2("controller.Kv", Range::Positive());
-  p.b = c.GetVec2("controller.b", Range::NonNegative());
-  p.Fw = c.GetVec2("controller.Fw", Range::NonNegative());
-  p.leak = c.GetDouble("controller.leak", Range::NonNegative());
-  p.W0 = c.GetDouble("controller.W0");
-
-  const auto levels = c.GetList("controller.centres");
-  const auto widths = c.GetList("controller.widths", Range::Positive());
-  const double width = c.GetDouble("controller.width", Range::Positive());
-  RbfNetwork rbf = [&] {
-    if (!levels.empty()) {
-      return RbfNetwork::FromLevels(levels, widths.empty() ? std::vector<double>{width} : widths);
-    }
-    const int n = c.GetInt("controller.neurons", 1, kMaxNeurons);
-    const double spread = c.GetDouble("controller.spread", Range::NonNegative());
-    return RbfNetwork::FromLevels(RbfNetwork::UniformLevels(n, spread),
-                                  widths.empty() ? std::vector<double>{width} : widths);
-  }();
-  std::string name = c.GetString("controller.preset");
-  if (name.empty()) name = "nn-smc";
-  return std::make_unique<NnSmcController>(name, p, std::move(rbf));
+  return MakeController(ControllerSpecFromConfig(config), scenario);
 }
 
 }  // namespace smclab::control

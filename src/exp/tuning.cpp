@@ -22,7 +22,7 @@ std::string Num17(double x) {
   return buf;
 }
 
-void ApplyBound(const std::string& text, std::vector<core::GeneSpec>* genes) {
+void ApplyBound(const std::string& text, std::vector<control::Gene>* genes) {
   const auto eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
   if (eq == std::string::npos || colon == std::string::npos) {
     throw std::invalid_argument("--bound '" + text + "': must be name=lo:hi, e.g. Kv=1:400");
@@ -38,7 +38,7 @@ void ApplyBound(const std::string& text, std::vector<core::GeneSpec>* genes) {
   }
   bool matched = false;
   std::string names;
-  for (core::GeneSpec& g : *genes) {
+  for (control::Gene& g : *genes) {
     names += (names.empty() ? "" : ", ") + g.name;
     const bool base_match = g.component >= 0 && g.name.substr(0, g.name.size() - 1) == name;
     if (g.name != name && !base_match) continue;
@@ -64,31 +64,54 @@ void ApplyBound(const std::string& text, std::vector<core::GeneSpec>* genes) {
 
 TuningProblem::TuningProblem(TuneSpec spec)
     : spec_(std::move(spec)), base_(ResolveConfig(spec_.preset, spec_.config_files, spec_.sets)) {
-  genes_ = control::DeclareGenes(base_);
+  base_spec_ = control::ControllerSpecFromConfig(base_);
+  genes_ = control::DeclareGenes(base_spec_);
   for (const auto& b : spec_.bounds) ApplyBound(b, &genes_);
   if (spec_.train_seeds.empty()) throw std::invalid_argument("tuning needs a training seed");
   if (!(spec_.w_chatter >= 0.0) || !(spec_.w_effort >= 0.0) || !(spec_.penalty > 0.0)) {
     throw std::invalid_argument("--w-chatter and --w-effort must be >= 0, --penalty > 0");
   }
-  // Both corners of the box and the base configuration must build (catches bad keys now).
-  BuildRun(ResolveConfig(spec_.preset, spec_.config_files, [&] {
-    auto s = spec_.sets;
-    for (const auto& a : Assignments(std::vector<double>(genes_.size(), 0.0))) s.push_back(a);
-    return s;
-  }()));
-  BuildRun(base_);
-  for (const auto& p : spec_.profiles) {
-    auto sets = spec_.sets;
-    sets.push_back("mass.profile=" + p);
-    BuildRun(ResolveConfig(spec_.preset, spec_.config_files, sets));
+  BuildRun(base_);  // every key of the base configuration, not only the controller's
+  train_ = BuildCases(spec_.train_seeds);  // every profile builds
+  // Both corners of the box and the base gains must build (catches a bad bound now).
+  (void)control::MakeController(SpecAt(std::vector<double>(genes_.size(), 0.0)),
+                                train_.front().scenario);
+  (void)control::MakeController(SpecAt(std::vector<double>(genes_.size(), 1.0)),
+                                train_.front().scenario);
+  (void)control::MakeController(base_spec_, train_.front().scenario);
+}
+
+TuningProblem::Case TuningProblem::BuildCase(std::uint64_t seed, const std::string& profile) const {
+  std::vector<std::string> sets = spec_.sets;
+  sets.push_back("noise.seed=" + std::to_string(seed));
+  if (!profile.empty()) sets.push_back("mass.profile=" + profile);
+  const core::Config config = ResolveConfig(spec_.preset, spec_.config_files, sets);
+  return {seed, profile, plant::ScenarioFromConfig(config), sim::SimOptionsFromConfig(config),
+          metrics::MetricsOptionsFromConfig(config)};
+}
+
+std::vector<TuningProblem::Case> TuningProblem::BuildCases(
+    const std::vector<std::uint64_t>& seeds) const {
+  const std::vector<std::string> profiles =
+      spec_.profiles.empty() ? std::vector<std::string>{""} : spec_.profiles;
+  std::vector<Case> cases;
+  for (const std::string& profile : profiles) {
+    for (std::uint64_t seed : seeds) cases.push_back(BuildCase(seed, profile));
   }
+  return cases;
+}
+
+control::ControllerSpec TuningProblem::SpecAt(const std::vector<double>& u) const {
+  control::ControllerSpec spec = base_spec_;
+  for (std::size_t i = 0; i < genes_.size(); ++i) genes_[i].Write(genes_[i].Decode(u[i]), &spec);
+  return spec;
 }
 
 std::vector<std::string> TuningProblem::Assignments(const std::vector<double>& u) const {
   std::map<std::string, std::pair<std::string, std::string>> pairs;  // key → (c0, c1)
   std::vector<std::string> out;
   for (std::size_t i = 0; i < genes_.size(); ++i) {
-    const core::GeneSpec& g = genes_[i];
+    const control::Gene& g = genes_[i];
     const std::string v = Num17(g.Decode(u[i]));
     if (g.component < 0) {
       out.push_back(g.key + "=" + v);
@@ -102,39 +125,34 @@ std::vector<std::string> TuningProblem::Assignments(const std::vector<double>& u
 
 std::vector<double> TuningProblem::BaseGenes() const {
   std::vector<double> u;
-  for (const core::GeneSpec& g : genes_) {
-    const double x = g.component < 0 ? base_.GetDouble(g.key) : base_.GetVec2(g.key)[g.component];
-    u.push_back(g.Encode(x));
-  }
+  for (const control::Gene& g : genes_) u.push_back(g.Encode(g.Read(base_spec_)));
   return u;
 }
 
-double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed,
-                                   const std::string& profile, std::string* status) const {
-  std::vector<std::string> sets = spec_.sets;
-  sets.push_back("noise.seed=" + std::to_string(seed));
-  if (!profile.empty()) sets.push_back("mass.profile=" + profile);
-  for (const auto& a : Assignments(u)) sets.push_back(a);
-  RunSetup setup = BuildRun(ResolveConfig(spec_.preset, spec_.config_files, sets));
-  const double T = setup.sim.t_final;
+double TuningProblem::CaseCost(const control::ControllerSpec& controller_spec, const Case& c,
+                               bool* failed, std::string* status) const {
+  const std::unique_ptr<control::Controller> controller =
+      control::MakeController(controller_spec, c.scenario);
+  const double T = c.sim.t_final;
   sim::IntegrationSummary summary;
   bool scored = false;  // the run finished with at least one grid point to score
   double cost = 0.0;
   if (spec_.w_chatter == 0.0 && spec_.w_effort == 0.0) {
     // Score only: RMS1 + RMS2 from the tracking sums on the same grid, equal to simulate's
     // metric bit for bit, with no trajectory and no second controller evaluation per grid point.
-    setup.sim.record_trajectory = false;
-    const sim::SimulationResult r = sim::Simulate(setup.scenario, *setup.controller, setup.sim);
+    sim::SimOptions options = c.sim;
+    options.record_trajectory = false;
+    const sim::SimulationResult r = sim::Simulate(c.scenario, *controller, options);
     summary = r.summary;
     scored = r.summary.ok && r.tracking.n >= 1;
     const Vec2 rms = r.tracking.Rms();
     cost = rms[0] + rms[1];
   } else {
-    const RunResult r = Execute(setup);
-    summary = r.sim.summary;
-    scored = r.sim.summary.ok && r.has_metrics;
+    const sim::SimulationResult r = sim::Simulate(c.scenario, *controller, c.sim);
+    summary = r.summary;
+    scored = r.summary.ok && r.trajectory.size() >= 2;
     if (scored) {
-      const auto& m = r.metrics;
+      const metrics::Metrics m = metrics::ComputeMetrics(r.trajectory, c.metrics);
       cost = m.joint[0].rms + m.joint[1].rms;
       cost += spec_.w_chatter * (m.joint[0].tv_per_s + m.joint[1].tv_per_s);
       cost += spec_.w_effort * m.effort;
@@ -155,34 +173,35 @@ double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t s
   return cost;
 }
 
+double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed,
+                                   const std::string& profile, std::string* status) const {
+  return CaseCost(SpecAt(u), BuildCase(seed, profile), failed, status);
+}
+
 tune::Evaluation TuningProblem::Evaluate(const std::vector<double>& u) const {
   tune::Evaluation e;
-  const std::vector<std::string> profiles =
-      spec_.profiles.empty() ? std::vector<std::string>{""} : spec_.profiles;
-  for (const std::string& profile : profiles) {
-    for (std::uint64_t seed : spec_.train_seeds) {
-      bool failed = false;
-      e.cost += ScenarioCost(u, seed, &failed, profile);
-      e.failed = e.failed || failed;
-    }
+  const control::ControllerSpec spec = SpecAt(u);
+  for (const Case& c : train_) {
+    bool failed = false;
+    e.cost += CaseCost(spec, c, &failed, nullptr);
+    e.failed = e.failed || failed;
   }
-  e.cost /= static_cast<double>(spec_.train_seeds.size() * profiles.size());
+  e.cost /= static_cast<double>(train_.size());
   return e;
 }
 
 Score TuningProblem::ScoreOn(const std::vector<double>& u, const std::vector<std::uint64_t>& seeds,
                              int threads) const {
   Score s;
-  const std::vector<std::string> profiles =
-      spec_.profiles.empty() ? std::vector<std::string>{""} : spec_.profiles;
-  const std::size_t n = seeds.size() * profiles.size();
+  const std::vector<Case> cases = BuildCases(seeds);
+  const control::ControllerSpec spec = SpecAt(u);
+  const std::size_t n = cases.size();
   s.per_scenario.resize(n);
   std::vector<char> failed(n, 0);
   std::vector<std::string> status(n);
   tune::ParallelFor(static_cast<int>(n), threads, [&](int i) {
     bool f = false;
-    s.per_scenario[i] =
-        ScenarioCost(u, seeds[i % seeds.size()], &f, profiles[i / seeds.size()], &status[i]);
+    s.per_scenario[i] = CaseCost(spec, cases[i], &f, &status[i]);
     failed[i] = f;
   });
   for (std::size_t i = 0; i < n; ++i) {

@@ -37,6 +37,43 @@ TEST(TuningProblem, BaseGenesReproduceTheBaseConfiguration) {
   EXPECT_NEAR(via_genes, r.metrics.joint[0].rms + r.metrics.joint[1].rms, 1e-9);
 }
 
+// A candidate is scored through the typed path (Gene::Write into the base spec, MakeController
+// on the prepared scenario); the gains file the tuner would write for it, read back by the same
+// text path `simulate --config` takes, gives the same cost bit for bit — at interior points of
+// every gene (log and linear scales, per-joint and scalar), for three controller kinds, with a
+// weighted cost too.
+TEST(TuningProblem, TypedScoringEqualsTheGainsFileReadBack) {
+  const std::string ini =
+      (std::filesystem::temp_directory_path() / "smclab_typed_gains.ini").string();
+  for (const auto& [preset, weights] : std::vector<std::pair<std::string, bool>>{
+           {"nnbtsmc", false}, {"nnbbtsmc", true}, {"pd-gravity", false}}) {
+    TuneSpec spec = Spec(preset, {"sim.T=2"});
+    if (weights) spec.w_chatter = 1e-3;
+    const TuningProblem p(spec);
+    std::vector<double> u(p.genes().size());
+    for (std::size_t i = 0; i < u.size(); ++i) u[i] = 0.1 + 0.8 * std::fmod(0.37 * (i + 1), 1.0);
+    bool failed = true;
+    const double typed = p.ScenarioCost(u, 5, &failed);
+    ASSERT_FALSE(failed) << preset;
+    { std::ofstream(ini) << GainsIni(p, u, {"test"}); }
+    const RunSetup s = BuildRun(ResolveConfig(preset, {ini}, {"sim.T=2", "noise.seed=5"}));
+    const RunResult r = Execute(s);
+    ASSERT_TRUE(r.has_metrics) << preset;
+    double text = r.metrics.joint[0].rms + r.metrics.joint[1].rms;
+    if (weights) text += 1e-3 * (r.metrics.joint[0].tv_per_s + r.metrics.joint[1].tv_per_s);
+    EXPECT_EQ(typed, text) << preset;
+    // And the typed spec holds exactly what the file says.
+    const control::ControllerSpec from_file =
+        control::ControllerSpecFromConfig(ResolveConfig(preset, {ini}, {}));
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      EXPECT_EQ(p.genes()[i].Read(p.SpecAt(u)), p.genes()[i].Read(from_file))
+          << preset << " " << p.genes()[i].name;
+      EXPECT_EQ(p.genes()[i].Read(p.SpecAt(u)), p.genes()[i].Decode(u[i]));
+    }
+  }
+  std::filesystem::remove(ini);
+}
+
 // The score-only run (no trajectory, tracking sums on the grid) gives simulate's metric exactly,
 // smooth and with located sign events, for a training score and a weighted one alike.
 TEST(TuningProblem, ScoreOnlyRunEqualsTheFullRunsMetricBitForBit) {

@@ -7,7 +7,6 @@
 
 #include "smclab/control/controller.hpp"
 #include "smclab/core/config.hpp"
-#include "smclab/core/gene.hpp"
 #include "smclab/plant/scenario.hpp"
 
 namespace smclab::control {
@@ -29,13 +28,9 @@ void ApplyPreset(const Preset& preset, core::Config* config);
 
 /// Registers controller.* keys.
 void RegisterControlParams(core::ParamRegistry* registry);
-/// Builds the controller a resolved configuration names. Throws ConfigError/InputError.
+/// MakeController(ControllerSpecFromConfig(config), scenario) (controller_spec.hpp). Throws
+/// ConfigError/InputError.
 std::unique_ptr<Controller> ControllerFromConfig(const core::Config& config,
                                                  const plant::Scenario& scenario);
-
-/// The genes a configured controller offers the tuner, with default bounds (erratum E3: the
-/// paper bounds Λ, φ of (16) in (0, 1); our default Λ bounds are wider, --bound narrows them).
-/// Per-joint gains give two genes each (Kv1, Kv2, ...).
-std::vector<core::GeneSpec> DeclareGenes(const core::Config& config);
 
 }  // namespace smclab::control

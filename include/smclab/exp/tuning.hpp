@@ -5,8 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "smclab/control/controller_spec.hpp"
 #include "smclab/core/config.hpp"
-#include "smclab/core/gene.hpp"
+#include "smclab/metrics/metrics.hpp"
+#include "smclab/sim/options.hpp"
 #include "smclab/tune/ga.hpp"
 #include "smclab/tune/refine.hpp"
 
@@ -39,16 +41,24 @@ struct Score {
 
 /// The objective the GA and NLopt minimise, bound to a configuration. Immutable after
 /// construction (validates everything then, and runs nothing), thread-safe.
+///
+/// Text is read once, at construction: the base controller spec, and one scenario with its
+/// simulation and metric options per training seed × profile. A candidate u is then typed all
+/// the way: each gene writes Decode(u_i) into a copy of the base spec (Gene::Write), and
+/// MakeController builds it on each prepared scenario. Assignments() is the same candidate as
+/// text, for the gains file; scoring the file read back gives the same cost (tested).
 class TuningProblem {
  public:
   /// Throws ConfigError/InputError/std::invalid_argument for a bad preset, key, gene or bound.
   explicit TuningProblem(TuneSpec spec);
 
-  const std::vector<core::GeneSpec>& genes() const { return genes_; }
+  const std::vector<control::Gene>& genes() const { return genes_; }
   const TuneSpec& spec() const { return spec_; }
   /// The base configuration (preset, files, sets) with no gene applied.
   const core::Config& base() const { return base_; }
 
+  /// The base spec with the genes at unit-space point u written in.
+  control::ControllerSpec SpecAt(const std::vector<double>& u) const;
   /// "--set" assignments that put the genes at unit-space point u into a configuration.
   std::vector<std::string> Assignments(const std::vector<double>& u) const;
   /// Unit-space point of the base configuration's own gains (clamped into the bounds).
@@ -70,9 +80,24 @@ class TuningProblem {
   std::string Fingerprint(const tune::GaOptions& ga) const;
 
  private:
+  /// One scenario to score on: a noise seed and a mass profile, built from text once.
+  struct Case {
+    std::uint64_t seed{0};
+    std::string profile;
+    plant::Scenario scenario;
+    sim::SimOptions sim;
+    metrics::MetricsOptions metrics;
+  };
+  Case BuildCase(std::uint64_t seed, const std::string& profile) const;
+  std::vector<Case> BuildCases(const std::vector<std::uint64_t>& seeds) const;
+  double CaseCost(const control::ControllerSpec& controller, const Case& c, bool* failed,
+                  std::string* status) const;
+
   TuneSpec spec_;
   core::Config base_;
-  std::vector<core::GeneSpec> genes_;
+  control::ControllerSpec base_spec_;
+  std::vector<control::Gene> genes_;
+  std::vector<Case> train_;  ///< Profiles × training seeds, profile-major.
 };
 
 /// The INI file `smclab simulate --config FILE` takes: the tuned controller.* values (17

@@ -1,0 +1,81 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "smclab/control/baselines.hpp"
+#include "smclab/control/controller.hpp"
+#include "smclab/control/nn_smc_controller.hpp"
+#include "smclab/core/config.hpp"
+#include "smclab/core/gene.hpp"
+#include "smclab/core/names.hpp"
+#include "smclab/plant/scenario.hpp"
+
+namespace smclab::control {
+
+/// The control laws smclab builds (controller.kind).
+enum class ControllerKind { kNnSmc, kPdGravity, kComputedTorque };
+inline constexpr core::NameTable<ControllerKind, 3> kControllerKindNames{
+    {{ControllerKind::kNnSmc, "nn-smc"},
+     {ControllerKind::kPdGravity, "pd-gravity"},
+     {ControllerKind::kComputedTorque, "computed-torque"}}};
+
+/// The RBF layout as configured: explicit centre levels (controller.centres) or `neurons` levels
+/// evenly on [−spread, spread]; one width for every neuron or one each (controller.widths).
+struct RbfSpec {
+  std::vector<double> levels;  ///< Empty: uniform levels from neurons and spread.
+  int neurons{7};
+  double spread{1.5};
+  double width{10.0};
+  std::vector<double> widths;  ///< Empty: `width` for every neuron.
+  /// Throws core::ConfigError naming controller.neurons / centres / widths.
+  RbfNetwork Build() const;
+};
+
+/// Everything that determines a controller, typed: what the text of a configuration says once
+/// it has been read (ControllerSpecFromConfig), and what the tuner writes its genes into
+/// (Gene::Write) without going back through text.
+struct ControllerSpec {
+  std::string name{"nn-smc"};  ///< The preset's name, reported in outputs.
+  ControllerKind kind{ControllerKind::kNnSmc};
+  NnSmcParams nn;  ///< kNnSmc.
+  RbfSpec rbf;     ///< kNnSmc.
+  PdParams pd;     ///< kPdGravity, kComputedTorque.
+};
+
+/// Text → typed: reads and range-checks every controller.* key. Throws ConfigError naming it.
+ControllerSpec ControllerSpecFromConfig(const core::Config& config);
+/// Typed → object: validates (ConfigError naming the key) and builds the controller.
+std::unique_ptr<Controller> MakeController(const ControllerSpec& spec,
+                                           const plant::Scenario& scenario);
+
+/// The field of ControllerSpec a gene sets.
+enum class GeneField {
+  kKv,
+  kB,
+  kLambda,
+  kLambdaBackstepping,
+  kPhi,
+  kFw,
+  kEps,
+  kWidth,
+  kSpread,
+  kKp,
+  kKd
+};
+
+/// A tunable parameter (scale, bounds, the key it is written as in a gains file) with the typed
+/// field it sets: Write(Decode(u), &spec) is what a candidate of the GA becomes.
+struct Gene : core::GeneSpec {
+  GeneField field{GeneField::kKv};
+  void Write(double x, ControllerSpec* spec) const;
+  double Read(const ControllerSpec& spec) const;
+};
+
+/// The genes a controller offers the tuner, with default bounds (erratum E3: the paper bounds
+/// Λ, φ of (16) in (0, 1); our default Λ bounds are wider, --bound narrows them). Per-joint
+/// gains give two genes each (Kv1, Kv2, ...).
+std::vector<Gene> DeclareGenes(const ControllerSpec& spec);
+
+}  // namespace smclab::control

@@ -1,0 +1,157 @@
+#include "smclab/control/controller_spec.hpp"
+
+#include "smclab/core/error.hpp"
+
+namespace smclab::control {
+
+using core::Range;
+
+RbfNetwork RbfSpec::Build() const {
+  const std::vector<double> w = widths.empty() ? std::vector<double>{width} : widths;
+  if (!levels.empty()) return RbfNetwork::FromLevels(levels, w);
+  if (neurons < 1 || neurons > kMaxNeurons) {
+    throw core::ConfigError("controller.neurons", std::to_string(neurons),
+                            "must be an integer in [1, " + std::to_string(kMaxNeurons) + "]");
+  }
+  return RbfNetwork::FromLevels(RbfNetwork::UniformLevels(neurons, spread), w);
+}
+
+ControllerSpec ControllerSpecFromConfig(const core::Config& c) {
+  ControllerSpec spec;
+  spec.kind =
+      core::ParseName(kControllerKindNames, "controller.kind", c.GetString("controller.kind"));
+  spec.name = c.GetString("controller.preset");
+  if (spec.name.empty()) spec.name = NameOf(kControllerKindNames, spec.kind);
+  if (spec.kind != ControllerKind::kNnSmc) {
+    spec.pd.Kp = c.GetVec2("controller.Kp", Range::Positive());
+    spec.pd.Kd = c.GetVec2("controller.Kd", Range::Positive());
+    return spec;
+  }
+  NnSmcParams& p = spec.nn;
+  p.surface.kind = ParseSurfaceKind("controller.surface", c.GetString("controller.surface"));
+  p.surface.Lambda = c.GetVec2("controller.Lambda", Range::Positive());
+  p.surface.lambda = c.GetVec2("controller.lambda", Range::NonNegative());
+  if (p.surface.kind == SurfaceKind::kLinear) {
+    p.surface.phi = c.GetVec2("controller.phi");
+  } else {
+    try {
+      p.surface.phi = c.GetVec2("controller.phi", Range::OpenUnit());
+    } catch (const core::ConfigError&) {
+      throw core::ConfigError(
+          "controller.phi", c.GetString("controller.phi"),
+          std::string("must be in (0, 1) for the ") + ToString(p.surface.kind) + " surface");
+    }
+  }
+  p.robust = core::ParseSwitchKind("controller.switching", c.GetString("controller.switching"));
+  p.eps = c.GetDouble("controller.eps", Range::Positive());
+  p.Kv = c.GetVec2("controller.Kv", Range::Positive());
+  p.b = c.GetVec2("controller.b", Range::NonNegative());
+  p.Fw = c.GetVec2("controller.Fw", Range::NonNegative());
+  p.leak = c.GetDouble("controller.leak", Range::NonNegative());
+  p.W0 = c.GetDouble("controller.W0");
+  RbfSpec& r = spec.rbf;
+  r.levels = c.GetList("controller.centres");
+  r.widths = c.GetList("controller.widths", Range::Positive());
+  r.width = c.GetDouble("controller.width", Range::Positive());
+  if (r.levels.empty()) {
+    r.neurons = c.GetInt("controller.neurons", 1, kMaxNeurons);
+    r.spread = c.GetDouble("controller.spread", Range::NonNegative());
+  }
+  return spec;
+}
+
+std::unique_ptr<Controller> MakeController(const ControllerSpec& spec,
+                                           const plant::Scenario& scenario) {
+  switch (spec.kind) {
+    case ControllerKind::kPdGravity:
+      return std::make_unique<PdGravityController>(spec.pd, scenario.arm);
+    case ControllerKind::kComputedTorque:
+      return std::make_unique<ComputedTorqueController>(spec.pd, scenario.arm);
+    case ControllerKind::kNnSmc:
+      break;
+  }
+  return std::make_unique<NnSmcController>(spec.name, spec.nn, spec.rbf.Build());
+}
+
+namespace {
+/// The double a gene's field names in a spec (one component of a per-joint gain); Spec is
+/// ControllerSpec or const ControllerSpec.
+template <typename Spec>
+auto* Slot(GeneField f, int component, Spec* s) {
+  const int j = component < 0 ? 0 : component;
+  switch (f) {
+    case GeneField::kKv:
+      return &s->nn.Kv[j];
+    case GeneField::kB:
+      return &s->nn.b[j];
+    case GeneField::kLambda:
+      return &s->nn.surface.Lambda[j];
+    case GeneField::kLambdaBackstepping:
+      return &s->nn.surface.lambda[j];
+    case GeneField::kPhi:
+      return &s->nn.surface.phi[j];
+    case GeneField::kFw:
+      return &s->nn.Fw[j];
+    case GeneField::kEps:
+      return &s->nn.eps;
+    case GeneField::kWidth:
+      return &s->rbf.width;
+    case GeneField::kSpread:
+      return &s->rbf.spread;
+    case GeneField::kKp:
+      return &s->pd.Kp[j];
+    case GeneField::kKd:
+      return &s->pd.Kd[j];
+  }
+  return &s->nn.Kv[j];  // not reached: every field is listed
+}
+}  // namespace
+
+void Gene::Write(double x, ControllerSpec* spec) const { *Slot(field, component, spec) = x; }
+
+double Gene::Read(const ControllerSpec& spec) const { return *Slot(field, component, &spec); }
+
+std::vector<Gene> DeclareGenes(const ControllerSpec& spec) {
+  std::vector<Gene> genes;
+  auto one = [&](const std::string& name, const std::string& key, int component, double lo,
+                 double hi, bool log, Range domain, GeneField field) {
+    Gene g;
+    static_cast<core::GeneSpec&>(g) = {name, key, component, lo, hi, log, domain};
+    g.field = field;
+    genes.push_back(g);
+  };
+  auto pair = [&](const std::string& base, const std::string& key, double lo, double hi, bool log,
+                  Range domain, GeneField field) {
+    for (int j = 0; j < 2; ++j)
+      one(base + std::to_string(j + 1), key, j, lo, hi, log, domain, field);
+  };
+  if (spec.kind != ControllerKind::kNnSmc) {
+    pair("Kp", "controller.Kp", 1.0, 2000.0, true, Range::Positive(), GeneField::kKp);
+    pair("Kd", "controller.Kd", 1.0, 500.0, true, Range::Positive(), GeneField::kKd);
+    return genes;
+  }
+  const SurfaceKind surface = spec.nn.surface.kind;
+  const core::SwitchKind sw = spec.nn.robust;
+  pair("Kv", "controller.Kv", 1.0, 500.0, true, Range::Positive(), GeneField::kKv);
+  if (sw != core::SwitchKind::kNone) {
+    pair("b", "controller.b", 0.0, 20.0, false, Range::NonNegative(), GeneField::kB);
+  }
+  pair("Lambda", "controller.Lambda", 0.1, 20.0, true, Range::Positive(), GeneField::kLambda);
+  if (surface == SurfaceKind::kBacksteppingLiteral || surface == SurfaceKind::kBacksteppingOdd) {
+    pair("lambda", "controller.lambda", 0.0, 20.0, false, Range::NonNegative(),
+         GeneField::kLambdaBackstepping);
+  }
+  if (surface != SurfaceKind::kLinear) {
+    pair("phi", "controller.phi", 0.05, 0.95, false, Range::OpenUnit(), GeneField::kPhi);
+  }
+  pair("Fw", "controller.Fw", 1.0, 1000.0, true, Range::NonNegative(), GeneField::kFw);
+  if (sw == core::SwitchKind::kSat || sw == core::SwitchKind::kTanh ||
+      sw == core::SwitchKind::kSigmoid) {
+    one("eps", "controller.eps", -1, 1e-3, 1.0, true, Range::Positive(), GeneField::kEps);
+  }
+  one("width", "controller.width", -1, 0.5, 50.0, true, Range::Positive(), GeneField::kWidth);
+  one("spread", "controller.spread", -1, 0.0, 3.0, false, Range::NonNegative(), GeneField::kSpread);
+  return genes;
+}
+
+}  // namespace smclab::control
