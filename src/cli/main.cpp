@@ -122,7 +122,7 @@ int Simulate(int argc, char** argv) {
   const auto& sum = result.sim.summary;
   if (!vm.count("quiet") || !sum.ok) {
     std::printf("controller %s: %s (t_end = %.6g s, wall %.1f ms)\n",
-                setup.controller->name().c_str(), sum.status.c_str(), sum.t_end, wall * 1e3);
+                setup.controller->name().c_str(), sim::ToString(sum.status), sum.t_end, wall * 1e3);
     if (!sum.ok) std::printf("  reason: %s\n", sum.message.c_str());
     if (result.has_metrics) {
       const auto& m = result.metrics;

@@ -174,7 +174,7 @@ BenchRun RunBenchTask(const BenchTask& t) {
   const RunResult r = Execute(setup);
   BenchRun b = RunOf(t);
   b.ok = r.sim.summary.ok && r.has_metrics;
-  b.status = r.sim.summary.status;
+  b.status = sim::ToString(r.sim.summary.status);
   const sim::SolverStats& st = r.sim.summary.stats;
   b.steps = st.steps;
   b.rhs = st.rhs_evals + st.jac_rhs_evals;
@@ -271,14 +271,12 @@ namespace {
 // A run as a fixed record of doubles, so that ranks can exchange them (tune::Cluster). Every
 // field is a double or an integer below 2^53, so the round trip is exact: one process and K
 // ranks give the same bytes.
-const std::vector<std::string> kStatuses = {
-    "ok", "cvode-failure", "solver-failure", "non-finite", "blow-up", "zeno", "event-budget"};
 constexpr int kRecord = 21;
 
 void Pack(const BenchRun& b, double* r) {
-  const auto st = std::find(kStatuses.begin(), kStatuses.end(), b.status);
+  const auto st = core::FindName(sim::kRunStatusNames, b.status);
   r[0] = b.ok ? 1.0 : 0.0;
-  r[1] = st == kStatuses.end() ? -1.0 : static_cast<double>(st - kStatuses.begin());
+  r[1] = st ? static_cast<double>(*st) : -1.0;
   int k = 2;
   for (const double* v : {b.rms, b.rms_window, b.tv, b.hf, b.flips, b.settle, b.peak}) {
     r[k++] = v[0];
@@ -293,7 +291,7 @@ void Pack(const BenchRun& b, double* r) {
 BenchRun Unpack(const BenchTask& t, const double* r) {
   BenchRun b = RunOf(t);
   b.ok = r[0] != 0.0;
-  b.status = r[1] < 0 ? "other" : kStatuses[static_cast<std::size_t>(r[1])];
+  b.status = r[1] < 0 ? "other" : sim::ToString(static_cast<sim::RunStatus>(r[1]));
   int k = 2;
   for (double* v : {b.rms, b.rms_window, b.tv, b.hf, b.flips, b.settle, b.peak}) {
     v[0] = r[k++];

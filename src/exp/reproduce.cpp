@@ -344,18 +344,19 @@ std::string Reproduce(const ReproduceOptions& opt) {
     const RowSpec& r = rows[i];
     const RowResult& o = res[i];
     const auto& m = o.m;
-    csv +=
-        r.name + "," + r.what + "," + (r.gains.empty() ? "hand" : r.gains) + "," + g17(r.paper1) +
-        "," + g17(r.paper2) + "," + g17(m.joint[0].rms) + "," + g17(m.joint[1].rms) + "," +
-        g17(m.joint[0].rms / r.paper1) + "," + g17(m.joint[1].rms / r.paper2) + "," +
-        g17(m.joint[0].rms_window) + "," + g17(m.joint[1].rms_window) + "," +
-        g17(m.joint[0].tv_per_s) + "," + g17(m.joint[1].tv_per_s) + "," + g17(m.joint[0].hf_ratio) +
-        "," + g17(m.joint[1].hf_ratio) + "," + g17(m.joint[0].switch_rate) + "," +
-        g17(m.joint[1].switch_rate) + "," + g17(m.effort) + "," + g17(m.joint[0].peak_tau) + "," +
-        g17(m.joint[1].peak_tau) + "," + g17(m.joint[0].settling_time) + "," +
-        g17(m.joint[1].settling_time) + "," + g17(o.reach) + "," +
-        std::to_string(o.summary.stats.events) + "," + std::to_string(o.summary.stats.steps) + "," +
-        o.summary.status + "," + std::to_string(S) + "," + std::to_string(o.robust_failures);
+    csv += r.name + "," + r.what + "," + (r.gains.empty() ? "hand" : r.gains) + "," +
+           g17(r.paper1) + "," + g17(r.paper2) + "," + g17(m.joint[0].rms) + "," +
+           g17(m.joint[1].rms) + "," + g17(m.joint[0].rms / r.paper1) + "," +
+           g17(m.joint[1].rms / r.paper2) + "," + g17(m.joint[0].rms_window) + "," +
+           g17(m.joint[1].rms_window) + "," + g17(m.joint[0].tv_per_s) + "," +
+           g17(m.joint[1].tv_per_s) + "," + g17(m.joint[0].hf_ratio) + "," +
+           g17(m.joint[1].hf_ratio) + "," + g17(m.joint[0].switch_rate) + "," +
+           g17(m.joint[1].switch_rate) + "," + g17(m.effort) + "," + g17(m.joint[0].peak_tau) +
+           "," + g17(m.joint[1].peak_tau) + "," + g17(m.joint[0].settling_time) + "," +
+           g17(m.joint[1].settling_time) + "," + g17(o.reach) + "," +
+           std::to_string(o.summary.stats.events) + "," + std::to_string(o.summary.stats.steps) +
+           "," + sim::ToString(o.summary.status) + "," + std::to_string(S) + "," +
+           std::to_string(o.robust_failures);
     for (const char* k : {"rms1", "rms2", "tv1", "tv2", "hf1", "hf2", "sw1", "sw2", "effort"}) {
       const auto it = o.robust.find(k);
       csv += "," + (it == o.robust.end() ? std::string() : g17(it->second.first)) + "," +
@@ -500,7 +501,7 @@ std::string Reproduce(const ReproduceOptions& opt) {
            (rows[i].gains.empty() ? std::string("hand (smclab list)") : "`" + rows[i].gains + "`") +
            " | " + rows[i].what + " | " + std::to_string(st.steps) + ", " +
            std::to_string(st.rhs_evals + st.jac_rhs_evals) + ", " + std::to_string(st.events) +
-           ", " + res[i].summary.status + " |\n";
+           ", " + std::string(sim::ToString(res[i].summary.status)) + " |\n";
   }
   rep += "\nWhere the tuned gains came from (from each file's header):\n\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {

@@ -58,7 +58,7 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
   const sim::IntegrationSummary& s = result.sim.summary;
   ordered_json j;
   j["smclab"] = "simulate";
-  j["status"] = s.status;
+  j["status"] = sim::ToString(s.status);
   j["ok"] = s.ok;
   j["message"] = s.message;
   j["t_end"] = s.t_end;
@@ -95,30 +95,13 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
     j["metrics"] = nullptr;
   }
   const sim::SolverStats& st = s.stats;
-  j["solver"] = {{"method", sim::ToString(setup.sim.solver.method)},
-                 {"mode", sim::ToString(setup.sim.mode)},
-                 {"steps", st.steps},
-                 {"rhs_evals", st.rhs_evals},
-                 {"jac_rhs_evals", st.jac_rhs_evals},
-                 {"jac_evals", st.jac_evals},
-                 {"lin_setups", st.lin_setups},
-                 {"err_test_fails", st.err_test_fails},
-                 {"nonlin_iters", st.nonlin_iters},
-                 {"nonlin_conv_fails", st.nonlin_conv_fails},
-                 {"root_evals", st.root_evals},
-                 {"restarts", st.restarts},
-                 {"events", st.events},
-                 {"events_robust", st.events_robust},
-                 {"events_coulomb", st.events_coulomb},
-                 {"method_switches", st.method_switches},
-                 {"stiffness_rhs_evals", st.stiffness_rhs_evals},
-                 {"t_explicit", st.t_explicit},
-                 {"t_stiff", st.t_stiff},
-                 {"switch_mode", sim::ToString(setup.sim.guard.mode)},
-                 {"t_sliding1", st.t_sliding1},
-                 {"t_sliding2", st.t_sliding2},
-                 {"t_sliding_both", st.t_sliding_both},
-                 {"last_flag", s.flag}};
+  ordered_json solver = {{"method", sim::ToString(setup.sim.solver.method)},
+                         {"mode", sim::ToString(setup.sim.mode)},
+                         {"switch_mode", sim::ToString(setup.sim.guard.mode)}};
+  for (const auto& [name, field] : sim::kSolverCounters) solver[name] = st.*field;
+  for (const auto& [name, field] : sim::kSolverTimes) solver[name] = st.*field;
+  solver["last_flag"] = s.flag;
+  j["solver"] = solver;
   ordered_json cfg = ordered_json::object();
   for (const auto& [k, v] : config.values()) {
     cfg[k] = {{"value", v}, {"origin", config.Origin(k)}};

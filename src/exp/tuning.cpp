@@ -160,7 +160,7 @@ double TuningProblem::CaseCost(const control::ControllerSpec& controller_spec, c
   }
   if (!scored) {
     *failed = true;
-    if (status) *status = summary.status;
+    if (status) *status = sim::ToString(summary.status);
     // Graded so that the GA still sees which failures got further.
     return spec_.penalty * (1.0 + (T - summary.t_end) / T);
   }

@@ -167,7 +167,7 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
         row.tol = tol;
         const sim::IntegrationSummary& s = run.result.summary;
         row.ok = s.ok;
-        row.status = s.status;
+        row.status = sim::ToString(s.status);
         row.err_q = s.ok ? MaxJointError(run.result.trajectory, ref.result.trajectory) : kInf;
         row.err_rms =
             s.ok ? (RmsOf(setup, run.result.trajectory) - rms_ref).cwiseAbs().maxCoeff() : kInf;
@@ -178,7 +178,7 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
         if (spec.progress) {
           spec.progress(c + " " + m + (fixed ? " h=" : " rtol=") + G(tol) + ": err " +
                         E(row.err_q) + " rad, " + E(row.time_ms) + " ms" +
-                        (s.ok ? "" : " (" + s.status + ")"));
+                        (s.ok ? "" : " (" + std::string(sim::ToString(s.status)) + ")"));
         }
         out.rows.push_back(row);
       }

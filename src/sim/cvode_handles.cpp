@@ -79,30 +79,6 @@ void CheckCvodeFlag(int flag, const char* call) {
   if (flag < 0) throw std::runtime_error(std::string(call) + " failed: " + CvodeFlagName(flag));
 }
 
-SolverStats& SolverStats::operator+=(const SolverStats& o) {
-  steps += o.steps;
-  rhs_evals += o.rhs_evals;
-  jac_rhs_evals += o.jac_rhs_evals;
-  jac_evals += o.jac_evals;
-  lin_setups += o.lin_setups;
-  err_test_fails += o.err_test_fails;
-  nonlin_iters += o.nonlin_iters;
-  nonlin_conv_fails += o.nonlin_conv_fails;
-  root_evals += o.root_evals;
-  restarts += o.restarts;
-  events += o.events;
-  events_robust += o.events_robust;
-  events_coulomb += o.events_coulomb;
-  method_switches += o.method_switches;
-  stiffness_rhs_evals += o.stiffness_rhs_evals;
-  t_explicit += o.t_explicit;
-  t_stiff += o.t_stiff;
-  t_sliding1 += o.t_sliding1;
-  t_sliding2 += o.t_sliding2;
-  t_sliding_both += o.t_sliding_both;
-  return *this;
-}
-
 SunContext::SunContext() {
   if (SUNContext_Create(nullptr, &ctx_) != 0 || ctx_ == nullptr) {
     throw std::runtime_error("SUNContext_Create failed");

@@ -104,7 +104,7 @@ class Runner final : public OdeSystem {
       if (res == AdvanceResult::kFailure) {
         const IntegratorFailure& f = solver_->failure();
         sum.flag = f.flag;
-        sum.status = opt_.solver.is_cvode() ? "cvode-failure" : "solver-failure";
+        sum.status = opt_.solver.is_cvode() ? RunStatus::kCvodeFailure : RunStatus::kSolverFailure;
         sum.message = f.head + At(t) + ": " + f.detail;
         if (bad_rhs_index_ >= 0) {
           sum.message += " (the right-hand side was first not finite" + At(bad_rhs_t_) +
@@ -125,9 +125,9 @@ class Runner final : public OdeSystem {
     solver_->Collect(&stats_);
     sum.stats = stats_;
     sum.t_end = t;
-    if (sum.status.empty()) {
+    if (sum.status == RunStatus::kNotRun) {
       sum.ok = true;
-      sum.status = "ok";
+      sum.status = RunStatus::kOk;
     }
     return result;
   }
@@ -201,12 +201,12 @@ class Runner final : public OdeSystem {
     const double* z = z_.data();
     for (int i = 0; i < n_; ++i) {
       if (!std::isfinite(z[i])) {
-        sum->status = "non-finite";
+        sum->status = RunStatus::kNonFinite;
         sum->message = "state " + std::to_string(i) + " is not finite" + At(t);
         return false;
       }
       if (std::abs(z[i]) > opt_.blowup) {
-        sum->status = "blow-up";
+        sum->status = RunStatus::kBlowUp;
         std::ostringstream os;
         os << "state " << i << " = " << z[i] << " beyond sim.blowup = " << opt_.blowup << At(t);
         sum->message = os.str();
@@ -228,7 +228,7 @@ class Runner final : public OdeSystem {
     }
     if (t - last_event_t_ <= kZenoTol * std::max(1.0, std::abs(t))) {
       if (++zeno_run_ > kZenoCount) {
-        sum->status = "zeno";
+        sum->status = RunStatus::kZeno;
         sum->message = "Zeno: " + std::to_string(zeno_run_) +
                        " sign flips with no progress in time" + At(t) +
                        " (set switch.hysteresis > 0 or switch.dwell > 0)";
@@ -246,7 +246,7 @@ class Runner final : public OdeSystem {
       event_ring_[k] = t;
       if (stats_.events > static_cast<long>(event_ring_.size()) &&
           t - oldest <= opt_.guard.zeno_window) {
-        sum->status = "zeno";
+        sum->status = RunStatus::kZeno;
         std::ostringstream os;
         os << "Zeno: more than switch.zeno_events = " << opt_.guard.zeno_events
            << " sign flips within switch.zeno_window = " << opt_.guard.zeno_window << " s" << At(t)
@@ -256,7 +256,7 @@ class Runner final : public OdeSystem {
       }
     }
     if (opt_.guard.max_events > 0 && stats_.events > opt_.guard.max_events) {
-      sum->status = "event-budget";
+      sum->status = RunStatus::kEventBudget;
       sum->message = "more than switch.max_events = " + std::to_string(opt_.guard.max_events) +
                      " sign flips" + At(t) + " (chattering; widen switch.hysteresis or dwell)";
       return false;

@@ -204,13 +204,13 @@ TEST(Filippov, AnAccumulationPointFailsAsZenoBeforeTheEventBudget) {
     return Simulate(s.scenario, *s.controller, s.sim);
   };
   const SimulationResult r = run({});
-  EXPECT_EQ(r.summary.status, "zeno") << r.summary.message;
+  EXPECT_EQ(r.summary.status, sim::RunStatus::kZeno) << r.summary.message;
   EXPECT_NE(r.summary.message.find("switch.zeno_events = 1000"), std::string::npos);
   EXPECT_LT(r.summary.stats.events, 3000);
   EXPECT_LT(r.summary.t_end, 0.05);
   // Off, the same run goes on flipping until the (here lowered) event budget ends it.
   const SimulationResult off = run({"switch.zeno_events=0", "switch.max_events=5000"});
-  EXPECT_EQ(off.summary.status, "event-budget") << off.summary.message;
+  EXPECT_EQ(off.summary.status, sim::RunStatus::kEventBudget) << off.summary.message;
   // A tighter window lets the same crowd through for longer.
   const SimulationResult narrow = run({"switch.zeno_window=1e-4", "switch.max_events=20000"});
   EXPECT_GT(narrow.summary.stats.events, r.summary.stats.events);

@@ -223,7 +223,7 @@ TEST(Simulate, BlowUpIsReportedNotThrown) {
   const exp::RunSetup setup = MakeSetup("nnbsmc", {"sim.blowup=1.0"});
   const SimulationResult r = Simulate(setup.scenario, *setup.controller, setup.sim);
   EXPECT_FALSE(r.summary.ok);
-  EXPECT_EQ(r.summary.status, "blow-up");
+  EXPECT_EQ(r.summary.status, sim::RunStatus::kBlowUp);
   EXPECT_LT(r.summary.t_end, 20.0);
   EXPECT_NE(r.summary.message.find("at t = "), std::string::npos);
   EXPECT_LT(r.trajectory.size(), 20001u);
@@ -234,7 +234,7 @@ TEST(Simulate, CvodeFailureIsReported) {
       MakeSetup("nnbsmc", {"solver.method=bdf", "solver.max_steps=1", "sim.dt_out=0.5"});
   const SimulationResult r = Simulate(setup.scenario, *setup.controller, setup.sim);
   EXPECT_FALSE(r.summary.ok);
-  EXPECT_EQ(r.summary.status, "cvode-failure");
+  EXPECT_EQ(r.summary.status, sim::RunStatus::kCvodeFailure);
   EXPECT_NE(r.summary.message.find("CV_TOO_MUCH_WORK"), std::string::npos) << r.summary.message;
 }
 
@@ -244,7 +244,7 @@ TEST(Simulate, ArkodeFailureIsReported) {
         MakeSetup("nnbsmc", {"solver.method=" + m, "solver.max_steps=1", "sim.dt_out=0.5"});
     const SimulationResult r = Simulate(setup.scenario, *setup.controller, setup.sim);
     EXPECT_FALSE(r.summary.ok);
-    EXPECT_EQ(r.summary.status, "solver-failure");
+    EXPECT_EQ(r.summary.status, sim::RunStatus::kSolverFailure);
     EXPECT_NE(r.summary.message.find("ARK_TOO_MUCH_WORK"), std::string::npos) << r.summary.message;
   }
 }
@@ -254,8 +254,9 @@ TEST(Simulate, UnguardedIdealSlidingEndsWithAReason) {
                                                     "switch.dwell=0", "switch.max_events=3000"});
   const SimulationResult r = Simulate(setup.scenario, *setup.controller, setup.sim);
   EXPECT_FALSE(r.summary.ok);
-  EXPECT_TRUE(r.summary.status == "zeno" || r.summary.status == "event-budget")
-      << r.summary.status << ": " << r.summary.message;
+  EXPECT_TRUE(r.summary.status == sim::RunStatus::kZeno ||
+              r.summary.status == sim::RunStatus::kEventBudget)
+      << sim::ToString(r.summary.status) << ": " << r.summary.message;
 }
 
 TEST(Simulate, DwellBoundsTheSwitchingRate) {

@@ -10,37 +10,13 @@
 #include <string>
 
 #include "smclab/sim/options.hpp"
+#include "smclab/sim/solver_stats.hpp"
 
 namespace smclab::sim {
 
 /// Throws std::runtime_error("<call> failed: <CVODE flag name>") when flag < 0. For setup calls;
 /// the outcome of CVode() itself is data (IntegrationSummary), never an exception.
 void CheckCvodeFlag(int flag, const char* call);
-
-/// Counters of one CVODE run, summed over every re-initialisation.
-struct SolverStats {
-  long steps{0};                ///< Internal steps.
-  long rhs_evals{0};            ///< RHS evaluations by the integrator.
-  long jac_rhs_evals{0};        ///< RHS evaluations for difference-quotient Jacobians.
-  long jac_evals{0};            ///< Jacobian evaluations.
-  long lin_setups{0};           ///< Linear-solver setups (LU factorisations).
-  long err_test_fails{0};       ///< Local error test failures.
-  long nonlin_iters{0};         ///< Nonlinear (Newton / fixed-point) iterations.
-  long nonlin_conv_fails{0};    ///< Nonlinear convergence failures.
-  long root_evals{0};           ///< Root-function evaluations.
-  long restarts{0};             ///< Re-initialisations (at events, breakpoints and samples).
-  long events{0};               ///< Located sign flips (all switches).
-  long events_robust{0};        ///< ... of sgn(s) in the robust term.
-  long events_coulomb{0};       ///< ... of sgn(q̇) in Coulomb friction.
-  long method_switches{0};      ///< solver.method=auto: switches between explicit and BDF.
-  long stiffness_rhs_evals{0};  ///< ... RHS evaluations of its stiffness estimates (in rhs_evals).
-  double t_explicit{0.0};       ///< ... simulated time integrated by the explicit method [s].
-  double t_stiff{0.0};          ///< ... simulated time integrated by BDF [s].
-  double t_sliding1{0.0};       ///< switch.mode=filippov: time sliding on s_1 = 0 [s].
-  double t_sliding2{0.0};       ///< ... on s_2 = 0 [s].
-  double t_sliding_both{0.0};   ///< ... on both at once [s].
-  SolverStats& operator+=(const SolverStats& o);
-};
 
 /// SUNContext, owned.
 class SunContext {

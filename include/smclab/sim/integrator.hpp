@@ -4,8 +4,8 @@
 #include <memory>
 #include <string>
 
-#include "smclab/sim/cvode_handles.hpp"
 #include "smclab/sim/options.hpp"
+#include "smclab/sim/solver_stats.hpp"
 
 namespace smclab::sim {
 

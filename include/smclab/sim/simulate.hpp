@@ -3,18 +3,40 @@
 #include <string>
 
 #include "smclab/control/controller.hpp"
+#include "smclab/core/names.hpp"
 #include "smclab/plant/scenario.hpp"
-#include "smclab/sim/cvode_handles.hpp"
 #include "smclab/sim/options.hpp"
+#include "smclab/sim/solver_stats.hpp"
 #include "smclab/sim/trajectory.hpp"
 
 namespace smclab::sim {
 
+/// How a run ended (after Ceres' TerminationType); the summary's message says why it failed.
+enum class RunStatus {
+  kNotRun,         ///< Default-constructed: no run behind it.
+  kOk,             ///< Reached sim.T.
+  kCvodeFailure,   ///< CVODE gave up (flag in IntegrationSummary::flag).
+  kSolverFailure,  ///< Another integrator gave up (step budget, step size underflow).
+  kNonFinite,      ///< A state became NaN or infinite.
+  kBlowUp,         ///< A state left ±sim.blowup.
+  kZeno,           ///< Switchings accumulate (switch.zeno_events) or make no progress.
+  kEventBudget,    ///< More than switch.max_events events.
+};
+inline constexpr core::NameTable<RunStatus, 8> kRunStatusNames{
+    {{RunStatus::kNotRun, "not-run"},
+     {RunStatus::kOk, "ok"},
+     {RunStatus::kCvodeFailure, "cvode-failure"},
+     {RunStatus::kSolverFailure, "solver-failure"},
+     {RunStatus::kNonFinite, "non-finite"},
+     {RunStatus::kBlowUp, "blow-up"},
+     {RunStatus::kZeno, "zeno"},
+     {RunStatus::kEventBudget, "event-budget"}}};
+inline const char* ToString(RunStatus s) { return core::NameOf(kRunStatusNames, s); }
+
 /// How a run ended. A failed run is a result, not an exception: the tuner scores it.
 struct IntegrationSummary {
-  bool ok{false};
-  /// "ok", "cvode-failure", "non-finite", "blow-up", "zeno", "event-budget".
-  std::string status;
+  bool ok{false};  ///< status == RunStatus::kOk.
+  RunStatus status{RunStatus::kNotRun};
   int flag{0};          ///< The integrator's failure flag (CVODE's, when it failed); 0 when ok.
   std::string message;  ///< Why it failed, with the time; empty when ok.
   double t_end{0.0};    ///< Time reached [s].
