@@ -1,6 +1,7 @@
 #include "smclab/control/nn_smc_controller.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "smclab/core/error.hpp"
@@ -86,6 +87,17 @@ Vec2 NnSmcController::DoCalcReferenceAcceleration(const ControlInput& in) const 
   const Vec2 e = in.ref.q - in.q;
   const Vec2 edot = in.ref.qd - in.qdot;
   return in.ref.qdd + surface_.ShiftSlope(e, kReferenceAccelerationDeltaE).cwiseProduct(edot);
+}
+
+Vec2 NnSmcController::DoCalcStateNorm(std::span<const double> x) const {
+  const int n = rbf_.size();
+  Vec2 norm;
+  for (int j = 0; j < 2; ++j) {
+    double acc = 0.0;
+    for (int i = 0; i < n; ++i) acc += x[j * n + i] * x[j * n + i];  // column j of Ŵ
+    norm[j] = std::sqrt(acc);
+  }
+  return norm;
 }
 
 void NnSmcController::DoSetInitialStates(std::span<double> x) const {

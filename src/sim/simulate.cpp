@@ -447,14 +447,8 @@ class Runner final : public OdeSystem {
     traj->s.push_back(smp.control.s);
     traj->tau_d.push_back(smp.tau_d);
     traj->m.push_back(smp.masses);
-    const int nw = (n_ - 4) / 2;
-    Vec2 w = Vec2::Zero();
-    for (int j = 0; j < 2 && nw > 0; ++j) {
-      double acc = 0.0;
-      for (int i = 0; i < nw; ++i) acc += z[4 + j * nw + i] * z[4 + j * nw + i];
-      w[j] = std::sqrt(acc);
-    }
-    traj->w_norm.push_back(w);
+    traj->w_norm.push_back(loop_.controller().CalcStateNorm(
+        {z + 4, static_cast<std::size_t>(loop_.controller().num_states())}));
   }
 
   const ClosedLoop& loop_;

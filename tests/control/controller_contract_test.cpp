@@ -53,6 +53,22 @@ TEST_P(ControllerContract, FiniteOutputsOverRandomStatesIncludingZeroError) {
   }
 }
 
+// The state norm is the controller's own: ‖Ŵ(:, j)‖ of the column-major n×2 weights for the RBF
+// laws (a layout only the controller knows), zero for a law without states.
+TEST_P(ControllerContract, StateNormIsPerJointColumnNorm) {
+  const Controller& c = *setup_.controller;
+  std::vector<double> x(c.num_states());
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = (i < x.size() / 2 ? 1.0 : -2.0) * (i + 1);
+  const Vec2 norm = c.CalcStateNorm(x);
+  const std::size_t n = x.size() / 2;
+  for (int j = 0; j < 2; ++j) {
+    double acc = 0.0;
+    for (std::size_t i = 0; i < n; ++i) acc += x[j * n + i] * x[j * n + i];
+    EXPECT_DOUBLE_EQ(norm[j], std::sqrt(acc)) << "joint " << j + 1;
+  }
+  if (c.num_states() > 0) EXPECT_LT(norm[0], norm[1]);
+}
+
 TEST_P(ControllerContract, InitialStatesAreTheConfiguredOnes) {
   const Controller& c = *setup_.controller;
   std::vector<double> x(c.num_states(), 5.0);

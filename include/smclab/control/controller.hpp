@@ -51,6 +51,9 @@ class Controller {
   Vec2 CalcSurface(const ControlInput& in) const { return DoCalcSurface(in); }
   /// x(0).
   void SetInitialStates(std::span<double> x) const;
+  /// A per-joint size of the internal states, for the trajectory's w_norm columns: ‖Ŵ(:, j)‖
+  /// for the RBF controllers, zero for a law without states.
+  Vec2 CalcStateNorm(std::span<const double> x) const { return DoCalcStateNorm(x); }
 
   /// b of the robust term: τ depends on ControlInput::robust_sign u affinely, τ(u) = τ(0) + b ⊙ u
   /// (zero for a law without one). The simulator's Filippov sliding (DESIGN §3) relies on it.
@@ -73,6 +76,7 @@ class Controller {
   virtual Vec2 DoCalcSurface(const ControlInput& in) const = 0;
   virtual void DoSetInitialStates(std::span<double> x) const;
   virtual Vec2 DoRobustGain() const { return Vec2::Zero(); }
+  virtual Vec2 DoCalcStateNorm(std::span<const double>) const { return Vec2::Zero(); }
   virtual Vec2 DoCalcReferenceAcceleration(const ControlInput& in) const { return in.ref.qdd; }
 
   std::string name_;

@@ -42,6 +42,7 @@ class NnSmcController final : public Controller {
   Vec2 DoCalcSurface(const ControlInput& in) const override;
   void DoSetInitialStates(std::span<double> x) const override;
   Vec2 DoRobustGain() const override { return params_.b; }
+  Vec2 DoCalcStateNorm(std::span<const double> x) const override;
   Vec2 DoCalcReferenceAcceleration(const ControlInput& in) const override;
 
   NnSmcParams params_;
