@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "list_args.hpp"
+#include "progress_printer.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/exp/bench.hpp"
 #include "smclab/tune/cluster.hpp"
@@ -58,12 +59,14 @@ int BenchCommand(int argc, char** argv) {
     if (!configs.empty()) spec.only = SplitList("--configs", configs);
     spec.profiles = SplitList("--profiles", profiles);
     spec.switching = SplitList("--switching", switching);
-    if (!quiet) spec.progress = [](const std::string& s) { std::cout << s << std::endl; };
+    ProgressPrinter printer;
+    if (!quiet && tune::Cluster::Get().root()) spec.progress = printer.Callback();
     // Every bad input is reported here, before anything is written.
     const std::vector<exp::BenchTask> tasks = exp::PlanBench(spec);
     core::PrepareOutputDir(out);
     const exp::BenchResult r = exp::RunBench(spec, tasks);
     if (tune::Cluster::Get().root()) exp::WriteBench(spec, r, out, vm.count("no-plots") == 0);
+    printer.Finish();
     if (!quiet) {
       std::cout << "\n"
                 << exp::BenchMarkdown(spec, r) << "\nwrote " << out

@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "list_args.hpp"
+#include "progress_printer.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/exp/tuning.hpp"
@@ -206,13 +207,16 @@ int TuneCommand(int argc, char** argv) {
   }
   run.ga = ga;
   run.resume = vm.count("resume") != 0;
-  run.progress = vm.count("quiet") == 0;
+  const bool quiet = vm.count("quiet") != 0;
+  ProgressPrinter printer;
+  if (!quiet && tune::Cluster::Get().root()) run.progress = printer.Callback();
   run.stop = &g_stop;
   run.command_line = "smclab tune";
   for (int i = 1; i < argc; ++i) run.command_line += std::string(" ") + argv[i];
   exp::TuneOutcome o;
   try {
     o = exp::RunTuning(*problem, run);
+    printer.Finish();
     std::signal(SIGTERM, SIG_DFL);  // the files are written: nothing left to explain
   } catch (const std::invalid_argument& e) {
     return fail(e.what());
@@ -229,7 +233,8 @@ int TuneCommand(int argc, char** argv) {
                  "nothing written\n");
     return kExitInterrupted;
   }
-  if (run.progress || o.interrupted) {
+  printer.Finish();
+  if (!quiet || o.interrupted) {
     std::printf("%s: GA best %.6g after %d generations, %s -> %.6g (%ld evaluations)\n",
                 o.interrupted ? "interrupted" : "tuned", o.state.best_cost, o.state.generation + 1,
                 tune::ToString(run.refine), o.refine.cost, o.refine.evaluations);

@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "list_args.hpp"
+#include "progress_printer.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/exp/workprec.hpp"
@@ -51,11 +52,13 @@ int WorkPrecCommand(int argc, char** argv) {
     if (!(spec.ref_rtol > 0.0 && spec.ref_rtol < 1e-6)) {
       throw core::ConfigError("--ref-rtol", std::to_string(spec.ref_rtol), "must be in (0, 1e-6)");
     }
-    if (!quiet) spec.progress = [](const std::string& s) { std::cout << s << std::endl; };
+    ProgressPrinter printer;
+    if (!quiet) spec.progress = printer.Callback();
     exp::ValidateWorkPrecision(spec);  // every bad input is reported before anything is written
     core::PrepareOutputDir(out);
     const exp::WorkPrecResult r = exp::RunWorkPrecision(spec);
     exp::WriteWorkPrecision(spec, r, out, vm.count("no-plots") == 0);
+    printer.Finish();
     if (!quiet) {
       std::cout << "\n"
                 << exp::WorkPrecisionMarkdown(spec, r) << "wrote " << out

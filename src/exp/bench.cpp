@@ -310,14 +310,23 @@ BenchResult RunBench(const BenchSpec& spec) { return RunBench(spec, PlanBench(sp
 
 BenchResult RunBench(const BenchSpec& spec, const std::vector<BenchTask>& tasks) {
   const tune::Cluster& cluster = tune::Cluster::Get();
-  if (spec.progress) {
-    spec.progress(std::to_string(tasks.size()) + " runs on " + std::to_string(cluster.size()) +
-                  " rank(s) x " + std::to_string(spec.threads) + " thread(s)");
-  }
+  const double total = static_cast<double>(tasks.size());
+  const std::string where = "on " + std::to_string(cluster.size()) + " rank(s) x " +
+                            std::to_string(spec.threads) + " thread(s)";
+  if (spec.progress) spec.progress({"run", 0.0, total, where});
+  std::atomic<long> done{0};  // this rank's: under MPI each rank counts what it ran
   std::vector<double> all;
   cluster.MapAll(
       static_cast<int>(tasks.size()), kRecord, spec.threads,
-      [&](int i, double* rec) { Pack(RunBenchTask(tasks[static_cast<std::size_t>(i)]), rec); },
+      [&](int i, double* rec) {
+        const BenchTask& t = tasks[static_cast<std::size_t>(i)];
+        Pack(RunBenchTask(t), rec);
+        if (spec.progress) {
+          spec.progress(
+              {"run", static_cast<double>(++done), total,
+               t.config + " " + t.switching + " " + t.profile + " seed " + std::to_string(t.seed)});
+        }
+      },
       &all, nullptr);
   std::vector<BenchRun> runs;
   runs.reserve(tasks.size());

@@ -351,8 +351,6 @@ std::string HistoryJson(const tune::GaState& s, const std::string& extra_json) {
 
 }  // namespace smclab::exp
 
-#include <unistd.h>
-
 #include <chrono>
 #include <filesystem>
 
@@ -387,10 +385,8 @@ TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
   if (opt.resume) resume = ReadCheckpoint(o.checkpoint_path, fingerprint);
   const TuneSpec& spec = problem.spec();
 
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
   const auto t0 = std::chrono::steady_clock::now();
   const long evals_before = resume ? resume->evaluations : 0;
-  const int first_gen = resume ? resume->generation + 1 : 0;
   const tune::Cluster& cluster = tune::Cluster::Get();
   tune::GaCallbacks cb;
   cb.stop = opt.stop;
@@ -426,18 +422,16 @@ TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
     if (!opt.progress) return;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double rate = el > 0 ? (s.evaluations - evals_before) / el : 0.0;
-    const int left = opt.ga.generations - 1 - s.generation;
-    const double per_gen = el / std::max(1, s.generation + 1 - first_gen);
-    std::fprintf(stderr, "%sgeneration %d/%d  best %.6g  failures %d  %.1f eval/s  ETA %.0f s%s",
-                 tty ? "\r" : "", s.generation + 1, opt.ga.generations, s.best_cost,
-                 s.history.back().failures, rate, left * per_gen, tty ? "   " : "\n");
-    std::fflush(stderr);
+    char detail[128];
+    std::snprintf(detail, sizeof detail, "best %.6g  failures %d  %.1f eval/s", s.best_cost,
+                  s.history.back().failures, rate);
+    opt.progress({"generation", static_cast<double>(s.generation + 1),
+                  static_cast<double>(opt.ga.generations), detail});
   };
   auto objective = [&](const std::vector<double>& u) { return problem.Evaluate(u); };
   // The configuration's own gains (the preset's hand defaults) are individual 0.
   const tune::GaResult gar = tune::RunGa(objective, static_cast<int>(problem.genes().size()),
                                          opt.ga, cb, resume, {problem.BaseGenes()});
-  if (tty && opt.progress) std::fprintf(stderr, "\n");
   o.state = gar.state;
   o.stalled = gar.stalled;
   if (o.state.generation < 0) {
@@ -448,15 +442,18 @@ TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
   o.refine.cost = o.state.best_cost;
   o.refine.status = "skipped";
   if (!gar.interrupted) {
-    if (opt.progress && opt.refine != tune::RefineMethod::kNone) {
-      std::fprintf(stderr, "refining with %s (%d evaluations)...\n", tune::ToString(opt.refine),
-                   opt.refine_evals);
+    if (opt.progress && opt.refine != tune::RefineMethod::kNone && cluster.root()) {
+      opt.progress({"refine", 0.0, static_cast<double>(opt.refine_evals),
+                    std::string(tune::ToString(opt.refine)) + " from the GA's best"});
     }
     o.refine = tune::Refine(objective, o.state.best_x, o.state.best_cost, opt.refine,
                             opt.refine_evals, opt.stop);
   }
   o.interrupted = gar.interrupted || (opt.stop && opt.stop->load());
   if (!o.interrupted && !spec.holdout_seeds.empty()) {
+    if (opt.progress && cluster.root()) {
+      opt.progress({"held-out", 0.0, static_cast<double>(spec.holdout_seeds.size()), ""});
+    }
     o.holdout = problem.ScoreOn(o.refine.x, spec.holdout_seeds, opt.ga.threads);
   }
   o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

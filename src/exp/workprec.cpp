@@ -125,6 +125,11 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
   const std::vector<std::string> common = Join(spec.sets, {"solver.max_steps=1000000"});
 
   WorkPrecResult out;
+  double total = 0.0, done = 0.0;  // runs, for the progress events
+  for (const std::string& m : spec.methods) {
+    total += static_cast<double>((m == "rk4" ? spec.steps : spec.rtols).size());
+  }
+  total *= static_cast<double>(spec.cases.size());
   for (const std::string& c : spec.cases) {
     const std::vector<std::string> base = Join(CaseSets(c), common);
     auto setup_for = [&](const std::vector<std::string>& extra) {
@@ -133,8 +138,10 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
     };
     const std::string rt = "solver.rtol=" + G(spec.ref_rtol);
     const std::string at = "solver.atol=" + G(spec.ref_rtol * spec.atol_ratio);
-    if (spec.progress)
-      spec.progress(c + ": reference runs (bdf and dopri5 at rtol " + G(spec.ref_rtol) + ")");
+    if (spec.progress) {
+      spec.progress({"run", done, total,
+                     c + ": reference runs (bdf and dopri5 at rtol " + G(spec.ref_rtol) + ")"});
+    }
     const RunSetup ref_setup = setup_for({"solver.method=bdf", rt, at});
     const Timed ref = RunTimed(ref_setup, 1);
     if (!ref.result.summary.ok) {
@@ -176,9 +183,10 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
         row.rhs = s.stats.rhs_evals + s.stats.jac_rhs_evals;
         row.events = s.stats.events;
         if (spec.progress) {
-          spec.progress(c + " " + m + (fixed ? " h=" : " rtol=") + G(tol) + ": err " +
-                        E(row.err_q) + " rad, " + E(row.time_ms) + " ms" +
-                        (s.ok ? "" : " (" + std::string(sim::ToString(s.status)) + ")"));
+          spec.progress({"run", ++done, total,
+                         c + " " + m + (fixed ? " h=" : " rtol=") + G(tol) + ": err " +
+                             E(row.err_q) + " rad, " + E(row.time_ms) + " ms" +
+                             (s.ok ? "" : " (" + std::string(sim::ToString(s.status)) + ")")});
         }
         out.rows.push_back(row);
       }

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "smclab/core/progress.hpp"
+
 namespace smclab::exp {
 
 /// The controller benchmark (README "Controller benchmark"): every configuration of a suite
@@ -28,7 +30,7 @@ struct BenchSpec {
   std::vector<std::string> switching{"exact", "relay", "smooth", "sampled"};
   std::vector<std::string> sets;  ///< key=value for every run (e.g. sim.T=5).
   int threads{1};
-  std::function<void(const std::string&)> progress;
+  core::ProgressCallback progress;  ///< one event per finished run; empty = silent
 };
 
 /// One run of the matrix.

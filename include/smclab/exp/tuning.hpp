@@ -7,6 +7,7 @@
 
 #include "smclab/control/controller_spec.hpp"
 #include "smclab/core/config.hpp"
+#include "smclab/core/progress.hpp"
 #include "smclab/metrics/metrics.hpp"
 #include "smclab/sim/options.hpp"
 #include "smclab/tune/ga.hpp"
@@ -122,10 +123,12 @@ struct TuneRunOptions {
   tune::GaOptions ga;
   tune::RefineMethod refine{tune::RefineMethod::kBobyqa};
   int refine_evals{200};
-  std::string out;           ///< Gains INI; .history.json and .checkpoint.json beside it.
-  bool resume{false};        ///< Continue from the checkpoint beside `out`.
-  bool progress{true};       ///< Progress lines on stderr (\r-updated on a terminal).
-  std::string command_line;  ///< Recorded in the gains file's comments.
+  std::string out;     ///< Gains INI; .history.json and .checkpoint.json beside it.
+  bool resume{false};  ///< Continue from the checkpoint beside `out`.
+  /// Called after every generation, at the start of the refinement and of the held-out scores
+  /// (rank 0 only under MPI); empty = silent.
+  core::ProgressCallback progress;
+  std::string command_line;                ///< Recorded in the gains file's comments.
   const std::atomic<bool>* stop{nullptr};  ///< SIGINT: stop after the evaluations in flight.
 };
 

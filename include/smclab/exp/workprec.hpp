@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "smclab/core/progress.hpp"
 #include "smclab/sim/trajectory.hpp"
 
 namespace smclab::exp {
@@ -31,8 +32,8 @@ struct WorkPrecSpec {
   /// The reference: CVODE BDF at this rtol; dopri5 at the same rtol gives the floor (how far
   /// two independent references disagree), below which errors are not resolved.
   double ref_rtol{1e-11};
-  int repeats{3};  ///< Timed runs per point; the median is reported.
-  std::function<void(const std::string&)> progress;
+  int repeats{3};                   ///< Timed runs per point; the median is reported.
+  core::ProgressCallback progress;  ///< one event per finished run; empty = silent
 };
 
 struct WorkPrecRow {

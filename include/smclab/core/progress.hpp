@@ -1,0 +1,22 @@
+#pragma once
+
+#include <functional>
+#include <string>
+
+namespace smclab::core {
+
+/// One step of a long job as the library reports it, after Ceres' IterationCallback: the library
+/// says what it finished and how much there is; the command line decides what that looks like
+/// (a bar with an ETA on a terminal, plain lines in a log, nothing with --quiet). No library
+/// code prints or asks whether stderr is a terminal.
+struct ProgressEvent {
+  std::string stage;   ///< What is counted: "generation", "refine", "run", "row", "case", "time".
+  double done{0.0};    ///< Units of the stage finished (simulated seconds for "time").
+  double total{0.0};   ///< Units in the stage; 0 when unknown.
+  std::string detail;  ///< One line of what the step found, e.g. "best 0.0347  failures 3".
+};
+
+/// May be called from worker threads; the receiver serialises (the command line's printer does).
+using ProgressCallback = std::function<void(const ProgressEvent&)>;
+
+}  // namespace smclab::core
