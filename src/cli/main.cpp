@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "list_args.hpp"
+#include "progress_printer.hpp"
 #include "smclab/control/presets.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
@@ -103,8 +104,12 @@ int Simulate(int argc, char** argv) {
     std::cerr << "smclab simulate: error: " << e.what() << "\n";
     return kExitBadInput;
   }
+  // A long run (beyond a second of wall time) shows how far it got.
+  smclab::cli::ProgressPrinter printer(/*quiet_for=*/1.0);
+  if (!vm.count("quiet")) setup.sim.progress = printer.Callback();
   const auto t0 = std::chrono::steady_clock::now();
   const exp::RunResult result = exp::Execute(setup);
+  printer.Finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   try {
     // The time series is streamed to its file (no 7 MB string); both files still land together.

@@ -3,7 +3,8 @@
 // The command line's receiver of the library's progress events (core/progress.hpp): on a
 // terminal one line redrawn in place, a bar with the stage's count and an ETA; in a log (stderr
 // not a terminal) one plain line per event. Thread-safe. The ETA of a stage is the time since its
-// first event over the units done since, times the units left.
+// first event over the units done since, times the units left. A log gets at most a line a
+// second, besides each stage's first and last.
 
 #include <unistd.h>
 
@@ -69,6 +70,10 @@ class ProgressPrinter {
       count = e.stage;
     }
     if (!tty_) {
+      // A log gets a stage's first and last event and at most one line a second between.
+      const bool edge = e.done == stage_done0_ || (e.total > 0 && e.done >= e.total);
+      if (!edge && Since(last_line_) < 1.0) return;
+      last_line_ = Clock::now();
       std::fprintf(stderr, "%s%s%s\n", count.c_str(), e.detail.empty() ? "" : "  ",
                    e.detail.c_str());
       std::fflush(stderr);
@@ -95,6 +100,7 @@ class ProgressPrinter {
   std::mutex mu_;
   std::string stage_;
   Clock::time_point stage_t0_;
+  Clock::time_point last_line_{};
   double stage_done0_{0.0};
   bool open_line_{false};
   std::size_t width_{0};

@@ -94,6 +94,10 @@ class Runner final : public OdeSystem {
         }
         ++k;
       }
+      if (opt_.progress && t >= next_report_) {
+        opt_.progress({"time", t, T, ""});
+        next_report_ = t + 0.01 * T;
+      }
       if (t >= T - Tol(T)) break;
       const double tb = NextBreak(T);
       const double tg = k <= N ? static_cast<double>(k) * opt_.dt_out : T;
@@ -466,6 +470,7 @@ class Runner final : public OdeSystem {
   bool filippov_;
   double t_sliding_from_{0.0};
   double last_event_t_{-kInf};
+  double next_report_{0.0};  ///< simulated time of the next progress event
   double bad_rhs_t_{0.0};
   int bad_rhs_index_{-1};
   int zeno_run_{0};

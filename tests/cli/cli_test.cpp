@@ -196,6 +196,31 @@ TEST(Cli, TuneUnreadableCheckpoint) {
   EXPECT_FALSE(fs::exists(dir / "g.ini"));
 }
 
+// Progress belongs to the command line: in a log (stderr is a pipe here) a line per stage event
+// with its count, nothing with --quiet; the results go to stdout either way.
+TEST(Cli, ProgressLinesInALogAndNoneWhenQuiet) {
+  const fs::path dir = FreshDir("tune_progress");
+  const std::string common =
+      "tune --controller nnbsmc --set sim.T=1 --population 4 --generations 2 --refine-evals 3 "
+      "--holdout-seeds 1 --out " +
+      (dir / "g.ini").string();
+  Outcome r = RunSmclab(common);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("generation 1/2  best "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("generation 2/2  best "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("refine 0/3  bobyqa"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("held-out 0/1"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << "no redrawing outside a terminal";
+  EXPECT_NE(r.out.find("tuned: GA best"), std::string::npos);
+  r = RunSmclab(common + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  r = RunSmclab("workprec --cases smooth --methods erk --rtols 1e-4 --no-plots --out " +
+                (dir / "wp").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("run 1/1  smooth erk rtol=0.0001: err "), std::string::npos) << r.err;
+}
+
 TEST(Cli, TuneWritesGainsThatSimulateTakesAndResumeExtends) {
   const fs::path dir = FreshDir("tune_ok");
   const std::string common =

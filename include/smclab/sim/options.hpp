@@ -4,6 +4,7 @@
 
 #include "smclab/core/config.hpp"
 #include "smclab/core/names.hpp"
+#include "smclab/core/progress.hpp"
 
 namespace smclab::sim {
 
@@ -69,6 +70,9 @@ struct SimOptions {
   /// grid (SimulationResult::tracking), so the controller is not evaluated again at the grid
   /// points and no trajectory is stored. Not a configuration key.
   bool record_trajectory{true};
+  /// Called with stage "time" (done = t, total = T) about every 1 % of T; empty = never. Not a
+  /// configuration key.
+  core::ProgressCallback progress;
   bool IsValid(std::string* why) const;
 };
 
