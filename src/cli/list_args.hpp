@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "smclab/core/error.hpp"
+#include "smclab/core/program_options.hpp"
 
 namespace smclab::cli {
 
@@ -61,26 +62,6 @@ inline std::vector<double> ParseDoubles(const std::string& option, const std::st
   return out;
 }
 
-/// An unsigned 64-bit option value parsed strictly: Boost's lexical_cast accepts "-1" for an
-/// unsigned type and wraps it to 2^64 − 1; this refuses a sign, a fraction and trailing text.
-struct U64 {
-  std::uint64_t value{0};
-};
-inline std::ostream& operator<<(std::ostream& os, const U64& u) { return os << u.value; }
-inline void validate(boost::any& v, const std::vector<std::string>& values, U64*, int) {
-  namespace po = boost::program_options;
-  po::validators::check_first_occurrence(v);
-  const std::string& s = po::validators::get_single_string(values);
-  std::uint64_t x = 0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-  if (s.empty() || ec != std::errc() || end != s.data() + s.size()) {
-    std::string shown = s;  // '%' would start a substitution in Boost's message template
-    for (char& c : shown) c = c == '%' ? '?' : c;
-    throw po::error_with_option_name("the argument ('" + shown +
-                                     "') for option '%canonical_option%' must be an unsigned "
-                                     "integer (0 to 18446744073709551615)");
-  }
-  v = U64{x};
-}
+using core::U64;
 
 }  // namespace smclab::cli

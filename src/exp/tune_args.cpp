@@ -1,0 +1,160 @@
+#include "smclab/exp/tune_args.hpp"
+
+#include <algorithm>
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <sstream>
+#include <thread>
+
+#include "smclab/core/program_options.hpp"
+
+namespace smclab::exp {
+
+namespace po = boost::program_options;
+
+namespace {
+
+/// A default shown in --help as written ("0.1", not "0.10000000000000001").
+std::string Short(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+std::vector<std::uint64_t> Seeds(std::uint64_t first, int n) {
+  std::vector<std::uint64_t> s;
+  for (int i = 0; i < n; ++i) s.push_back(first + static_cast<std::uint64_t>(i));
+  return s;
+}
+
+/// The options and the variables they are bound to; one instance per parse.
+struct Binding {
+  TuneArgs args;
+  std::string refine, selection, crossover, mutation, profiles;
+  int threads = 0, train = 1, holdout = 10;
+  core::U64 seed, train_first{1}, holdout_first{1001};
+  po::options_description opts{"smclab tune options"};
+
+  Binding() {
+    const tune::GaOptions ga_defaults;
+    const TuneSpec spec_defaults;
+    const TuneRunOptions run_defaults;
+    tune::GaOptions& ga = args.run.ga;
+    TuneSpec& spec = args.spec;
+    TuneRunOptions& run = args.run;
+    refine = tune::ToString(run_defaults.refine);
+    selection = core::NameOf(tune::kSelectionNames, ga_defaults.selection);
+    crossover = core::NameOf(tune::kCrossoverNames, ga_defaults.crossover);
+    mutation = core::NameOf(tune::kMutationNames, ga_defaults.mutation);
+    seed = core::U64{ga_defaults.seed};
+    opts.add_options()("help,h", "show this help")("controller,c", po::value(&spec.preset),
+                                                   "preset name (smclab list)")(
+        "config", po::value(&spec.config_files)->composing(), "INI file(s), merged in order")(
+        "set", po::value(&spec.sets)->composing(), "key=value after the config files")(
+        "out,o", po::value(&run.out), "gains INI to write; history and checkpoint go next to it")(
+        "population", po::value(&ga.population)->default_value(ga_defaults.population),
+        "GA population (>= 4)")(
+        "generations", po::value(&ga.generations)->default_value(ga_defaults.generations),
+        "GA generations (>= 1)")("stall", po::value(&ga.stall)->default_value(ga_defaults.stall),
+                                 "stop after this many generations without improvement (0 = off)")(
+        "seed", po::value(&seed)->default_value(seed), "GA seed")(
+        "threads", po::value(&threads)->default_value(0), "evaluation threads (0 = all cores)")(
+        "selection", po::value(&selection)->default_value(selection),
+        "tournament | threshold (the paper's)")(
+        "crossover", po::value(&crossover)->default_value(crossover), "blend (BLX-0.5) | sbx")(
+        "mutation", po::value(&mutation)->default_value(mutation), "gaussian | polynomial")(
+        "mutation-prob",
+        po::value(&ga.mutation_prob)
+            ->default_value(ga_defaults.mutation_prob, Short(ga_defaults.mutation_prob)),
+        "per-gene mutation probability")(
+        "mutation-scale",
+        po::value(&ga.mutation_scale)
+            ->default_value(ga_defaults.mutation_scale, Short(ga_defaults.mutation_scale)),
+        "Gaussian sigma in unit space")(
+        "elitism", po::value(&ga.elitism)->default_value(ga_defaults.elitism),
+        "best individuals kept unchanged")("refine", po::value(&refine)->default_value(refine),
+                                           "bobyqa | sbplx | neldermead | cobyla | none")(
+        "refine-evals", po::value(&run.refine_evals)->default_value(run_defaults.refine_evals),
+        "NLopt evaluation budget")("bound", po::value(&spec.bounds)->composing(),
+                                   "gene bounds name=lo:hi, e.g. Kv=1:400 or phi1=0.1:0.9")(
+        "train-seeds", po::value(&train)->default_value(train),
+        "training scenarios: noise seeds train-first ...")(
+        "train-first", po::value(&train_first)->default_value(train_first),
+        "first training noise seed")(
+        "train-profiles", po::value(&profiles),
+        "mass profiles each seed runs with, comma-separated (e.g. table,constant,sinusoid); "
+        "default: the configured one")("holdout-seeds", po::value(&holdout)->default_value(holdout),
+                                       "held-out scenarios scored after tuning")(
+        "holdout-first", po::value(&holdout_first)->default_value(holdout_first),
+        "first held-out noise seed")(
+        "w-chatter", po::value(&spec.w_chatter)->default_value(spec_defaults.w_chatter),
+        "cost weight on TV(tau1)+TV(tau2) per second")(
+        "w-effort", po::value(&spec.w_effort)->default_value(spec_defaults.w_effort),
+        "cost weight on the integral of tau'tau")(
+        "penalty", po::value(&spec.penalty)->default_value(spec_defaults.penalty),
+        "cost of a failed run (times 1 + unfinished share)")(
+        "resume", "continue from the checkpoint next to --out")(
+        "list-genes", "print the controller's genes and default bounds, then exit")(
+        "quiet,q", "no progress lines");
+  }
+};
+
+}  // namespace
+
+TuneArgs ParseTuneArgs(const std::vector<std::string>& argv) {
+  Binding b;
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argv).options(b.opts).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    throw std::invalid_argument(std::string(e.what()) + " (smclab tune --help)");
+  }
+  TuneArgs& a = b.args;
+  a.help = vm.count("help") != 0;
+  if (a.help) return a;
+  a.list_genes = vm.count("list-genes") != 0;
+  a.quiet = vm.count("quiet") != 0;
+  a.run.resume = vm.count("resume") != 0;
+  auto bad = [](const std::string& msg) { throw std::invalid_argument(msg); };
+  if (a.spec.preset.empty()) bad("--controller is required (smclab list)");
+  if (b.threads < 0) bad("--threads " + std::to_string(b.threads) + ": must be >= 0");
+  if (a.run.refine_evals < 0) bad("--refine-evals: must be >= 0");
+  if (b.train < 1) bad("--train-seeds " + std::to_string(b.train) + ": must be >= 1");
+  if (b.holdout < 0) bad("--holdout-seeds: must be >= 0");
+  tune::GaOptions& ga = a.run.ga;
+  ga.seed = b.seed.value;
+  ga.threads = b.threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
+                              : b.threads;
+  ga.selection = core::ParseName(tune::kSelectionNames, "--selection", b.selection);
+  ga.crossover = core::ParseName(tune::kCrossoverNames, "--crossover", b.crossover);
+  ga.mutation = core::ParseName(tune::kMutationNames, "--mutation", b.mutation);
+  ga.Validate();
+  a.run.refine = tune::ParseRefineMethod(b.refine);
+  a.spec.train_seeds = Seeds(b.train_first.value, b.train);
+  a.spec.holdout_seeds = Seeds(b.holdout_first.value, b.holdout);
+  for (auto s : a.spec.holdout_seeds) {
+    for (auto t : a.spec.train_seeds) {
+      if (s == t) bad("held-out seed " + std::to_string(s) + " is also a training seed");
+    }
+  }
+  std::size_t start = 0;
+  while (!b.profiles.empty()) {
+    const auto comma = b.profiles.find(',', start);
+    const std::string p =
+        b.profiles.substr(start, comma == std::string::npos ? comma : comma - start);
+    if (p.empty()) bad("--train-profiles '" + b.profiles + "': an empty profile name");
+    a.spec.profiles.push_back(p);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return a;
+}
+
+std::string TuneArgsHelp() {
+  std::ostringstream os;
+  os << Binding().opts;
+  return os.str();
+}
+
+}  // namespace smclab::exp
