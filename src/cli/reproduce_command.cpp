@@ -1,15 +1,13 @@
 // smclab reproduce: the paper's Table 3 and Figures 3-9 side by side with our runs, and a report.
-#include <unistd.h>
-
 #include <boost/program_options.hpp>
 #include <chrono>
-#include <climits>
 #include <cstdio>
 #include <iostream>
 #include <thread>
 
 #include "commands.hpp"
 #include "list_args.hpp"
+#include "progress_printer.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/exp/reproduce.hpp"
 
@@ -49,10 +47,9 @@ int ReproduceCommand(int argc, char** argv) {
       threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : threads;
   o.retune = vm.count("retune") != 0;
   o.plots = vm.count("no-plots") == 0;
-  o.progress = vm.count("quiet") == 0;
-  char self[PATH_MAX] = {0};
-  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
-  o.self_exe = n > 0 ? std::string(self, n) : std::string(argv[0]);
+  const bool quiet = vm.count("quiet") != 0;
+  ProgressPrinter printer;
+  if (!quiet) o.progress = printer.Callback();
   const auto t0 = std::chrono::steady_clock::now();
   std::string table;
   try {
@@ -68,7 +65,8 @@ int ReproduceCommand(int argc, char** argv) {
     return kExitInternal;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (o.progress) {
+  printer.Finish();
+  if (!quiet) {
     std::cout << table << "\nwrote " << o.out << "/table3.md, table3.csv, report.md"
               << (o.plots ? ", fig3-fig10 (.png, .pdf)" : "") << " in " << wall << " s\n";
   }

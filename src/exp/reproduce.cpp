@@ -1,7 +1,5 @@
 #include "smclab/exp/reproduce.hpp"
 
-#include <sys/wait.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +14,8 @@
 #include "smclab/core/error.hpp"
 #include "smclab/exp/plot_script.hpp"
 #include "smclab/exp/run.hpp"
+#include "smclab/exp/tune_args.hpp"
+#include "smclab/exp/tuning.hpp"
 #include "smclab/tune/ga.hpp"
 
 #ifndef SMCLAB_SOURCE_DIR
@@ -118,7 +118,8 @@ double ReachTime(const sim::Trajectory& tr) {
   return worst;
 }
 
-std::vector<std::pair<std::string, double>> Flat(const metrics::Metrics& m) {
+/// The robustness statistics' metrics by the names table3.csv gives them.
+std::vector<std::pair<std::string, double>> RobustnessMetrics(const metrics::Metrics& m) {
   return {{"rms1", m.joint[0].rms},
           {"rms2", m.joint[1].rms},
           {"tv1", m.joint[0].tv_per_s},
@@ -138,35 +139,6 @@ std::string PlusMinus(const RowResult& r, const std::string& k, const char* fmt)
   const auto it = r.robust.find(k);
   if (it == r.robust.end()) return "–";
   return F(fmt, it->second.first) + " ± " + F(fmt, it->second.second);
-}
-
-/// Runs the tuning command recorded in a gains file with its output moved to `out`.
-void Retune(const std::string& self, const std::string& gains, const std::string& out,
-            bool progress) {
-  std::string cmd;
-  for (const auto& c : Comments(gains)) {
-    if (c.rfind("command: smclab tune ", 0) == 0)
-      cmd = c.substr(std::string("command: smclab ").size());
-  }
-  if (cmd.empty()) {
-    throw core::InputError("gains file '" + gains + "' records no 'command: smclab tune' line");
-  }
-  std::vector<std::string> args = SplitOn(cmd, ' ');
-  std::string line = "'" + self + "'";
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i].empty()) continue;
-    if (args[i] == "--out" && i + 1 < args.size()) {
-      args[i + 1] = out;
-    }
-    if (args[i] == "--quiet") continue;
-    line += " '" + args[i] + "'";
-  }
-  line += progress ? " --quiet" : " --quiet >/dev/null";
-  if (progress) std::fprintf(stderr, "retune: %s\n", line.c_str());
-  const int status = std::system(line.c_str());
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error("retuning for '" + gains + "' failed (" + line + ")");
-  }
 }
 
 }  // namespace
@@ -229,83 +201,125 @@ std::vector<RowSpec> LoadRows(const std::string& rows_csv, const std::string& pa
   return rows;
 }
 
-std::string Reproduce(const ReproduceOptions& opt) {
-  if (opt.seeds < 1) {
-    throw std::invalid_argument("--seeds " + std::to_string(opt.seeds) + ": must be >= 1");
-  }
-  const std::string src = SMCLAB_SOURCE_DIR;
-  std::vector<RowSpec> rows = LoadRows(plant::ResolveDataPath("data/reproduce_rows.csv"),
-                                       plant::ResolveDataPath("data/paper_table3.csv"));
-  // Where each row's gains come from: the committed file, or the retuned one under out/gains.
-  std::vector<std::string> gains_path(rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (rows[i].gains.empty()) continue;
-    const std::string committed = plant::ResolveDataPath(rows[i].gains);
+namespace {
+
+/// The study as planned: the rows, and where each row's gains come from (the committed file,
+/// or the retuned one under out/gains; empty for the preset's hand gains).
+struct Plan {
+  std::vector<RowSpec> rows;
+  std::vector<std::string> gains_path;
+};
+
+Plan PlanRows(const ReproduceOptions& opt) {
+  Plan plan;
+  plan.rows = LoadRows(plant::ResolveDataPath("data/reproduce_rows.csv"),
+                       plant::ResolveDataPath("data/paper_table3.csv"));
+  plan.gains_path.resize(plan.rows.size());
+  for (std::size_t i = 0; i < plan.rows.size(); ++i) {
+    const RowSpec& row = plan.rows[i];
+    if (row.gains.empty()) continue;
+    const std::string committed = plant::ResolveDataPath(row.gains);
     if (!fs::exists(committed)) {
-      throw core::InputError("gains file '" + rows[i].gains + "' for row " + rows[i].name +
+      throw core::InputError("gains file '" + row.gains + "' for row " + row.name +
                              " is missing (run smclab reproduce --retune, or smclab tune)");
     }
-    gains_path[i] =
-        opt.retune ? opt.out + "/gains/" + fs::path(rows[i].gains).filename().string() : committed;
+    plan.gains_path[i] =
+        opt.retune ? opt.out + "/gains/" + fs::path(row.gains).filename().string() : committed;
   }
-  auto row_config = [&](std::size_t i, const std::vector<std::string>& extra) {
-    std::vector<std::string> files;
-    if (!gains_path[i].empty()) files.push_back(gains_path[i]);
-    std::vector<std::string> sets = rows[i].sets;
-    sets.insert(sets.end(), opt.sets.begin(), opt.sets.end());
-    sets.insert(sets.end(), extra.begin(), extra.end());
-    return ResolveConfig(rows[i].preset, files, sets);
+  return plan;
+}
+
+/// Row i's configuration: its preset, its gains file, its settings, the command line's, `extra`.
+core::Config RowConfig(const Plan& plan, std::size_t i, const ReproduceOptions& opt,
+                       const std::vector<std::string>& extra, bool with_gains = true) {
+  std::vector<std::string> files;
+  if (with_gains && !plan.gains_path[i].empty()) files.push_back(plan.gains_path[i]);
+  std::vector<std::string> sets = plan.rows[i].sets;
+  sets.insert(sets.end(), opt.sets.begin(), opt.sets.end());
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return ResolveConfig(plan.rows[i].preset, files, sets);
+}
+
+/// Reruns, in-process, the tuning each gains file records ("command: smclab tune ..."), with
+/// its output moved to the plan's path and this run's threads (the result does not depend on
+/// them). Returns the wall time.
+double RetuneRows(const Plan& plan, const ReproduceOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  int done = 0, total = 0;
+  for (const RowSpec& row : plan.rows) total += row.gains.empty() ? 0 : 1;
+  for (std::size_t i = 0; i < plan.rows.size(); ++i) {
+    const RowSpec& row = plan.rows[i];
+    if (row.gains.empty()) continue;
+    const std::string committed = plant::ResolveDataPath(row.gains);
+    std::string cmd;
+    for (const auto& c : Comments(committed)) {
+      if (c.rfind("command: smclab tune ", 0) == 0) cmd = c.substr(std::string("command: ").size());
+    }
+    if (cmd.empty()) {
+      throw core::InputError("gains file '" + committed +
+                             "' records no 'command: smclab tune' line");
+    }
+    std::vector<std::string> args;
+    for (const std::string& a : SplitOn(cmd, ' ')) {
+      if (!a.empty()) args.push_back(a);
+    }
+    args.erase(args.begin(), args.begin() + 2);  // "smclab tune"
+    TuneArgs parsed = ParseTuneArgs(args);
+    parsed.run.out = plan.gains_path[i];
+    parsed.run.ga.threads = opt.threads;
+    parsed.run.command_line = "smclab tune";
+    for (std::size_t k = 0; k < args.size(); ++k) {
+      const bool out_value = k > 0 && (args[k - 1] == "--out" || args[k - 1] == "-o");
+      parsed.run.command_line += " " + (out_value ? plan.gains_path[i] : args[k]);
+    }
+    if (opt.progress) {
+      opt.progress({"retune", static_cast<double>(done), static_cast<double>(total),
+                    row.name + ": " + parsed.run.command_line});
+    }
+    const TuningProblem problem(parsed.spec);
+    const TuneOutcome o = RunTuning(problem, parsed.run);
+    if (o.interrupted)
+      throw std::runtime_error("retuning for row " + row.name + " was interrupted");
+    ++done;
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// The main run of every row (the paper scenario, kept whole for the figures) and its
+/// robustness over opt.seeds noise seeds held out from tuning.
+std::vector<RowResult> RunRows(const Plan& plan, const ReproduceOptions& opt) {
+  const std::size_t n = plan.rows.size();
+  std::vector<RowResult> res(n);
+  const int S = opt.seeds;
+  const double total = static_cast<double>(n) * (1 + S);
+  std::atomic<long> done{0};
+  auto tick = [&](const std::string& what) {
+    if (opt.progress) opt.progress({"run", static_cast<double>(++done), total, what});
   };
-  // Validate every row's configuration before anything is written.
-  if (!opt.retune) {
-    for (std::size_t i = 0; i < rows.size(); ++i) BuildRun(row_config(i, {}));
-  } else {
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      std::vector<std::string> sets = rows[i].sets;
-      sets.insert(sets.end(), opt.sets.begin(), opt.sets.end());
-      BuildRun(ResolveConfig(rows[i].preset, {}, sets));
-    }
-  }
-  core::PrepareOutputDir(opt.out);
-  core::PrepareOutputDir(opt.out + "/series");
-
-  double retune_seconds = 0.0;
-  if (opt.retune) {
-    core::PrepareOutputDir(opt.out + "/gains");
-    const auto t0 = std::chrono::steady_clock::now();
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      if (rows[i].gains.empty()) continue;
-      Retune(opt.self_exe, plant::ResolveDataPath(rows[i].gains), gains_path[i], opt.progress);
-    }
-    retune_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-
-  // Main runs: the paper scenario (the configured seed, 1 by default, the tuning's training
-  // seed), one per row, kept whole for the figures.
-  std::vector<RowResult> res(rows.size());
-  tune::ParallelFor(static_cast<int>(rows.size()), opt.threads, [&](int i) {
-    const RunResult r = Execute(BuildRun(row_config(i, {})));
+  tune::ParallelFor(static_cast<int>(n), opt.threads, [&](int i) {
+    const RunResult r = Execute(BuildRun(RowConfig(plan, i, opt, {})));
     res[i].traj = r.sim.trajectory;
     res[i].summary = r.sim.summary;
     res[i].has_metrics = r.has_metrics;
     res[i].m = r.metrics;
     res[i].reach = ReachTime(r.sim.trajectory);
+    tick(plan.rows[i].name);
   });
-  // Robustness: every row over opt.seeds noise seeds held out from tuning.
-  const int S = opt.seeds;
-  std::vector<std::vector<std::pair<std::string, double>>> flat(rows.size() * S);
-  std::vector<char> failed(rows.size() * S, 0);
-  tune::ParallelFor(static_cast<int>(rows.size()) * S, opt.threads, [&](int k) {
+  std::vector<std::vector<std::pair<std::string, double>>> flat(n * S);
+  std::vector<char> failed(n * S, 0);
+  tune::ParallelFor(static_cast<int>(n) * S, opt.threads, [&](int k) {
     const std::size_t i = k / S;
     const std::uint64_t seed = opt.first_seed + static_cast<std::uint64_t>(k % S);
-    const RunResult r = Execute(BuildRun(row_config(i, {"noise.seed=" + std::to_string(seed)})));
+    const RunResult r =
+        Execute(BuildRun(RowConfig(plan, i, opt, {"noise.seed=" + std::to_string(seed)})));
+    tick(plan.rows[i].name + " seed " + std::to_string(seed));
     if (!r.sim.summary.ok || !r.has_metrics) {
       failed[k] = 1;
       return;
     }
-    flat[k] = Flat(r.metrics);
+    flat[k] = RobustnessMetrics(r.metrics);
   });
-  for (std::size_t i = 0; i < rows.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     std::map<std::string, std::vector<double>> vals;
     for (int s = 0; s < S; ++s) {
       const std::size_t k = i * S + s;
@@ -322,15 +336,11 @@ std::string Reproduce(const ReproduceOptions& opt) {
       res[i].robust[name] = {mean, v.size() > 1 ? std::sqrt(var / (v.size() - 1)) : 0.0};
     }
   }
+  return res;
+}
 
-  // --- series for the figures ---------------------------------------------------------------
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const sim::Trajectory& traj = res[i].traj;
-    core::WriteStreamsAtomic({{opt.out + "/series/" + rows[i].name + ".csv",
-                               [&traj](core::OutputSink& o) { traj.WriteCsv(o); }}});
-  }
-
-  // --- table3.csv ----------------------------------------------------------------------------
+/// table3.csv: every row's metrics, solver cost and robustness statistics.
+std::string Table3Csv(const std::vector<RowSpec>& rows, const std::vector<RowResult>& res, int S) {
   std::string csv =
       "row,what,gains,paper_rms1,paper_rms2,rms1,rms2,ratio1,ratio2,rms_window1,rms_window2,"
       "tv1,tv2,hf1,hf2,switch_rate1,switch_rate2,effort,peak_tau1,peak_tau2,settle1,settle2,"
@@ -339,34 +349,37 @@ std::string Reproduce(const ReproduceOptions& opt) {
     csv += std::string(",") + k + "_mean," + k + "_std";
   }
   csv += "\n";
-  auto g17 = [](double x) { return std::isnan(x) ? std::string() : F("%.10g", x); };
+  auto num10 = [](double x) { return std::isnan(x) ? std::string() : F("%.10g", x); };
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const RowSpec& r = rows[i];
     const RowResult& o = res[i];
     const auto& m = o.m;
     csv += r.name + "," + r.what + "," + (r.gains.empty() ? "hand" : r.gains) + "," +
-           g17(r.paper1) + "," + g17(r.paper2) + "," + g17(m.joint[0].rms) + "," +
-           g17(m.joint[1].rms) + "," + g17(m.joint[0].rms / r.paper1) + "," +
-           g17(m.joint[1].rms / r.paper2) + "," + g17(m.joint[0].rms_window) + "," +
-           g17(m.joint[1].rms_window) + "," + g17(m.joint[0].tv_per_s) + "," +
-           g17(m.joint[1].tv_per_s) + "," + g17(m.joint[0].hf_ratio) + "," +
-           g17(m.joint[1].hf_ratio) + "," + g17(m.joint[0].switch_rate) + "," +
-           g17(m.joint[1].switch_rate) + "," + g17(m.effort) + "," + g17(m.joint[0].peak_tau) +
-           "," + g17(m.joint[1].peak_tau) + "," + g17(m.joint[0].settling_time) + "," +
-           g17(m.joint[1].settling_time) + "," + g17(o.reach) + "," +
-           std::to_string(o.summary.stats.events) + "," + std::to_string(o.summary.stats.steps) +
-           "," + sim::ToString(o.summary.status) + "," + std::to_string(S) + "," +
-           std::to_string(o.robust_failures);
+           num10(r.paper1) + "," + num10(r.paper2) + "," + num10(m.joint[0].rms) + "," +
+           num10(m.joint[1].rms) + "," + num10(m.joint[0].rms / r.paper1) + "," +
+           num10(m.joint[1].rms / r.paper2) + "," + num10(m.joint[0].rms_window) + "," +
+           num10(m.joint[1].rms_window) + "," + num10(m.joint[0].tv_per_s) + "," +
+           num10(m.joint[1].tv_per_s) + "," + num10(m.joint[0].hf_ratio) + "," +
+           num10(m.joint[1].hf_ratio) + "," + num10(m.joint[0].switch_rate) + "," +
+           num10(m.joint[1].switch_rate) + "," + num10(m.effort) + "," +
+           num10(m.joint[0].peak_tau) + "," + num10(m.joint[1].peak_tau) + "," +
+           num10(m.joint[0].settling_time) + "," + num10(m.joint[1].settling_time) + "," +
+           num10(o.reach) + "," + std::to_string(o.summary.stats.events) + "," +
+           std::to_string(o.summary.stats.steps) + "," + sim::ToString(o.summary.status) + "," +
+           std::to_string(S) + "," + std::to_string(o.robust_failures);
     for (const char* k : {"rms1", "rms2", "tv1", "tv2", "hf1", "hf2", "sw1", "sw2", "effort"}) {
       const auto it = o.robust.find(k);
-      csv += "," + (it == o.robust.end() ? std::string() : g17(it->second.first)) + "," +
-             (it == o.robust.end() ? std::string() : g17(it->second.second));
+      csv += "," + (it == o.robust.end() ? std::string() : num10(it->second.first)) + "," +
+             (it == o.robust.end() ? std::string() : num10(it->second.second));
     }
     csv += "\n";
   }
-  core::WriteFileAtomic(opt.out + "/table3.csv", csv);
+  return csv;
+}
 
-  // --- table3.md -----------------------------------------------------------------------------
+/// table3.md: Table 3 side by side, tracking against chattering, robustness.
+std::string Table3Markdown(const std::vector<RowSpec>& rows, const std::vector<RowResult>& res,
+                           int S, std::uint64_t first_seed) {
   const double T = res[0].has_metrics ? res[0].m.duration : 0.0;
   const double w0 = res[0].has_metrics ? res[0].m.window_start : 0.0;
   std::string md;
@@ -409,7 +422,7 @@ std::string Reproduce(const ReproduceOptions& opt) {
       F("%g", kReachTol) + " rad on both links for good; settle: |e_i| < " +
       F("%g", res[0].m.options.settle_tol) + " rad for good ('–' = never).\n\n";
   md += "### Robustness: mean ± standard deviation over " + std::to_string(S) + " noise seeds (" +
-        std::to_string(opt.first_seed) + "–" + std::to_string(opt.first_seed + S - 1) +
+        std::to_string(first_seed) + "–" + std::to_string(first_seed + S - 1) +
         ", held out from tuning)\n\n";
   md +=
       "| row | RMS link 1 | RMS link 2 | TV(τ1)/s | TV(τ2)/s | HF τ1 | HF τ2 | ∫τᵀτ dt | "
@@ -421,33 +434,54 @@ std::string Reproduce(const ReproduceOptions& opt) {
           PlusMinus(res[i], "hf2", "%.2g") + " | " + PlusMinus(res[i], "effort", "%.4g") + " | " +
           std::to_string(res[i].robust_failures) + " |\n";
   }
-  core::WriteFileAtomic(opt.out + "/table3.md", md);
+  return md;
+}
 
-  // --- report.md -----------------------------------------------------------------------------
-  auto idx = [&](const std::string& name) -> int {
+/// The rows' results looked up by name; NaN for a row that is not in the table.
+struct Results {
+  const std::vector<RowSpec>& rows;
+  const std::vector<RowResult>& res;
+  int Index(const std::string& name) const {
     for (std::size_t i = 0; i < rows.size(); ++i) {
       if (rows[i].name == name) return static_cast<int>(i);
     }
     return -1;
-  };
-  auto rms = [&](const std::string& name, int j) {
-    const int i = idx(name);
-    return i < 0 ? kNaN : res[i].m.joint[j].rms;
-  };
-  auto tv = [&](const std::string& name) {
-    const int i = idx(name);
-    return i < 0 ? kNaN : res[i].m.joint[0].tv_per_s + res[i].m.joint[1].tv_per_s;
-  };
-  auto robust_sep = [&](const std::string& a, const std::string& b, const std::string& k) {
-    // Is the difference of means bigger than twice the larger standard deviation?
-    const int ia = idx(a), ib = idx(b);
-    if (ia < 0 || ib < 0) return std::string("–");
-    const auto ra = res[ia].robust.find(k), rb = res[ib].robust.find(k);
-    if (ra == res[ia].robust.end() || rb == res[ib].robust.end()) return std::string("–");
-    const double d = std::abs(ra->second.first - rb->second.first);
-    const double s = std::max(ra->second.second, rb->second.second);
-    return d > 2.0 * s ? std::string("yes") : std::string("no");
-  };
+  }
+  const RowResult* Find(const std::string& name) const {
+    const int i = Index(name);
+    return i < 0 ? nullptr : &res[i];
+  }
+  double Rms(const std::string& name, int j) const {
+    const RowResult* r = Find(name);
+    return r ? r->m.joint[j].rms : kNaN;
+  }
+  /// "rms1", "rms2", "rms" (their sum), "tv" (TV(τ1)/s + TV(τ2)/s), "reach".
+  double Metric(const std::string& name, const std::string& metric) const {
+    const RowResult* r = Find(name);
+    if (r == nullptr) return kNaN;
+    if (metric == "rms1") return r->m.joint[0].rms;
+    if (metric == "rms2") return r->m.joint[1].rms;
+    if (metric == "rms") return r->m.joint[0].rms + r->m.joint[1].rms;
+    if (metric == "tv") return r->m.joint[0].tv_per_s + r->m.joint[1].tv_per_s;
+    if (metric == "reach") return r->reach;
+    return kNaN;
+  }
+  /// Is the difference of the robustness means bigger than twice the larger deviation?
+  std::string Separated(const std::string& a, const std::string& b, const std::string& k) const {
+    const RowResult *ra = Find(a), *rb = Find(b);
+    if (ra == nullptr || rb == nullptr) return "–";
+    const auto ia = ra->robust.find(k), ib = rb->robust.find(k);
+    if (ia == ra->robust.end() || ib == rb->robust.end()) return "–";
+    const double d = std::abs(ia->second.first - ib->second.first);
+    const double s = std::max(ia->second.second, ib->second.second);
+    return d > 2.0 * s ? "yes" : "no";
+  }
+};
+
+/// What was run, each row's gains and where they came from, the tables and the figures.
+std::string ReportRun(const Plan& plan, const Results& r, const ReproduceOptions& opt,
+                      double retune_seconds, const std::string& table_md) {
+  const int S = opt.seeds;
   std::string rep;
   rep += "# smclab reproduction of the paper's Table 3 and Figures 3–9\n\n";
   rep +=
@@ -455,7 +489,7 @@ std::string Reproduce(const ReproduceOptions& opt) {
       "Manipulators*: two-link arm, time-varying link masses, friction and bounded random "
       "disturbance; RBF-network sliding-mode controllers tuned by a genetic algorithm.\n\n";
   rep += "## What was run\n\n";
-  const core::Config base = row_config(0, {});
+  const core::Config base = RowConfig(plan, 0, opt, {});
   rep += "- Scenario: T = " + base.GetString("sim.T") + " s, output grid " +
          base.GetString("sim.dt_out") + " s, masses `" + base.GetString("mass.profile") + "` (" +
          base.GetString("mass.table") +
@@ -495,25 +529,26 @@ std::string Reproduce(const ReproduceOptions& opt) {
   rep +=
       "\nGains of each row:\n\n| row | preset | gains | what | solver (steps, RHS, events, "
       "status) |\n|---|---|---|---|---|\n";
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const auto& st = res[i].summary.stats;
-    rep += "| " + rows[i].name + " | " + rows[i].preset + " | " +
-           (rows[i].gains.empty() ? std::string("hand (smclab list)") : "`" + rows[i].gains + "`") +
-           " | " + rows[i].what + " | " + std::to_string(st.steps) + ", " +
+  for (std::size_t i = 0; i < plan.rows.size(); ++i) {
+    const auto& st = r.res[i].summary.stats;
+    rep += "| " + plan.rows[i].name + " | " + plan.rows[i].preset + " | " +
+           (plan.rows[i].gains.empty() ? std::string("hand (smclab list)")
+                                       : "`" + plan.rows[i].gains + "`") +
+           " | " + plan.rows[i].what + " | " + std::to_string(st.steps) + ", " +
            std::to_string(st.rhs_evals + st.jac_rhs_evals) + ", " + std::to_string(st.events) +
-           ", " + std::string(sim::ToString(res[i].summary.status)) + " |\n";
+           ", " + std::string(sim::ToString(r.res[i].summary.status)) + " |\n";
   }
   rep += "\nWhere the tuned gains came from (from each file's header):\n\n";
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (gains_path[i].empty()) continue;
-    rep += "- `" + rows[i].gains + "`:";
-    for (const auto& c : Comments(gains_path[i])) {
+  for (std::size_t i = 0; i < plan.rows.size(); ++i) {
+    if (plan.gains_path[i].empty()) continue;
+    rep += "- `" + plan.rows[i].gains + "`:";
+    for (const auto& c : Comments(plan.gains_path[i])) {
       if (c.rfind("use:", 0) == 0) continue;
       rep += "\n  - " + c;
     }
     rep += "\n";
   }
-  rep += "\n" + md + "\n";
+  rep += "\n" + table_md + "\n";
   rep += "## Figures\n\n";
   const std::vector<std::pair<std::string, std::string>> figs = {
       {"fig3_masses", "Fig. 3 — link masses m1(t), m2(t) (our assumed profile)"},
@@ -530,74 +565,145 @@ std::string Reproduce(const ReproduceOptions& opt) {
   }
   if (!opt.plots) rep += "(figures not drawn: --no-plots)\n\n";
 
-  rep += "## The paper's claims, checked\n\n";
-  {
-    const std::vector<std::string> paper_rows = {"NNBSMC", "NNBSMCWGA", "NNBTSMCWGA",
-                                                 "NNBBTSMCWGA"};
-    bool best1 = true, best2 = true;
-    for (const auto& r : paper_rows) {
-      if (r == "NNBTSMCWGA") continue;
-      best1 = best1 && rms("NNBTSMCWGA", 0) < rms(r, 0);
-      best2 = best2 && rms("NNBTSMCWGA", 1) < rms(r, 1);
-    }
-    rep += "1. **\"NNBTSMCWGA tracks best\"** (lowest RMS in Table 3): ";
-    rep += (best1 && best2)   ? "**confirmed** on both links"
-           : (best1 || best2) ? "**partly**"
-                              : "**not confirmed**";
-    rep += " — our RMS link 1 / link 2: NNBTSMCWGA " + F("%.4g", rms("NNBTSMCWGA", 0)) + " / " +
-           F("%.4g", rms("NNBTSMCWGA", 1)) + ", NNBSMCWGA " + F("%.4g", rms("NNBSMCWGA", 0)) +
-           " / " + F("%.4g", rms("NNBSMCWGA", 1)) + ", NNBBTSMCWGA " +
-           F("%.4g", rms("NNBBTSMCWGA", 0)) + " / " + F("%.4g", rms("NNBBTSMCWGA", 1)) +
-           ", NNBSMC " + F("%.4g", rms("NNBSMC", 0)) + " / " + F("%.4g", rms("NNBSMC", 1)) +
-           ". Difference to NNBSMCWGA larger than 2σ over the seeds: link 1 " +
-           robust_sep("NNBTSMCWGA", "NNBSMCWGA", "rms1") + ", link 2 " +
-           robust_sep("NNBTSMCWGA", "NNBSMCWGA", "rms2") + ".\n";
-    const double ratio = tv("NNBTSMCWGA") / tv("NNBBTSMCWGA");
-    rep += "2. **\"NNBTSMCWGA's torque chatters (Fig. 9), NNBBTSMCWGA's does not\"**: ";
-    rep += ratio > 3.0 ? "**confirmed**" : "**not confirmed**";
-    rep += " — total variation of τ per second (both links) " + F("%.4g", tv("NNBTSMCWGA")) +
-           " against " + F("%.4g", tv("NNBBTSMCWGA")) + " N·m/s, " + F("%.1f", ratio) +
-           "×; NNBTSMCWGA's solver located " +
-           std::to_string(
-               idx("NNBTSMCWGA") >= 0 ? res[idx("NNBTSMCWGA")].summary.stats.events_robust : 0) +
-           " flips of sgn(s). NNBTSMCWGA's sign is modelled as a relay with a hysteresis band "
-           "of " +
-           base.GetString("switch.hysteresis") +
-           " rad/s, a choice the paper does not make explicit (its Simulink solver made one "
-           "implicitly); the chattering's amplitude and frequency depend on it." +
-           FilippovSentence(
-               idx("NNBTSMCWGA-filippov") >= 0 ? &res[idx("NNBTSMCWGA-filippov")] : nullptr,
-               tv("NNBTSMCWGA")) +
-           "\n";
-    const bool ga1 =
-        rms("NNBSMCWGA", 0) < rms("NNBSMC", 0) && rms("NNBSMCWGA", 1) < rms("NNBSMC", 1);
-    const bool ga2 =
-        rms("NNBTSMCWGA", 0) + rms("NNBTSMCWGA", 1) < rms("NNBTSMC", 0) + rms("NNBTSMC", 1);
-    const bool ga3 =
-        rms("NNBBTSMCWGA", 0) + rms("NNBBTSMCWGA", 1) < rms("NNBBTSMC", 0) + rms("NNBBTSMC", 1);
-    rep += "3. **\"The GA improves on hand gains\"**: ";
-    rep += (ga1 && ga2 && ga3) ? "**confirmed** for all three surfaces" : "**partly**";
-    rep += " — RMS1 + RMS2, hand → GA: linear " + F("%.4g", rms("NNBSMC", 0) + rms("NNBSMC", 1)) +
-           " → " + F("%.4g", rms("NNBSMCWGA", 0) + rms("NNBSMCWGA", 1)) + ", terminal " +
-           F("%.4g", rms("NNBTSMC", 0) + rms("NNBTSMC", 1)) + " → " +
-           F("%.4g", rms("NNBTSMCWGA", 0) + rms("NNBTSMCWGA", 1)) + ", backstepping " +
-           F("%.4g", rms("NNBBTSMC", 0) + rms("NNBBTSMC", 1)) + " → " +
-           F("%.4g", rms("NNBBTSMCWGA", 0) + rms("NNBBTSMCWGA", 1)) +
-           ". Our hand gains are ours, not the paper's (it gives none), so the size of the gain "
-           "is not comparable.\n";
-    const double r1 = idx("NNBTSMCWGA") >= 0 ? res[idx("NNBTSMCWGA")].reach : kNaN;
-    const double r2 = idx("NNBBTSMCWGA") >= 0 ? res[idx("NNBBTSMCWGA")].reach : kNaN;
-    const double r0 = idx("NNBSMC") >= 0 ? res[idx("NNBSMC")].reach : kNaN;
-    rep +=
-        "4. **\"The proposed controllers reach the trajectory in less than 1 second\"** "
-        "(|e_i| <= " +
-        F("%g", kReachTol) + " rad for good, our tolerance): ";
-    rep += (r1 < 1.0 && r2 < 1.0)   ? "**confirmed**"
-           : (r1 < 1.0 || r2 < 1.0) ? "**partly**"
-                                    : "**not confirmed**";
-    rep += " — NNBTSMCWGA " + F("%.3g", r1) + " s, NNBBTSMCWGA " + F("%.3g", r2) +
-           " s (NNBSMC with hand gains: " + F("%.3g", r0) + " s).\n\n";
+  return rep;
+}
+
+}  // namespace
+
+const std::vector<Claim>& PaperClaims() {
+  using R = Relation;
+  static const std::vector<Claim> claims = {
+      {"NNBTSMCWGA tracks best",
+       "lowest RMS in Table 3",
+       " on both links",
+       {{"NNBTSMCWGA", "rms1", R::kLess, 1.0, "NNBSMC", 0.0},
+        {"NNBTSMCWGA", "rms1", R::kLess, 1.0, "NNBSMCWGA", 0.0},
+        {"NNBTSMCWGA", "rms1", R::kLess, 1.0, "NNBBTSMCWGA", 0.0},
+        {"NNBTSMCWGA", "rms2", R::kLess, 1.0, "NNBSMC", 0.0},
+        {"NNBTSMCWGA", "rms2", R::kLess, 1.0, "NNBSMCWGA", 0.0},
+        {"NNBTSMCWGA", "rms2", R::kLess, 1.0, "NNBBTSMCWGA", 0.0}}},
+      {"NNBTSMCWGA's torque chatters (Fig. 9), NNBBTSMCWGA's does not",
+       "",
+       "",
+       {{"NNBTSMCWGA", "tv", R::kGreater, 3.0, "NNBBTSMCWGA", 0.0}}},
+      {"The GA improves on hand gains",
+       "",
+       " for all three surfaces",
+       {{"NNBSMCWGA", "rms1", R::kLess, 1.0, "NNBSMC", 0.0},
+        {"NNBSMCWGA", "rms2", R::kLess, 1.0, "NNBSMC", 0.0},
+        {"NNBTSMCWGA", "rms", R::kLess, 1.0, "NNBTSMC", 0.0},
+        {"NNBBTSMCWGA", "rms", R::kLess, 1.0, "NNBBTSMC", 0.0}}},
+      {"The proposed controllers reach the trajectory in less than 1 second",
+       "|e_i| <= 0.05 rad for good, our tolerance",
+       "",
+       {{"NNBTSMCWGA", "reach", R::kLess, 1.0, "", 1.0},
+        {"NNBBTSMCWGA", "reach", R::kLess, 1.0, "", 1.0}}},
+  };
+  return claims;
+}
+
+ClaimVerdict CheckClaim(const Claim& claim, const MetricLookup& value) {
+  ClaimVerdict v;
+  int held = 0;
+  for (const Check& c : claim.checks) {
+    CheckResult r;
+    r.lhs = value(c.row, c.metric);
+    r.rhs = c.other.empty() ? c.bound : c.factor * value(c.other, c.metric);
+    r.holds = c.relation == Relation::kLess ? r.lhs < r.rhs : r.lhs > r.rhs;  // NaN: false
+    held += r.holds ? 1 : 0;
+    v.checks.push_back(r);
   }
+  const int n = static_cast<int>(claim.checks.size());
+  v.outcome = held == n && n > 0 ? ClaimOutcome::kConfirmed
+              : held > 0         ? ClaimOutcome::kPartly
+                                 : ClaimOutcome::kNotConfirmed;
+  return v;
+}
+
+namespace {
+
+/// "NNBTSMCWGA rms1 0.0304 < NNBSMC 0.08333 (holds)", one per check.
+std::string ChecksText(const Claim& claim, const ClaimVerdict& v) {
+  std::string out;
+  for (std::size_t k = 0; k < claim.checks.size(); ++k) {
+    const Check& c = claim.checks[k];
+    const CheckResult& r = v.checks[k];
+    const std::string rel = c.relation == Relation::kLess ? " < " : " > ";
+    std::string rhs = c.other.empty() ? F("%.4g", c.bound)
+                                      : (c.factor != 1.0 ? F("%g", c.factor) + " × " : "") +
+                                            c.other + " " + F("%.4g", r.rhs / c.factor);
+    out += std::string(k == 0 ? "" : "; ") + c.row + " " + c.metric + " " + F("%.4g", r.lhs) + rel +
+           rhs + (r.holds ? " (holds)" : " (does not hold)");
+  }
+  return out;
+}
+
+/// The paper's claims (PaperClaims) checked on these results, each with its numbers.
+std::string ReportClaims(const Results& r, const core::Config& base) {
+  const MetricLookup value = [&](const std::string& row, const std::string& metric) {
+    return r.Metric(row, metric);
+  };
+  const std::vector<Claim>& claims = PaperClaims();
+  // What each claim's line says besides its checks: the numbers behind it, and caveats.
+  const std::vector<std::function<std::string()>> notes = {
+      [&] {
+        return "our RMS link 1 / link 2: NNBTSMCWGA " + F("%.4g", r.Rms("NNBTSMCWGA", 0)) + " / " +
+               F("%.4g", r.Rms("NNBTSMCWGA", 1)) + ", NNBSMCWGA " +
+               F("%.4g", r.Rms("NNBSMCWGA", 0)) + " / " + F("%.4g", r.Rms("NNBSMCWGA", 1)) +
+               ", NNBBTSMCWGA " + F("%.4g", r.Rms("NNBBTSMCWGA", 0)) + " / " +
+               F("%.4g", r.Rms("NNBBTSMCWGA", 1)) + ", NNBSMC " + F("%.4g", r.Rms("NNBSMC", 0)) +
+               " / " + F("%.4g", r.Rms("NNBSMC", 1)) +
+               ". Difference to NNBSMCWGA larger than 2σ over the seeds: link 1 " +
+               r.Separated("NNBTSMCWGA", "NNBSMCWGA", "rms1") + ", link 2 " +
+               r.Separated("NNBTSMCWGA", "NNBSMCWGA", "rms2") + ".";
+      },
+      [&] {
+        const double tv = r.Metric("NNBTSMCWGA", "tv"), tv_b = r.Metric("NNBBTSMCWGA", "tv");
+        const RowResult* t = r.Find("NNBTSMCWGA");
+        return "total variation of τ per second (both links) " + F("%.4g", tv) + " against " +
+               F("%.4g", tv_b) + " N·m/s, " + F("%.1f", tv / tv_b) +
+               "×; NNBTSMCWGA's solver located " +
+               std::to_string(t ? t->summary.stats.events_robust : 0) +
+               " flips of sgn(s). NNBTSMCWGA's sign is modelled as a relay with a hysteresis "
+               "band of " +
+               base.GetString("switch.hysteresis") +
+               " rad/s, a choice the paper does not make explicit (its Simulink solver made one "
+               "implicitly); the chattering's amplitude and frequency depend on it." +
+               FilippovSentence(r.Find("NNBTSMCWGA-filippov"), tv);
+      },
+      [&] {
+        return "RMS1 + RMS2, hand → GA: linear " + F("%.4g", r.Metric("NNBSMC", "rms")) + " → " +
+               F("%.4g", r.Metric("NNBSMCWGA", "rms")) + ", terminal " +
+               F("%.4g", r.Metric("NNBTSMC", "rms")) + " → " +
+               F("%.4g", r.Metric("NNBTSMCWGA", "rms")) + ", backstepping " +
+               F("%.4g", r.Metric("NNBBTSMC", "rms")) + " → " +
+               F("%.4g", r.Metric("NNBBTSMCWGA", "rms")) +
+               ". Our hand gains are ours, not the paper's (it gives none), so the size of the "
+               "gain is not comparable.";
+      },
+      [&] {
+        return "NNBTSMCWGA " + F("%.3g", r.Metric("NNBTSMCWGA", "reach")) + " s, NNBBTSMCWGA " +
+               F("%.3g", r.Metric("NNBBTSMCWGA", "reach")) +
+               " s (NNBSMC with hand gains: " + F("%.3g", r.Metric("NNBSMC", "reach")) + " s).";
+      }};
+  std::string rep = "## The paper's claims, checked\n\n";
+  for (std::size_t i = 0; i < claims.size(); ++i) {
+    const Claim& c = claims[i];
+    const ClaimVerdict v = CheckClaim(c, value);
+    rep += std::to_string(i + 1) + ". **\"" + c.quote + "\"**" +
+           (c.scope.empty() ? "" : " (" + c.scope + ")") + ": ";
+    rep += v.outcome == ClaimOutcome::kConfirmed ? "**confirmed**" + c.all_hold
+           : v.outcome == ClaimOutcome::kPartly  ? std::string("**partly**")
+                                                 : std::string("**not confirmed**");
+    rep += " — " + (i < notes.size() ? notes[i]() : std::string()) +
+           "\n   Checked: " + ChecksText(c, v) + ".\n";
+  }
+  return rep + "\n";
+}
+
+/// Where our numbers and the paper's differ, and why (errata, assumptions, what the GA does).
+std::string ReportDifferences(const Results& r, int S, double T) {
+  std::string rep;
   rep += "## Where our numbers and the paper's differ, and why\n\n";
   rep +=
       "- **The mass profile is lost** (Figure 3): ours is an assumption (Lewis's masses plus "
@@ -615,9 +721,9 @@ std::string Reproduce(const ReproduceOptions& opt) {
       "- **E2** — (27) as printed lacks sgn(e); the literal surface has a second stable "
       "equilibrium e* = −[(1+λ)Λ]^{−1/(1−φ)}. NNBBTSMCWGA (literal) against "
       "NNBBTSMCWGA-odd: RMS link 1 " +
-      F("%.4g", rms("NNBBTSMCWGA", 0)) + " vs " + F("%.4g", rms("NNBBTSMCWGA-odd", 0)) +
-      ", link 2 " + F("%.4g", rms("NNBBTSMCWGA", 1)) + " vs " +
-      F("%.4g", rms("NNBBTSMCWGA-odd", 1)) +
+      F("%.4g", r.Rms("NNBBTSMCWGA", 0)) + " vs " + F("%.4g", r.Rms("NNBBTSMCWGA-odd", 0)) +
+      ", link 2 " + F("%.4g", r.Rms("NNBBTSMCWGA", 1)) + " vs " +
+      F("%.4g", r.Rms("NNBBTSMCWGA-odd", 1)) +
       ". With tuned gains (large (1+λ)Λ) "
       "the offset |e*| is small, so the two surfaces perform alike; the offset is real and "
       "shown by the tests with smaller gains.\n";
@@ -637,18 +743,18 @@ std::string Reproduce(const ReproduceOptions& opt) {
         " s, before any reaching phase: the paper's 0.0133 rad is out of reach "
         "under its own bounds. Our GA within those bounds (row NNBTSMCWGA-paper-bounds) "
         "reaches RMS_1 = " +
-        F("%.4g", rms("NNBTSMCWGA-paper-bounds", 0)) +
+        F("%.4g", r.Rms("NNBTSMCWGA-paper-bounds", 0)) +
         " rad; with our wider bounds (Λ up to 20) NNBTSMCWGA reaches " +
-        F("%.4g", rms("NNBTSMCWGA", 0)) +
+        F("%.4g", r.Rms("NNBTSMCWGA", 0)) +
         " rad. Neither reaches 0.0133: the transient from "
         "π/4 alone costs more than that.\n";
   }
   {
     auto peak = [&](const std::string& name) {
-      const int i = idx(name);
-      return i < 0 ? kNaN : std::max(res[i].m.joint[0].peak_tau, res[i].m.joint[1].peak_tau);
+      const int i = r.Index(name);
+      return i < 0 ? kNaN : std::max(r.res[i].m.joint[0].peak_tau, r.res[i].m.joint[1].peak_tau);
     };
-    const int pb = idx("NNBTSMCWGA-paper-bounds");
+    const int pb = r.Index("NNBTSMCWGA-paper-bounds");
     rep +=
         "- **The paper's objective is RMS alone, and the GA exploits it**: the tuned gains sit "
         "at the edges of their bounds (K_v at or near its upper bound of 500 for NNBSMCWGA, "
@@ -661,8 +767,8 @@ std::string Reproduce(const ReproduceOptions& opt) {
         F("%.3g", peak("NNBSMC")) +
         " N·m with hand gains. The paper reports no "
         "torque magnitudes; `smclab tune --w-effort` and `--w-chatter` put a price on them.\n";
-    if (pb >= 0 && res[pb].robust_failures > 0) {
-      rep += "- NNBTSMCWGA-paper-bounds failed on " + std::to_string(res[pb].robust_failures) +
+    if (pb >= 0 && r.res[pb].robust_failures > 0) {
+      rep += "- NNBTSMCWGA-paper-bounds failed on " + std::to_string(r.res[pb].robust_failures) +
              " of " + std::to_string(S) +
              " held-out seeds: its gains chatter so fast that the "
              "run exceeds the event budget (switch.max_events) before the end; a tuned gain "
@@ -676,12 +782,46 @@ std::string Reproduce(const ReproduceOptions& opt) {
       "- The paper's link-2 RMS for NNBTSMCWGA (5.7·10⁻⁴ rad) is far below what the 10 Hz "
       "±1 N·m disturbance lets any of our controllers reach, including the exact-model oracle "
       "(computed-torque: " +
-      F("%.3g", rms("computed-torque", 1)) +
+      F("%.3g", r.Rms("computed-torque", 1)) +
       " rad); with another "
       "disturbance spectrum the numbers would differ.\n";
-  core::WriteFileAtomic(opt.out + "/report.md", rep);
+  return rep;
+}
 
-  // --- figures -------------------------------------------------------------------------------
+}  // namespace
+
+std::string Reproduce(const ReproduceOptions& opt) {
+  if (opt.seeds < 1) {
+    throw std::invalid_argument("--seeds " + std::to_string(opt.seeds) + ": must be >= 1");
+  }
+  const Plan plan = PlanRows(opt);
+  // Validate every row's configuration before anything is written (without the gains files
+  // a retune is about to write).
+  for (std::size_t i = 0; i < plan.rows.size(); ++i) {
+    BuildRun(RowConfig(plan, i, opt, {}, /*with_gains=*/!opt.retune));
+  }
+  core::PrepareOutputDir(opt.out);
+  core::PrepareOutputDir(opt.out + "/series");
+  double retune_seconds = 0.0;
+  if (opt.retune) {
+    core::PrepareOutputDir(opt.out + "/gains");
+    retune_seconds = RetuneRows(plan, opt);
+  }
+  const std::vector<RowResult> res = RunRows(plan, opt);
+  for (std::size_t i = 0; i < plan.rows.size(); ++i) {
+    const sim::Trajectory& traj = res[i].traj;
+    core::WriteStreamsAtomic({{opt.out + "/series/" + plan.rows[i].name + ".csv",
+                               [&traj](core::OutputSink& o) { traj.WriteCsv(o); }}});
+  }
+  core::WriteFileAtomic(opt.out + "/table3.csv", Table3Csv(plan.rows, res, opt.seeds));
+  const std::string md = Table3Markdown(plan.rows, res, opt.seeds, opt.first_seed);
+  core::WriteFileAtomic(opt.out + "/table3.md", md);
+  const Results results{plan.rows, res};
+  const double T = res[0].has_metrics ? res[0].m.duration : 0.0;
+  core::WriteFileAtomic(opt.out + "/report.md",
+                        ReportRun(plan, results, opt, retune_seconds, md) +
+                            ReportClaims(results, RowConfig(plan, 0, opt, {})) +
+                            ReportDifferences(results, opt.seeds, T));
   if (opt.plots) RunPlotScript("plot_paper.py", opt.out);
   return md;
 }

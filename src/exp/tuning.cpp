@@ -373,6 +373,56 @@ std::string Profiles(const TuneSpec& spec) {
   for (const auto& p : spec.profiles) out += " " + p;
   return out;
 }
+/// The gains INI (with its provenance comments) and the history JSON, both atomically.
+void WriteTuneOutputs(const TuningProblem& problem, const TuneRunOptions& opt, const TuneOutcome& o,
+                      const std::string& fingerprint) {
+  const TuneSpec& spec = problem.spec();
+  nlohmann::ordered_json res;
+  res["controller"] = spec.preset;
+  res["complete"] = !o.interrupted;
+  res["ga_best"] = o.state.best_cost;
+  res["generations_run"] = o.state.generation + 1;
+  res["stalled"] = o.stalled;
+  res["refine"] = {{"method", tune::ToString(opt.refine)},
+                   {"evaluations", o.refine.evaluations},
+                   {"status", o.refine.status},
+                   {"improved", o.refine.improved},
+                   {"cost", o.refine.cost}};
+  res["training_seeds"] = spec.train_seeds;
+  res["training_score"] = o.refine.cost;
+  res["holdout"] = {{"seeds", spec.holdout_seeds},
+                    {"mean", o.holdout.mean},
+                    {"stddev", o.holdout.stddev},
+                    {"failures", o.holdout.failures},
+                    {"per_seed", o.holdout.per_scenario}};
+  long failures = 0;
+  for (const auto& h : o.state.history) failures += h.failures;
+  res["failures_during_ga"] = failures;
+
+  char score[64];
+  std::snprintf(score, sizeof score, "%.6g", o.refine.cost);
+  const bool weighted = spec.w_chatter > 0 || spec.w_effort > 0;
+  std::vector<std::string> comments = {
+      "smclab tune " + std::string(o.interrupted ? "(INTERRUPTED: best so far) " : "") +
+          "controller " + spec.preset + ", fingerprint " + fingerprint,
+      "command: " + opt.command_line,
+      "training score (mean RMS1+RMS2" + std::string(weighted ? " + weights" : "") + " over " +
+          std::to_string(spec.train_seeds.size()) + " seed(s) from " +
+          std::to_string(spec.train_seeds.front()) + Profiles(spec) + "): " + score,
+  };
+  if (!o.interrupted && !spec.holdout_seeds.empty()) {
+    char held[128];
+    std::snprintf(held, sizeof held, "%.6g +- %.3g (%d failed)", o.holdout.mean, o.holdout.stddev,
+                  o.holdout.failures);
+    comments.push_back("held-out score over " + std::to_string(spec.holdout_seeds.size()) +
+                       " seeds from " + std::to_string(spec.holdout_seeds.front()) +
+                       Profiles(spec) + ": " + held);
+  }
+  comments.push_back("use: smclab simulate --controller " + spec.preset + " --config " + opt.out);
+  core::WriteFilesAtomic({{opt.out, GainsIni(problem, o.refine.x, comments)},
+                          {o.history_path, HistoryJson(o.state, res.dump())}});
+}
+
 }  // namespace
 
 TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
@@ -458,52 +508,7 @@ TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
   }
   o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  nlohmann::ordered_json res;
-  res["controller"] = spec.preset;
-  res["complete"] = !o.interrupted;
-  res["ga_best"] = o.state.best_cost;
-  res["generations_run"] = o.state.generation + 1;
-  res["stalled"] = o.stalled;
-  res["refine"] = {{"method", tune::ToString(opt.refine)},
-                   {"evaluations", o.refine.evaluations},
-                   {"status", o.refine.status},
-                   {"improved", o.refine.improved},
-                   {"cost", o.refine.cost}};
-  res["training_seeds"] = spec.train_seeds;
-  res["training_score"] = o.refine.cost;
-  res["holdout"] = {{"seeds", spec.holdout_seeds},
-                    {"mean", o.holdout.mean},
-                    {"stddev", o.holdout.stddev},
-                    {"failures", o.holdout.failures},
-                    {"per_seed", o.holdout.per_scenario}};
-  long failures = 0;
-  for (const auto& h : o.state.history) failures += h.failures;
-  res["failures_during_ga"] = failures;
-
-  char score[64];
-  std::snprintf(score, sizeof score, "%.6g", o.refine.cost);
-  const bool weighted = spec.w_chatter > 0 || spec.w_effort > 0;
-  std::vector<std::string> comments = {
-      "smclab tune " + std::string(o.interrupted ? "(INTERRUPTED: best so far) " : "") +
-          "controller " + spec.preset + ", fingerprint " + fingerprint,
-      "command: " + opt.command_line,
-      "training score (mean RMS1+RMS2" + std::string(weighted ? " + weights" : "") + " over " +
-          std::to_string(spec.train_seeds.size()) + " seed(s) from " +
-          std::to_string(spec.train_seeds.front()) + Profiles(spec) + "): " + score,
-  };
-  if (!o.interrupted && !spec.holdout_seeds.empty()) {
-    char held[128];
-    std::snprintf(held, sizeof held, "%.6g +- %.3g (%d failed)", o.holdout.mean, o.holdout.stddev,
-                  o.holdout.failures);
-    comments.push_back("held-out score over " + std::to_string(spec.holdout_seeds.size()) +
-                       " seeds from " + std::to_string(spec.holdout_seeds.front()) +
-                       Profiles(spec) + ": " + held);
-  }
-  comments.push_back("use: smclab simulate --controller " + spec.preset + " --config " + opt.out);
-  if (cluster.root()) {
-    core::WriteFilesAtomic({{opt.out, GainsIni(problem, o.refine.x, comments)},
-                            {o.history_path, HistoryJson(o.state, res.dump())}});
-  }
+  if (cluster.root()) WriteTuneOutputs(problem, opt, o, fingerprint);
   return o;
 }
 

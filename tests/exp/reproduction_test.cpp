@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -105,6 +106,59 @@ TEST_F(CommittedReproduction, PaperBoundsCannotReachThePapersTerminalRms) {
   EXPECT_GT(V("NNBTSMCWGA-paper-bounds", "rms1"), V("NNBTSMCWGA", "paper_rms1"));
 }
 
+// The claims are data judged by one function: every check must hold to confirm, some to be
+// partly confirmed; a factor scales the other row's value, a bound replaces it; a missing row
+// (NaN) makes its check fail, never pass.
+TEST(Claims, OneFunctionJudgesThemFromTheirChecks) {
+  const std::map<std::string, double> v = {
+      {"A/rms1", 1.0}, {"B/rms1", 2.0}, {"A/tv", 10.0}, {"B/tv", 3.0}, {"A/reach", 0.5}};
+  const MetricLookup value = [&](const std::string& row, const std::string& metric) {
+    const auto it = v.find(row + "/" + metric);
+    return it == v.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
+  };
+  using R = Relation;
+  const Claim both{
+      "", "", "", {{"A", "rms1", R::kLess, 1, "B", 0}, {"A", "reach", R::kLess, 1, "", 1}}};
+  EXPECT_EQ(CheckClaim(both, value).outcome, ClaimOutcome::kConfirmed);
+  const Claim one{
+      "", "", "", {{"A", "rms1", R::kLess, 1, "B", 0}, {"A", "reach", R::kLess, 1, "", 0.1}}};
+  const ClaimVerdict partly = CheckClaim(one, value);
+  EXPECT_EQ(partly.outcome, ClaimOutcome::kPartly);
+  EXPECT_TRUE(partly.checks[0].holds);
+  EXPECT_FALSE(partly.checks[1].holds);
+  EXPECT_EQ(partly.checks[1].rhs, 0.1);
+  // 10 > 3 × 3 holds, 10 > 4 × 3 does not.
+  EXPECT_EQ(CheckClaim({"", "", "", {{"A", "tv", R::kGreater, 3, "B", 0}}}, value).outcome,
+            ClaimOutcome::kConfirmed);
+  EXPECT_EQ(CheckClaim({"", "", "", {{"A", "tv", R::kGreater, 4, "B", 0}}}, value).outcome,
+            ClaimOutcome::kNotConfirmed);
+  EXPECT_EQ(CheckClaim({"", "", "", {{"A", "rms1", R::kLess, 1, "missing", 0}}}, value).outcome,
+            ClaimOutcome::kNotConfirmed);
+  EXPECT_EQ(CheckClaim({"", "", "", {{"missing", "rms1", R::kGreater, 1, "", -1}}}, value).outcome,
+            ClaimOutcome::kNotConfirmed);
+}
+
+// The paper's claims judged on the committed numbers give what the committed report says.
+TEST_F(CommittedReproduction, PaperClaimsOnTheCommittedNumbers) {
+  const MetricLookup value = [](const std::string& row, const std::string& metric) {
+    if (metric == "rms") return V(row, "rms1") + V(row, "rms2");
+    if (metric == "tv") return V(row, "tv1") + V(row, "tv2");
+    return V(row, metric);
+  };
+  const std::vector<Claim>& claims = PaperClaims();
+  ASSERT_EQ(claims.size(), 4u);
+  const std::string report = Slurp(kCommitted / "report.md");
+  const char* words[] = {"**confirmed**", "**partly**", "**not confirmed**"};
+  for (std::size_t i = 0; i < claims.size(); ++i) {
+    const ClaimVerdict verdict = CheckClaim(claims[i], value);
+    const std::string line_start = std::to_string(i + 1) + ". **\"" + claims[i].quote + "\"**";
+    const auto at = report.find(line_start);
+    ASSERT_NE(at, std::string::npos) << claims[i].quote;
+    const std::string line = report.substr(at, report.find('\n', at) - at);
+    EXPECT_NE(line.find(words[static_cast<int>(verdict.outcome)]), std::string::npos) << line;
+  }
+}
+
 TEST(Reproduction, CommittedNumbersAreWhatTheCommandProduces) {
   const fs::path out = fs::temp_directory_path() / "smclab_repro_full";
   fs::remove_all(out);
@@ -112,7 +166,6 @@ TEST(Reproduction, CommittedNumbersAreWhatTheCommandProduces) {
   o.out = out.string();
   o.plots = false;
   o.threads = 2;
-  o.progress = false;
   Reproduce(o);
   EXPECT_EQ(Slurp(out / "table3.csv"), Slurp(kCommitted / "table3.csv"));
   EXPECT_EQ(Slurp(out / "table3.md"), Slurp(kCommitted / "table3.md"));

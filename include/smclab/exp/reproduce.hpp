@@ -1,9 +1,12 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
+
+#include "smclab/core/progress.hpp"
 
 namespace smclab::exp {
 
@@ -30,9 +33,42 @@ struct ReproduceOptions {
   bool plots{true};
   std::vector<std::string> sets;  ///< Applied to every row (e.g. sim.T=3 for a quick look).
   int threads{1};
-  std::string self_exe;  ///< The smclab binary, for --retune.
-  bool progress{true};
+  /// Events "retune" (one per tuning) and "run" (one per simulation); empty = silent.
+  core::ProgressCallback progress;
 };
+
+/// A claim of the paper as data: checks of the form
+///   metric(row) relation factor × metric(other)   (or relation `bound` when other is empty),
+/// with metric one of rms1, rms2, rms (their sum), tv (TV(τ1)/s + TV(τ2)/s), reach [s].
+enum class Relation { kLess, kGreater };
+struct Check {
+  std::string row, metric;
+  Relation relation{Relation::kLess};
+  double factor{1.0};
+  std::string other;  ///< Empty: compare with `bound`.
+  double bound{0.0};
+};
+struct Claim {
+  std::string quote;     ///< The paper's words.
+  std::string scope;     ///< How we read them, e.g. "lowest RMS in Table 3".
+  std::string all_hold;  ///< Said after "confirmed" when every check holds.
+  std::vector<Check> checks;
+};
+/// The four claims report.md checks.
+const std::vector<Claim>& PaperClaims();
+
+enum class ClaimOutcome { kConfirmed, kPartly, kNotConfirmed };
+struct CheckResult {
+  double lhs{0.0}, rhs{0.0};  ///< The two sides, rhs with its factor.
+  bool holds{false};          ///< False when either side is NaN (a missing row).
+};
+struct ClaimVerdict {
+  ClaimOutcome outcome{ClaimOutcome::kNotConfirmed};  ///< All checks hold / some / none.
+  std::vector<CheckResult> checks;
+};
+using MetricLookup = std::function<double(const std::string& row, const std::string& metric)>;
+/// The one function that judges a claim.
+ClaimVerdict CheckClaim(const Claim& claim, const MetricLookup& value);
 
 /// Runs the paper's study end to end (see README "Reproducing the paper"); writes table3.md,
 /// table3.csv, robustness.csv, series/*.csv, report.md and, with plots, fig3–fig10 as PNG and
