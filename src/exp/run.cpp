@@ -77,17 +77,9 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
     mj["duration"] = m.duration;
     mj["effort"] = m.effort;
     for (int i = 0; i < 2; ++i) {
-      const metrics::JointMetrics& jm = m.joint[i];
       ordered_json q;
-      q["rms"] = jm.rms;
-      q["rms_window"] = jm.rms_window;
-      q["max_abs_e"] = jm.max_abs_e;
-      q["max_abs_e_window"] = jm.max_abs_e_window;
-      q["settling_time"] = Num(jm.settling_time);
-      q["peak_tau"] = jm.peak_tau;
-      q["tv_per_s"] = jm.tv_per_s;
-      q["hf_ratio"] = jm.hf_ratio;
-      q["switch_rate"] = jm.switch_rate;
+      for (const auto& [name, field] : metrics::kJointMetricFields)
+        q[name] = Num(m.joint[i].*field);
       mj["joint" + std::to_string(i + 1)] = q;
     }
     j["metrics"] = mj;

@@ -66,7 +66,9 @@ TEST_P(ControllerContract, StateNormIsPerJointColumnNorm) {
     for (std::size_t i = 0; i < n; ++i) acc += x[j * n + i] * x[j * n + i];
     EXPECT_DOUBLE_EQ(norm[j], std::sqrt(acc)) << "joint " << j + 1;
   }
-  if (c.num_states() > 0) EXPECT_LT(norm[0], norm[1]);
+  if (c.num_states() > 0) {
+    EXPECT_LT(norm[0], norm[1]);
+  }
 }
 
 TEST_P(ControllerContract, InitialStatesAreTheConfiguredOnes) {

@@ -27,6 +27,21 @@ struct JointMetrics {
   double switch_rate{0};       ///< Sign changes of s per second on the grid, in the window [1/s].
 };
 
+/// Every per-joint metric by the name metrics.json gives it, in its order: the one list the JSON
+/// and the Python bindings go through (bench and reproduce name their columns per joint,
+/// rms1, tv2, ..., from the same fields).
+inline constexpr std::array<std::pair<const char*, double JointMetrics::*>, 9> kJointMetricFields{{
+    {"rms", &JointMetrics::rms},
+    {"rms_window", &JointMetrics::rms_window},
+    {"max_abs_e", &JointMetrics::max_abs_e},
+    {"max_abs_e_window", &JointMetrics::max_abs_e_window},
+    {"settling_time", &JointMetrics::settling_time},
+    {"peak_tau", &JointMetrics::peak_tau},
+    {"tv_per_s", &JointMetrics::tv_per_s},
+    {"hf_ratio", &JointMetrics::hf_ratio},
+    {"switch_rate", &JointMetrics::switch_rate},
+}};
+
 struct Metrics {
   std::array<JointMetrics, 2> joint;
   double effort{0};         ///< ∫ τᵀτ dt over the run (trapezoid) [N²·m²·s].
