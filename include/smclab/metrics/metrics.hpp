@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <utility>
 
 #include "smclab/core/config.hpp"
 #include "smclab/sim/trajectory.hpp"
