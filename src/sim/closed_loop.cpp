@@ -149,14 +149,14 @@ double ClosedLoop::StickTorque(int joint, double t, const double* z,
   return Solve(t, zz.data(), trial, nullptr).stick_torque[joint];
 }
 
-double ClosedLoop::SwitchValue(int c, double t, const double* z) const {
-  if (c >= kCoulomb1) return z[2 + (c - kCoulomb1)];
+double ClosedLoop::SwitchValue(Channel c, double t, const double* z) const {
+  if (IsCoulomb(c)) return z[2 + JointOf(c)];
   control::ControlInput in;
   in.t = t;
   in.q = Vec2(z[0], z[1]);
   in.qdot = Vec2(z[2], z[3]);
   in.ref = scenario_->reference->Eval(t);
-  return controller_->CalcSurface(in)[c - kRobust1];
+  return controller_->CalcSurface(in)[JointOf(c)];
 }
 
 LoopSample ClosedLoop::CalcSample(double t, const double* z, const SegmentState& seg,

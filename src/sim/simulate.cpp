@@ -46,7 +46,7 @@ class Runner final : public OdeSystem {
         n_(loop.num_states()),
         z_(static_cast<std::size_t>(n_)),
         filippov_(loop.filippov()) {
-    for (int c = 0; c < kNumChannels; ++c) {
+    for (Channel c : kChannels) {
       if (loop.IsHeld(c)) root_channel_.push_back(c);
     }
     unlock_at_.fill(kInf);
@@ -71,7 +71,7 @@ class Runner final : public OdeSystem {
     const plant::Scenario& sc = loop_.scenario();
     seg_.noise_k = 0;
     seg_.mass_piece = sc.masses->PieceAt(0.0);
-    for (int c : root_channel_) {
+    for (Channel c : root_channel_) {
       const double v = loop_.SwitchValue(c, 0.0, z);
       // A joint at rest starts stuck; SettleStick() frees it if the torques break it away.
       seg_.mode[c] = (c >= kCoulomb1 && v == 0.0) ? 0.0 : (v < 0.0 ? -1.0 : 1.0);
@@ -148,15 +148,14 @@ class Runner final : public OdeSystem {
   }
 
   void Roots(double t, const double* z, double* g) override {
-    Runner* r = this;
     // Filippov: a sliding surface is left where the equivalent control reaches ±1.
     Vec2 u = Vec2::Ones();
     if (filippov_ && (seg_.mode[kRobust1] == 0.0 || seg_.mode[kRobust2] == 0.0)) {
       u = loop_.Solve(t, z, seg_, nullptr).u;
     }
-    for (std::size_t i = 0; i < r->root_channel_.size(); ++i) {
-      const int c = r->root_channel_[i];
-      const double mode = r->seg_.mode[c];
+    for (std::size_t i = 0; i < root_channel_.size(); ++i) {
+      const Channel c = root_channel_[i];
+      const double mode = seg_.mode[c];
       if (filippov_ && c < kCoulomb1) {
         g[i] = mode != 0.0
                    ? loop_.SwitchValue(c, t, z)
@@ -168,14 +167,14 @@ class Runner final : public OdeSystem {
       if (c >= kCoulomb1) {
         // Coulomb stick-slip: a sliding joint stops where q̇_i = 0; a stuck one breaks away where
         // the torque needed to hold it reaches F_c. No band is needed: sticking is a state.
-        const int joint = c - kCoulomb1;
+        const int joint = JointOf(c);
         g[i] = mode == 0.0
-                   ? r->loop_.coulomb_limit() - std::abs(r->loop_.StickTorque(joint, t, z, r->seg_))
+                   ? loop_.coulomb_limit() - std::abs(loop_.StickTorque(joint, t, z, seg_))
                    : z[2 + joint];
         continue;
       }
-      g[i] = r->seg_.locked[c] ? mode
-                               : r->loop_.SwitchValue(c, t, z) + mode * r->opt_.guard.hysteresis;
+      g[i] = seg_.locked[c] ? mode
+                               : loop_.SwitchValue(c, t, z) + mode * opt_.guard.hysteresis;
     }
   }
 
@@ -221,7 +220,7 @@ class Runner final : public OdeSystem {
   }
 
   /// Sets a switch's mode and accounts the event (dwell lock, Zeno and budget guards).
-  bool SetMode(int c, double mode, double t, IntegrationSummary* sum) {
+  bool SetMode(Channel c, double mode, double t, IntegrationSummary* sum) {
     AccountSliding(t);
     seg_.mode[c] = mode;
     stats_.events += 1;
@@ -273,7 +272,7 @@ class Runner final : public OdeSystem {
     solver_->GetRootInfo(found.data());
     for (std::size_t i = 0; i < root_channel_.size(); ++i) {
       if (found[i] == 0) continue;
-      const int c = root_channel_[i];
+      const Channel c = root_channel_[i];
       if (c < kCoulomb1) {
         if (!(filippov_ ? ResolveSliding(c, t, sum) : SetMode(c, -seg_.mode[c], t, sum))) {
           return false;
@@ -290,8 +289,8 @@ class Runner final : public OdeSystem {
 
   /// At q̇_i = 0 (sliding joint) or at breakaway (stuck joint): stick if F_c can hold the joint,
   /// else slide the way the net torque pushes.
-  bool ResolveCoulomb(int c, double t, IntegrationSummary* sum) {
-    const int joint = c - kCoulomb1;
+  bool ResolveCoulomb(Channel c, double t, IntegrationSummary* sum) {
+    const int joint = JointOf(c);
     const double f = loop_.StickTorque(joint, t, z_.data(), seg_);
     if (seg_.mode[c] != 0.0 && std::abs(f) <= loop_.coulomb_limit()) {
       z_.data()[2 + joint] = 0.0;  // |q̇_i| is within the root tolerance here; make it exact
@@ -304,7 +303,7 @@ class Runner final : public OdeSystem {
   /// leave to that side. Switching (±1): s_c crossed 0; slide if the equivalent control that
   /// holds s_c = 0 (with the other surface as it is) lies in [−1, 1], i.e. both sides' fields
   /// point into the surface, else cross to the other sign.
-  bool ResolveSliding(int c, double t, IntegrationSummary* sum) {
+  bool ResolveSliding(Channel c, double t, IntegrationSummary* sum) {
     if (seg_.mode[c] == 0.0) {
       const double u = loop_.Solve(t, z_.data(), seg_, nullptr).u[c];
       return SetMode(c, u >= 0.0 ? 1.0 : -1.0, t, sum);
@@ -314,7 +313,7 @@ class Runner final : public OdeSystem {
     // At the intersection of both surfaces (the other one switching but on it too), try sliding
     // on both first: deciding one surface at a time there can cycle, each entry forcing the
     // other surface's exit and back, with no progress in time.
-    const int j = 1 - c;
+    const Channel j = RobustOf(1 - JointOf(c));  // the other surface
     if (loop_.IsHeld(j) && trial.mode[j] != 0.0 &&
         std::abs(loop_.SwitchValue(j, t, z_.data())) <= kOnSurfaceTol) {
       SegmentState both = trial;
@@ -337,17 +336,18 @@ class Runner final : public OdeSystem {
 
   /// s_c = 0 exactly: q̇_c moved by s_c (s = q̇_d − q̇ + σ(e), so ∂s_c/∂q̇_c = −1). Removes the
   /// root tolerance at entry and the integration drift at every restart.
-  void ProjectOnSurface(int c, double t) {
+  void ProjectOnSurface(Channel c, double t) {
     double* z = z_.data();
-    if (loop_.IsHeld(kCoulomb1 + c) && seg_.mode[kCoulomb1 + c] == 0.0) return;  // stuck
-    z[2 + c] += loop_.SwitchValue(c, t, z);
+    const Channel coulomb = CoulombOf(JointOf(c));
+    if (loop_.IsHeld(coulomb) && seg_.mode[coulomb] == 0.0) return;  // stuck
+    z[2 + JointOf(c)] += loop_.SwitchValue(c, t, z);
   }
 
   /// At a restart: a sliding surface whose equivalent control is outside [−1, 1] now (a jump of
   /// τ_d, a mass breakpoint, a Coulomb mode change) is left at once; the others are projected.
   bool SettleSliding(double t, IntegrationSummary* sum) {
     if (!filippov_) return true;
-    for (int c = kRobust1; c <= kRobust2; ++c) {
+    for (Channel c : {kRobust1, kRobust2}) {
       if (!loop_.IsHeld(c) || seg_.mode[c] != 0.0) continue;
       const double u = loop_.Solve(t, z_.data(), seg_, nullptr).u[c];
       if (std::abs(u) <= 1.0 + kSlidingExitMargin) {
@@ -375,9 +375,9 @@ class Runner final : public OdeSystem {
   /// robust-sign event, or of the other joint's mode) breaks away at once.
   bool SettleStick(double t, IntegrationSummary* sum) {
     for (int pass = 0; pass < 2; ++pass) {
-      for (int c = kCoulomb1; c <= kCoulomb2; ++c) {
+      for (Channel c : {kCoulomb1, kCoulomb2}) {
         if (!loop_.IsHeld(c) || seg_.mode[c] != 0.0) continue;
-        const double f = loop_.StickTorque(c - kCoulomb1, t, z_.data(), seg_);
+        const double f = loop_.StickTorque(JointOf(c), t, z_.data(), seg_);
         if (std::abs(f) > loop_.coulomb_limit() && !SetMode(c, f < 0.0 ? -1.0 : 1.0, t, sum)) {
           return false;
         }
@@ -396,7 +396,7 @@ class Runner final : public OdeSystem {
       ++mass_idx_;
       ++seg_.mass_piece;
     }
-    for (int c : root_channel_) {
+    for (Channel c : root_channel_) {
       if (c >= kCoulomb1 || !seg_.locked[c] || unlock_at_[c] > t + Tol(t)) continue;
       seg_.locked[c] = false;
       unlock_at_[c] = kInf;
@@ -461,7 +461,7 @@ class Runner final : public OdeSystem {
   std::vector<double> z_;
   std::unique_ptr<Integrator> solver_;
   SegmentState seg_;
-  std::vector<int> root_channel_;
+  std::vector<Channel> root_channel_;
   std::array<double, kNumChannels> unlock_at_{};
   std::size_t mass_idx_{0};
   long sample_next_{0};

@@ -81,7 +81,7 @@ TEST(Filippov, EquivalentControlMakesTheSurfaceInvariant) {
   const Vec2 s_target(1e-4, -1e-4);
   for (int i = 0; i < 2; ++i) {
     z[2 + i] = 0.0;
-    z[2 + i] += loop.SwitchValue(kRobust1 + i, t, z.data()) - s_target[i];
+    z[2 + i] += loop.SwitchValue(RobustOf(i), t, z.data()) - s_target[i];
   }
   const LoopSolution sol = loop.Solve(t, z.data(), seg, nullptr);
   for (int i = 0; i < 2; ++i) {
@@ -102,8 +102,8 @@ TEST(Filippov, EquivalentControlMakesTheSurfaceInvariant) {
     zm[i] = z[i] - h * zd[i];
   }
   for (int i = 0; i < 2; ++i) {
-    const double sdot = (loop.SwitchValue(kRobust1 + i, t + h, zp.data()) -
-                         loop.SwitchValue(kRobust1 + i, t - h, zm.data())) /
+    const double sdot = (loop.SwitchValue(RobustOf(i), t + h, zp.data()) -
+                         loop.SwitchValue(RobustOf(i), t - h, zm.data())) /
                         (2 * h);
     EXPECT_NEAR(sdot, -ClosedLoop::kSlidingDriftRate * s_target[i], 1e-5) << "surface " << i + 1;
   }

@@ -10,6 +10,13 @@ namespace smclab::sim {
 /// Switches that can be held as a mode: sgn(s_1), sgn(s_2) of the robust term and sgn(q̇_1),
 /// sgn(q̇_2) of Coulomb friction.
 enum Channel : int { kRobust1 = 0, kRobust2 = 1, kCoulomb1 = 2, kCoulomb2 = 3, kNumChannels = 4 };
+inline constexpr std::array<Channel, kNumChannels> kChannels{kRobust1, kRobust2, kCoulomb1,
+                                                             kCoulomb2};
+/// The joint (0 or 1) a channel switches; the robust and Coulomb channels of a joint.
+inline constexpr int JointOf(Channel c) { return c >= kCoulomb1 ? c - kCoulomb1 : c - kRobust1; }
+inline constexpr Channel RobustOf(int joint) { return joint == 0 ? kRobust1 : kRobust2; }
+inline constexpr Channel CoulombOf(int joint) { return joint == 0 ? kCoulomb1 : kCoulomb2; }
+inline constexpr bool IsCoulomb(Channel c) { return c >= kCoulomb1; }
 
 /// Discrete state, constant over one integration segment: the disturbance interval, the mass
 /// profile piece, the held signs and, in sampled-data mode, the held torque. The right-hand side
@@ -62,7 +69,7 @@ class ClosedLoop {
   bool filippov() const { return filippov_; }
 
   /// Is switch c an exact sign held as a mode (and so needs a root function)?
-  bool IsHeld(int c) const { return held_[c]; }
+  bool IsHeld(Channel c) const { return held_[c]; }
 
   void SetInitialState(double* z) const;
   /// The controller's view of the state (true masses and friction included for oracles).
@@ -83,7 +90,7 @@ class ClosedLoop {
   /// ż. Returns false when ż is not finite.
   bool CalcRhs(double t, const double* z, const SegmentState& seg, double* zdot) const;
   /// The value whose sign switch c takes: s_i or q̇_i.
-  double SwitchValue(int c, double t, const double* z) const;
+  double SwitchValue(Channel c, double t, const double* z) const;
   /// Coulomb torque that holds joint i still, with the joints stuck as seg says (joint i
   /// counted as stuck whatever seg says). The joint sticks while its magnitude is <= F_c.
   double StickTorque(int joint, double t, const double* z, const SegmentState& seg) const;
