@@ -10,6 +10,7 @@
 
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/core/format.hpp"
 #include "smclab/exp/plot_script.hpp"
 #include "smclab/exp/reproduce.hpp"
 #include "smclab/exp/run.hpp"
@@ -23,12 +24,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string F(const char* fmt, double x) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, fmt, x);
-  return buf;
-}
 
 /// The mass-profile axis. "payload" is the default table (our assumption; paper Fig. 3 lost).
 std::vector<std::string> ProfileSets(const std::string& p) {
@@ -361,13 +356,16 @@ std::string BenchMarkdown(const BenchSpec& spec, const BenchResult& r) {
      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const BenchSummary& s : r.summary) {
     md << "| " << s.config << " | " << s.switching << " | " << (s.runs - s.failed) << "/" << s.runs
-       << " | " << F("%.4g", s.rms[0]) << " ± " << F("%.2g", s.rms_sd[0]) << " | "
-       << F("%.4g", s.rms[1]) << " ± " << F("%.2g", s.rms_sd[1]) << " | "
-       << F("%.4g", s.rms_worst_profile) << " | " << F("%.4g", s.tv) << " | " << F("%.3g", s.hf)
-       << " | " << F("%.3g", s.flips) << " | " << F("%.3g", s.effort) << " | "
-       << F("%.3g", s.settle) << " | " << F("%.3g", s.peak) << " | " << F("%.0f", s.steps) << " | "
-       << F("%.0f", s.rhs) << " | " << F("%.0f", s.events) << " | " << (s.pareto ? "P" : "")
-       << " |\n";
+       << " | " << core::FormatNumber("%.4g", s.rms[0]) << " ± "
+       << core::FormatNumber("%.2g", s.rms_sd[0]) << " | " << core::FormatNumber("%.4g", s.rms[1])
+       << " ± " << core::FormatNumber("%.2g", s.rms_sd[1]) << " | "
+       << core::FormatNumber("%.4g", s.rms_worst_profile) << " | "
+       << core::FormatNumber("%.4g", s.tv) << " | " << core::FormatNumber("%.3g", s.hf) << " | "
+       << core::FormatNumber("%.3g", s.flips) << " | " << core::FormatNumber("%.3g", s.effort)
+       << " | " << core::FormatNumber("%.3g", s.settle) << " | "
+       << core::FormatNumber("%.3g", s.peak) << " | " << core::FormatNumber("%.0f", s.steps)
+       << " | " << core::FormatNumber("%.0f", s.rhs) << " | "
+       << core::FormatNumber("%.0f", s.events) << " | " << (s.pareto ? "P" : "") << " |\n";
   }
   return md.str();
 }
@@ -382,9 +380,10 @@ void WriteBench(const BenchSpec& spec, const BenchResult& r, const std::string& 
     runs << b.config << ',' << b.preset << ',' << b.switching << ',' << b.profile << ',' << b.seed
          << ',' << (b.ok ? 1 : 0) << ',' << b.status;
     for (const double* v : {b.rms, b.rms_window, b.tv, b.hf, b.flips, b.settle, b.peak}) {
-      runs << ',' << F(f, v[0]) << ',' << F(f, v[1]);
+      runs << ',' << core::FormatNumber(f, v[0]) << ',' << core::FormatNumber(f, v[1]);
     }
-    runs << ',' << F(f, b.effort) << ',' << b.steps << ',' << b.rhs << ',' << b.events << '\n';
+    runs << ',' << core::FormatNumber(f, b.effort) << ',' << b.steps << ',' << b.rhs << ','
+         << b.events << '\n';
   }
   std::ostringstream sum;
   sum << "config,switching,runs,failed,rms1,rms1_sd,rms2,rms2_sd,rms_worst_profile,tv,hf,flips,"
@@ -393,7 +392,7 @@ void WriteBench(const BenchSpec& spec, const BenchResult& r, const std::string& 
     sum << s.config << ',' << s.switching << ',' << s.runs << ',' << s.failed;
     for (double v : {s.rms[0], s.rms_sd[0], s.rms[1], s.rms_sd[1], s.rms_worst_profile, s.tv, s.hf,
                      s.flips, s.effort, s.settle, s.peak, s.steps, s.rhs, s.events}) {
-      sum << ',' << F(f, v);
+      sum << ',' << core::FormatNumber(f, v);
     }
     sum << ',' << (s.pareto ? 1 : 0) << '\n';
   }

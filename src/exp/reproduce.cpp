@@ -12,6 +12,7 @@
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/csv.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/core/format.hpp"
 #include "smclab/exp/plot_script.hpp"
 #include "smclab/exp/run.hpp"
 #include "smclab/exp/tune_args.hpp"
@@ -42,14 +43,7 @@ std::vector<std::string> SplitOn(const std::string& s, char sep) {
   return out;
 }
 
-std::string F(const char* fmt, double x) {
-  if (std::isnan(x)) return "–";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, x);
-  return buf;
-}
-
-std::string Slurp(const std::string& path) {
+std::string ReadWholeFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -59,7 +53,7 @@ std::string Slurp(const std::string& path) {
 /// The "# ..." comment lines of a gains file.
 std::vector<std::string> Comments(const std::string& path) {
   std::vector<std::string> out;
-  std::istringstream is(Slurp(path));
+  std::istringstream is(ReadWholeFile(path));
   std::string line;
   while (std::getline(is, line)) {
     if (line.rfind("# ", 0) == 0) out.push_back(line.substr(2));
@@ -138,7 +132,8 @@ std::vector<std::pair<std::string, double>> RobustnessMetrics(const metrics::Met
 std::string PlusMinus(const RowResult& r, const std::string& k, const char* fmt) {
   const auto it = r.robust.find(k);
   if (it == r.robust.end()) return "–";
-  return F(fmt, it->second.first) + " ± " + F(fmt, it->second.second);
+  return core::FormatOrDash(fmt, it->second.first) + " ± " +
+         core::FormatOrDash(fmt, it->second.second);
 }
 
 }  // namespace
@@ -349,7 +344,9 @@ std::string Table3Csv(const std::vector<RowSpec>& rows, const std::vector<RowRes
     csv += std::string(",") + k + "_mean," + k + "_std";
   }
   csv += "\n";
-  auto num10 = [](double x) { return std::isnan(x) ? std::string() : F("%.10g", x); };
+  auto num10 = [](double x) {
+    return std::isnan(x) ? std::string() : core::FormatOrDash("%.10g", x);
+  };
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const RowSpec& r = rows[i];
     const RowResult& o = res[i];
@@ -383,44 +380,53 @@ std::string Table3Markdown(const std::vector<RowSpec>& rows, const std::vector<R
   const double T = res[0].has_metrics ? res[0].m.duration : 0.0;
   const double w0 = res[0].has_metrics ? res[0].m.window_start : 0.0;
   std::string md;
-  md += "## Table 3, side by side (paper scenario, noise seed 1, T = " + F("%g", T) + " s)\n\n";
+  md +=
+      "## Table 3, side by side (paper scenario, noise seed 1, T = " + core::FormatOrDash("%g", T) +
+      " s)\n\n";
   md += "| row | paper RMS link 1 | ours | ratio | paper RMS link 2 | ours | ratio |\n";
   md += "|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& m = res[i].m;
-    md += "| " + rows[i].name + " | " + F("%.4g", rows[i].paper1) + " | " +
-          F("%.4g", m.joint[0].rms) + " | " + F("%.2f", m.joint[0].rms / rows[i].paper1) + " | " +
-          F("%.4g", rows[i].paper2) + " | " + F("%.4g", m.joint[1].rms) + " | " +
-          F("%.2f", m.joint[1].rms / rows[i].paper2) + " |\n";
+    md += "| " + rows[i].name + " | " + core::FormatOrDash("%.4g", rows[i].paper1) + " | " +
+          core::FormatOrDash("%.4g", m.joint[0].rms) + " | " +
+          core::FormatOrDash("%.2f", m.joint[0].rms / rows[i].paper1) + " | " +
+          core::FormatOrDash("%.4g", rows[i].paper2) + " | " +
+          core::FormatOrDash("%.4g", m.joint[1].rms) + " | " +
+          core::FormatOrDash("%.2f", m.joint[1].rms / rows[i].paper2) + " |\n";
   }
   md +=
       "\nRMS in rad over the whole run, the paper's definition. Rows without a paper value are "
       "not in the paper.\n\n";
-  md +=
-      "### Tracking against chattering (same runs; chattering over t >= " + F("%g", w0) + " s)\n\n";
+  md += "### Tracking against chattering (same runs; chattering over t >= " +
+        core::FormatOrDash("%g", w0) + " s)\n\n";
   md +=
       "| row | TV(τ1)/s | TV(τ2)/s | HF ratio τ1 | HF ratio τ2 | flips/s 1 | flips/s 2 | "
       "events | ∫τᵀτ dt | peak τ1 | peak τ2 | reach (s) | settle 1 (s) | settle 2 (s) |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& m = res[i].m;
-    md += "| " + rows[i].name + " | " + F("%.3g", m.joint[0].tv_per_s) + " | " +
-          F("%.3g", m.joint[1].tv_per_s) + " | " + F("%.2g", m.joint[0].hf_ratio) + " | " +
-          F("%.2g", m.joint[1].hf_ratio) + " | " + F("%.3g", m.joint[0].switch_rate) + " | " +
-          F("%.3g", m.joint[1].switch_rate) + " | " + std::to_string(res[i].summary.stats.events) +
-          " | " + F("%.4g", m.effort) + " | " + F("%.3g", m.joint[0].peak_tau) + " | " +
-          F("%.3g", m.joint[1].peak_tau) + " | " + F("%.3g", res[i].reach) + " | " +
-          F("%.3g", m.joint[0].settling_time) + " | " + F("%.3g", m.joint[1].settling_time) +
-          " |\n";
+    md += "| " + rows[i].name + " | " + core::FormatOrDash("%.3g", m.joint[0].tv_per_s) + " | " +
+          core::FormatOrDash("%.3g", m.joint[1].tv_per_s) + " | " +
+          core::FormatOrDash("%.2g", m.joint[0].hf_ratio) + " | " +
+          core::FormatOrDash("%.2g", m.joint[1].hf_ratio) + " | " +
+          core::FormatOrDash("%.3g", m.joint[0].switch_rate) + " | " +
+          core::FormatOrDash("%.3g", m.joint[1].switch_rate) + " | " +
+          std::to_string(res[i].summary.stats.events) + " | " +
+          core::FormatOrDash("%.4g", m.effort) + " | " +
+          core::FormatOrDash("%.3g", m.joint[0].peak_tau) + " | " +
+          core::FormatOrDash("%.3g", m.joint[1].peak_tau) + " | " +
+          core::FormatOrDash("%.3g", res[i].reach) + " | " +
+          core::FormatOrDash("%.3g", m.joint[0].settling_time) + " | " +
+          core::FormatOrDash("%.3g", m.joint[1].settling_time) + " |\n";
   }
   md +=
       "\nTV: total variation of τ per second [N·m/s]; HF ratio: share of the mean-removed τ's "
       "energy above " +
-      F("%g", res[0].m.options.hf_cutoff) +
+      core::FormatOrDash("%g", res[0].m.options.hf_cutoff) +
       " Hz; flips: sign changes of s on the 1 ms grid; events: sign flips located by the "
       "solver (robust term and Coulomb stick–slip); reach: time after which |e_i| <= " +
-      F("%g", kReachTol) + " rad on both links for good; settle: |e_i| < " +
-      F("%g", res[0].m.options.settle_tol) + " rad for good ('–' = never).\n\n";
+      core::FormatOrDash("%g", kReachTol) + " rad on both links for good; settle: |e_i| < " +
+      core::FormatOrDash("%g", res[0].m.options.settle_tol) + " rad for good ('–' = never).\n\n";
   md += "### Robustness: mean ± standard deviation over " + std::to_string(S) + " noise seeds (" +
         std::to_string(first_seed) + "–" + std::to_string(first_seed + S - 1) +
         ", held out from tuning)\n\n";
@@ -524,7 +530,7 @@ std::string ReportRun(const Plan& plan, const Results& r, const ReproduceOptions
     rep +=
         "- Gains were **retuned** for this run (the commands recorded in data/gains/, output "
         "in gains/), which took " +
-        F("%.0f", retune_seconds) + " s.\n";
+        core::FormatOrDash("%.0f", retune_seconds) + " s.\n";
   }
   rep +=
       "\nGains of each row:\n\n| row | preset | gains | what | solver (steps, RHS, events, "
@@ -629,11 +635,13 @@ std::string ChecksText(const Claim& claim, const ClaimVerdict& v) {
     const Check& c = claim.checks[k];
     const CheckResult& r = v.checks[k];
     const std::string rel = c.relation == Relation::kLess ? " < " : " > ";
-    std::string rhs = c.other.empty() ? F("%.4g", c.bound)
-                                      : (c.factor != 1.0 ? F("%g", c.factor) + " × " : "") +
-                                            c.other + " " + F("%.4g", r.rhs / c.factor);
-    out += std::string(k == 0 ? "" : "; ") + c.row + " " + c.metric + " " + F("%.4g", r.lhs) + rel +
-           rhs + (r.holds ? " (holds)" : " (does not hold)");
+    std::string rhs = c.other.empty()
+                          ? core::FormatOrDash("%.4g", c.bound)
+                          : (c.factor != 1.0 ? core::FormatOrDash("%g", c.factor) + " × " : "") +
+                                c.other + " " + core::FormatOrDash("%.4g", r.rhs / c.factor);
+    out += std::string(k == 0 ? "" : "; ") + c.row + " " + c.metric + " " +
+           core::FormatOrDash("%.4g", r.lhs) + rel + rhs +
+           (r.holds ? " (holds)" : " (does not hold)");
   }
   return out;
 }
@@ -647,12 +655,15 @@ std::string ReportClaims(const Results& r, const core::Config& base) {
   // What each claim's line says besides its checks: the numbers behind it, and caveats.
   const std::vector<std::function<std::string()>> notes = {
       [&] {
-        return "our RMS link 1 / link 2: NNBTSMCWGA " + F("%.4g", r.Rms("NNBTSMCWGA", 0)) + " / " +
-               F("%.4g", r.Rms("NNBTSMCWGA", 1)) + ", NNBSMCWGA " +
-               F("%.4g", r.Rms("NNBSMCWGA", 0)) + " / " + F("%.4g", r.Rms("NNBSMCWGA", 1)) +
-               ", NNBBTSMCWGA " + F("%.4g", r.Rms("NNBBTSMCWGA", 0)) + " / " +
-               F("%.4g", r.Rms("NNBBTSMCWGA", 1)) + ", NNBSMC " + F("%.4g", r.Rms("NNBSMC", 0)) +
-               " / " + F("%.4g", r.Rms("NNBSMC", 1)) +
+        return "our RMS link 1 / link 2: NNBTSMCWGA " +
+               core::FormatOrDash("%.4g", r.Rms("NNBTSMCWGA", 0)) + " / " +
+               core::FormatOrDash("%.4g", r.Rms("NNBTSMCWGA", 1)) + ", NNBSMCWGA " +
+               core::FormatOrDash("%.4g", r.Rms("NNBSMCWGA", 0)) + " / " +
+               core::FormatOrDash("%.4g", r.Rms("NNBSMCWGA", 1)) + ", NNBBTSMCWGA " +
+               core::FormatOrDash("%.4g", r.Rms("NNBBTSMCWGA", 0)) + " / " +
+               core::FormatOrDash("%.4g", r.Rms("NNBBTSMCWGA", 1)) + ", NNBSMC " +
+               core::FormatOrDash("%.4g", r.Rms("NNBSMC", 0)) + " / " +
+               core::FormatOrDash("%.4g", r.Rms("NNBSMC", 1)) +
                ". Difference to NNBSMCWGA larger than 2σ over the seeds: link 1 " +
                r.Separated("NNBTSMCWGA", "NNBSMCWGA", "rms1") + ", link 2 " +
                r.Separated("NNBTSMCWGA", "NNBSMCWGA", "rms2") + ".";
@@ -660,9 +671,9 @@ std::string ReportClaims(const Results& r, const core::Config& base) {
       [&] {
         const double tv = r.Metric("NNBTSMCWGA", "tv"), tv_b = r.Metric("NNBBTSMCWGA", "tv");
         const RowResult* t = r.Find("NNBTSMCWGA");
-        return "total variation of τ per second (both links) " + F("%.4g", tv) + " against " +
-               F("%.4g", tv_b) + " N·m/s, " + F("%.1f", tv / tv_b) +
-               "×; NNBTSMCWGA's solver located " +
+        return "total variation of τ per second (both links) " + core::FormatOrDash("%.4g", tv) +
+               " against " + core::FormatOrDash("%.4g", tv_b) + " N·m/s, " +
+               core::FormatOrDash("%.1f", tv / tv_b) + "×; NNBTSMCWGA's solver located " +
                std::to_string(t ? t->summary.stats.events_robust : 0) +
                " flips of sgn(s). NNBTSMCWGA's sign is modelled as a relay with a hysteresis "
                "band of " +
@@ -672,19 +683,21 @@ std::string ReportClaims(const Results& r, const core::Config& base) {
                FilippovSentence(r.Find("NNBTSMCWGA-filippov"), tv);
       },
       [&] {
-        return "RMS1 + RMS2, hand → GA: linear " + F("%.4g", r.Metric("NNBSMC", "rms")) + " → " +
-               F("%.4g", r.Metric("NNBSMCWGA", "rms")) + ", terminal " +
-               F("%.4g", r.Metric("NNBTSMC", "rms")) + " → " +
-               F("%.4g", r.Metric("NNBTSMCWGA", "rms")) + ", backstepping " +
-               F("%.4g", r.Metric("NNBBTSMC", "rms")) + " → " +
-               F("%.4g", r.Metric("NNBBTSMCWGA", "rms")) +
+        return "RMS1 + RMS2, hand → GA: linear " +
+               core::FormatOrDash("%.4g", r.Metric("NNBSMC", "rms")) + " → " +
+               core::FormatOrDash("%.4g", r.Metric("NNBSMCWGA", "rms")) + ", terminal " +
+               core::FormatOrDash("%.4g", r.Metric("NNBTSMC", "rms")) + " → " +
+               core::FormatOrDash("%.4g", r.Metric("NNBTSMCWGA", "rms")) + ", backstepping " +
+               core::FormatOrDash("%.4g", r.Metric("NNBBTSMC", "rms")) + " → " +
+               core::FormatOrDash("%.4g", r.Metric("NNBBTSMCWGA", "rms")) +
                ". Our hand gains are ours, not the paper's (it gives none), so the size of the "
                "gain is not comparable.";
       },
       [&] {
-        return "NNBTSMCWGA " + F("%.3g", r.Metric("NNBTSMCWGA", "reach")) + " s, NNBBTSMCWGA " +
-               F("%.3g", r.Metric("NNBBTSMCWGA", "reach")) +
-               " s (NNBSMC with hand gains: " + F("%.3g", r.Metric("NNBSMC", "reach")) + " s).";
+        return "NNBTSMCWGA " + core::FormatOrDash("%.3g", r.Metric("NNBTSMCWGA", "reach")) +
+               " s, NNBBTSMCWGA " + core::FormatOrDash("%.3g", r.Metric("NNBBTSMCWGA", "reach")) +
+               " s (NNBSMC with hand gains: " +
+               core::FormatOrDash("%.3g", r.Metric("NNBSMC", "reach")) + " s).";
       }};
   std::string rep = "## The paper's claims, checked\n\n";
   for (std::size_t i = 0; i < claims.size(); ++i) {
@@ -721,9 +734,10 @@ std::string ReportDifferences(const Results& r, int S, double T) {
       "- **E2** — (27) as printed lacks sgn(e); the literal surface has a second stable "
       "equilibrium e* = −[(1+λ)Λ]^{−1/(1−φ)}. NNBBTSMCWGA (literal) against "
       "NNBBTSMCWGA-odd: RMS link 1 " +
-      F("%.4g", r.Rms("NNBBTSMCWGA", 0)) + " vs " + F("%.4g", r.Rms("NNBBTSMCWGA-odd", 0)) +
-      ", link 2 " + F("%.4g", r.Rms("NNBBTSMCWGA", 1)) + " vs " +
-      F("%.4g", r.Rms("NNBBTSMCWGA-odd", 1)) +
+      core::FormatOrDash("%.4g", r.Rms("NNBBTSMCWGA", 0)) + " vs " +
+      core::FormatOrDash("%.4g", r.Rms("NNBBTSMCWGA-odd", 0)) + ", link 2 " +
+      core::FormatOrDash("%.4g", r.Rms("NNBBTSMCWGA", 1)) + " vs " +
+      core::FormatOrDash("%.4g", r.Rms("NNBBTSMCWGA-odd", 1)) +
       ". With tuned gains (large (1+λ)Λ) "
       "the offset |e*| is small, so the two surfaces perform alike; the offset is real and "
       "shown by the tests with smaller gains.\n";
@@ -738,14 +752,15 @@ std::string ReportDifferences(const Results& r, int S, double T) {
     rep +=
         "- **E3** — with the paper's bounds Λ, φ ∈ (0, 1), ideal sliding on (16) from "
         "e1(0) = π/4 gives RMS_1 = sqrt(e0^{3−φ}/(TΛ(3−φ))) >= " +
-        F("%.4f", floor0) + " rad (Λ → 1, φ → 0; " + F("%.4f", floor1) +
-        " rad for φ → 1) over T = " + F("%g", Tn) +
+        core::FormatOrDash("%.4f", floor0) + " rad (Λ → 1, φ → 0; " +
+        core::FormatOrDash("%.4f", floor1) +
+        " rad for φ → 1) over T = " + core::FormatOrDash("%g", Tn) +
         " s, before any reaching phase: the paper's 0.0133 rad is out of reach "
         "under its own bounds. Our GA within those bounds (row NNBTSMCWGA-paper-bounds) "
         "reaches RMS_1 = " +
-        F("%.4g", r.Rms("NNBTSMCWGA-paper-bounds", 0)) +
+        core::FormatOrDash("%.4g", r.Rms("NNBTSMCWGA-paper-bounds", 0)) +
         " rad; with our wider bounds (Λ up to 20) NNBTSMCWGA reaches " +
-        F("%.4g", r.Rms("NNBTSMCWGA", 0)) +
+        core::FormatOrDash("%.4g", r.Rms("NNBTSMCWGA", 0)) +
         " rad. Neither reaches 0.0133: the transient from "
         "π/4 alone costs more than that.\n";
   }
@@ -760,11 +775,12 @@ std::string ReportDifferences(const Results& r, int S, double T) {
         "at the edges of their bounds (K_v at or near its upper bound of 500 for NNBSMCWGA, "
         "NNBTSMCWGA, NNBBTSMCWGA and NNBBTSMCWGA-odd) "
         "and buy their RMS with peak torques of " +
-        F("%.3g", peak("NNBSMCWGA")) + " (NNBSMCWGA), " + F("%.3g", peak("NNBTSMCWGA")) +
-        " (NNBTSMCWGA) and " + F("%.3g", peak("NNBBTSMCWGA")) +
+        core::FormatOrDash("%.3g", peak("NNBSMCWGA")) + " (NNBSMCWGA), " +
+        core::FormatOrDash("%.3g", peak("NNBTSMCWGA")) + " (NNBTSMCWGA) and " +
+        core::FormatOrDash("%.3g", peak("NNBBTSMCWGA")) +
         " N·m (NNBBTSMCWGA) in the first tenth of a second, "
         "against " +
-        F("%.3g", peak("NNBSMC")) +
+        core::FormatOrDash("%.3g", peak("NNBSMC")) +
         " N·m with hand gains. The paper reports no "
         "torque magnitudes; `smclab tune --w-effort` and `--w-chatter` put a price on them.\n";
     if (pb >= 0 && r.res[pb].robust_failures > 0) {
@@ -782,7 +798,7 @@ std::string ReportDifferences(const Results& r, int S, double T) {
       "- The paper's link-2 RMS for NNBTSMCWGA (5.7·10⁻⁴ rad) is far below what the 10 Hz "
       "±1 N·m disturbance lets any of our controllers reach, including the exact-model oracle "
       "(computed-torque: " +
-      F("%.3g", r.Rms("computed-torque", 1)) +
+      core::FormatOrDash("%.3g", r.Rms("computed-torque", 1)) +
       " rad); with another "
       "disturbance spectrum the numbers would differ.\n";
   return rep;

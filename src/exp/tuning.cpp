@@ -9,18 +9,13 @@
 
 #include "smclab/control/presets.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/core/format.hpp"
 #include "smclab/core/random.hpp"
 #include "smclab/exp/run.hpp"
 
 namespace smclab::exp {
 
 namespace {
-
-std::string Num17(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
 
 void ApplyBound(const std::string& text, std::vector<control::Gene>* genes) {
   const auto eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
@@ -112,7 +107,7 @@ std::vector<std::string> TuningProblem::Assignments(const std::vector<double>& u
   std::vector<std::string> out;
   for (std::size_t i = 0; i < genes_.size(); ++i) {
     const control::Gene& g = genes_[i];
-    const std::string v = Num17(g.Decode(u[i]));
+    const std::string v = core::FormatNumber("%.17g", g.Decode(u[i]));
     if (g.component < 0) {
       out.push_back(g.key + "=" + v);
     } else {

@@ -9,6 +9,7 @@
 
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/core/format.hpp"
 #include "smclab/exp/plot_script.hpp"
 #include "smclab/exp/run.hpp"
 
@@ -18,16 +19,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string G(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
-std::string E(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
+/// Settings and tolerances (6 digits), and measured errors and times (3 digits).
+std::string Setting(double x) { return core::FormatNumber("%.6g", x); }
+std::string Measured(double x) { return core::FormatNumber("%.3g", x); }
 
 constexpr const char* kCaseList = "smooth, events, tuned, tanh-eps1e-4, coulomb-eps1e-5";
 
@@ -105,10 +99,12 @@ void ValidateWorkPrecision(const WorkPrecSpec& spec) {
     }
   }
   for (double r : spec.rtols) {
-    if (!(r > 0.0 && r < 1.0)) throw core::ConfigError("--rtols", G(r), "each must be in (0, 1)");
+    if (!(r > 0.0 && r < 1.0))
+      throw core::ConfigError("--rtols", Setting(r), "each must be in (0, 1)");
   }
   for (double h : spec.steps) {
-    if (!(h > 0.0 && h < 1.0)) throw core::ConfigError("--steps", G(h), "each must be in (0, 1) s");
+    if (!(h > 0.0 && h < 1.0))
+      throw core::ConfigError("--steps", Setting(h), "each must be in (0, 1) s");
   }
   if (spec.repeats < 1) {
     throw core::ConfigError("--repeats", std::to_string(spec.repeats), "must be >= 1");
@@ -136,11 +132,12 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
       return BuildRun(
           ResolveConfig(spec.controller, CaseFiles(c, spec.controller), Join(base, extra)));
     };
-    const std::string rt = "solver.rtol=" + G(spec.ref_rtol);
-    const std::string at = "solver.atol=" + G(spec.ref_rtol * spec.atol_ratio);
+    const std::string rt = "solver.rtol=" + Setting(spec.ref_rtol);
+    const std::string at = "solver.atol=" + Setting(spec.ref_rtol * spec.atol_ratio);
     if (spec.progress) {
-      spec.progress({"run", done, total,
-                     c + ": reference runs (bdf and dopri5 at rtol " + G(spec.ref_rtol) + ")"});
+      spec.progress(
+          {"run", done, total,
+           c + ": reference runs (bdf and dopri5 at rtol " + Setting(spec.ref_rtol) + ")"});
     }
     const RunSetup ref_setup = setup_for({"solver.method=bdf", rt, at});
     const Timed ref = RunTimed(ref_setup, 1);
@@ -161,10 +158,10 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
       for (double tol : fixed ? spec.steps : spec.rtols) {
         std::vector<std::string> extra = {"solver.method=" + m};
         if (fixed) {
-          extra.push_back("solver.h=" + G(tol));
+          extra.push_back("solver.h=" + Setting(tol));
         } else {
-          extra.push_back("solver.rtol=" + G(tol));
-          extra.push_back("solver.atol=" + G(tol * spec.atol_ratio));
+          extra.push_back("solver.rtol=" + Setting(tol));
+          extra.push_back("solver.atol=" + Setting(tol * spec.atol_ratio));
         }
         const RunSetup setup = setup_for(extra);
         const Timed run = RunTimed(setup, spec.repeats);
@@ -184,8 +181,8 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
         row.events = s.stats.events;
         if (spec.progress) {
           spec.progress({"run", ++done, total,
-                         c + " " + m + (fixed ? " h=" : " rtol=") + G(tol) + ": err " +
-                             E(row.err_q) + " rad, " + E(row.time_ms) + " ms" +
+                         c + " " + m + (fixed ? " h=" : " rtol=") + Setting(tol) + ": err " +
+                             Measured(row.err_q) + " rad, " + Measured(row.time_ms) + " ms" +
                              (s.ok ? "" : " (" + std::string(sim::ToString(s.status)) + ")")});
         }
         out.rows.push_back(row);
@@ -200,15 +197,15 @@ std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult
   md << "# Work-precision: " << spec.controller << "\n\n"
      << "Error: largest |q - q_ref| over the output grid and both links, against CVODE BDF at "
         "rtol "
-     << G(spec.ref_rtol) << " (atol = rtol * " << G(spec.atol_ratio)
+     << Setting(spec.ref_rtol) << " (atol = rtol * " << Setting(spec.atol_ratio)
      << "). Cost: median wall time of " << spec.repeats
      << " runs (simulation only) and right-hand-side evaluations (Jacobian difference "
         "quotients included). rk4's tolerance column is its fixed step h [s].\n\n";
   for (std::size_t ci = 0; ci < r.cases.size(); ++ci) {
     const std::string& c = r.cases[ci];
     md << "## " << c << "\n\n"
-       << "Reference floor (dopri5 vs BDF, both at rtol " << G(spec.ref_rtol)
-       << "): " << E(r.floor[ci]) << " rad; errors below it are not resolved.\n\n"
+       << "Reference floor (dopri5 vs BDF, both at rtol " << Setting(spec.ref_rtol)
+       << "): " << Measured(r.floor[ci]) << " rad; errors below it are not resolved.\n\n"
        << "Fastest setting per accuracy target:\n\n"
        << "| target max error [rad] | method | rtol or h | error [rad] | time [ms] | RHS evals |\n"
        << "|---|---|---|---|---|---|\n";
@@ -218,12 +215,12 @@ std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult
         if (row.case_name != c || !row.ok || !(row.err_q <= target)) continue;
         if (best == nullptr || row.time_ms < best->time_ms) best = &row;
       }
-      md << "| " << E(target) << " | ";
+      md << "| " << Measured(target) << " | ";
       if (best == nullptr) {
         md << "none reached it | | | | |\n";
       } else {
-        md << best->method << " | " << G(best->tol) << " | " << E(best->err_q) << " | "
-           << E(best->time_ms) << " | " << best->rhs << " |\n";
+        md << best->method << " | " << Setting(best->tol) << " | " << Measured(best->err_q) << " | "
+           << Measured(best->time_ms) << " | " << best->rhs << " |\n";
       }
     }
     // solver.method = auto against the best fixed method at each accuracy target.
@@ -240,9 +237,9 @@ std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult
         if (slot == nullptr || row.time_ms < slot->time_ms) slot = &row;
       }
       if (fixed == nullptr || autom == nullptr) continue;
-      md << "| " << E(target) << " | " << fixed->method << " " << G(fixed->tol) << " | "
-         << E(autom->time_ms / fixed->time_ms) << " | "
-         << E(static_cast<double>(autom->rhs) / static_cast<double>(fixed->rhs)) << " |\n";
+      md << "| " << Measured(target) << " | " << fixed->method << " " << Setting(fixed->tol)
+         << " | " << Measured(autom->time_ms / fixed->time_ms) << " | "
+         << Measured(static_cast<double>(autom->rhs) / static_cast<double>(fixed->rhs)) << " |\n";
     }
     md << "\nEvery point:\n\n"
        << "| method | rtol or h | status | error [rad] | RMS error [rad] | time [ms] | steps | "
@@ -250,9 +247,9 @@ std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult
        << "|---|---|---|---|---|---|---|---|---|\n";
     for (const WorkPrecRow& row : r.rows) {
       if (row.case_name != c) continue;
-      md << "| " << row.method << " | " << G(row.tol) << " | " << row.status << " | "
-         << E(row.err_q) << " | " << E(row.err_rms) << " | " << E(row.time_ms) << " | " << row.steps
-         << " | " << row.rhs << " | " << row.events << " |\n";
+      md << "| " << row.method << " | " << Setting(row.tol) << " | " << row.status << " | "
+         << Measured(row.err_q) << " | " << Measured(row.err_rms) << " | " << Measured(row.time_ms)
+         << " | " << row.steps << " | " << row.rhs << " | " << row.events << " |\n";
     }
     md << "\n";
   }
@@ -267,9 +264,10 @@ void WriteWorkPrecision(const WorkPrecSpec& spec, const WorkPrecResult& r, const
   for (const WorkPrecRow& row : r.rows) {
     const auto ci = static_cast<std::size_t>(
         std::find(r.cases.begin(), r.cases.end(), row.case_name) - r.cases.begin());
-    csv << row.case_name << ',' << row.method << ',' << G(row.tol) << ',' << (row.ok ? 1 : 0) << ','
-        << row.status << ',' << G(row.err_q) << ',' << G(row.err_rms) << ',' << G(row.time_ms)
-        << ',' << row.steps << ',' << row.rhs << ',' << row.events << ',' << G(r.floor[ci]) << '\n';
+    csv << row.case_name << ',' << row.method << ',' << Setting(row.tol) << ',' << (row.ok ? 1 : 0)
+        << ',' << row.status << ',' << Setting(row.err_q) << ',' << Setting(row.err_rms) << ','
+        << Setting(row.time_ms) << ',' << row.steps << ',' << row.rhs << ',' << row.events << ','
+        << Setting(r.floor[ci]) << '\n';
   }
   core::WriteFilesAtomic(
       {{out + "/workprec.csv", csv.str()}, {out + "/workprec.md", WorkPrecisionMarkdown(spec, r)}});

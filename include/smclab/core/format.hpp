@@ -1,0 +1,22 @@
+#pragma once
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace smclab::core {
+
+/// One number through a printf format ("%.4g", "%.17g", ...): how every table, report and
+/// gains file of smclab writes a double. "%.17g" round-trips exactly (gains files rely on it).
+inline std::string FormatNumber(const char* fmt, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, x);
+  return buf;
+}
+
+/// FormatNumber, with "–" for a missing value (NaN) in a human-read table.
+inline std::string FormatOrDash(const char* fmt, double x) {
+  return std::isnan(x) ? "–" : FormatNumber(fmt, x);
+}
+
+}  // namespace smclab::core
