@@ -240,11 +240,17 @@ core::Config RowConfig(const Plan& plan, std::size_t i, const ReproduceOptions& 
 /// them). Returns the wall time.
 double RetuneRows(const Plan& plan, const ReproduceOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  int done = 0, total = 0;
-  for (const RowSpec& row : plan.rows) total += row.gains.empty() ? 0 : 1;
+  // One tuning per gains file: rows that share one (NNBTSMCWGA and its Filippov twin) share it.
+  std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < plan.rows.size(); ++i) {
+    bool seen = plan.rows[i].gains.empty();
+    for (std::size_t k : todo) seen = seen || plan.gains_path[k] == plan.gains_path[i];
+    if (!seen) todo.push_back(i);
+  }
+  int done = 0;
+  const int total = static_cast<int>(todo.size());
+  for (std::size_t i : todo) {
     const RowSpec& row = plan.rows[i];
-    if (row.gains.empty()) continue;
     const std::string committed = plant::ResolveDataPath(row.gains);
     std::string cmd;
     for (const auto& c : Comments(committed)) {
