@@ -38,7 +38,9 @@ double MeasureRhsNs() {
   sim::SegmentState seg;
   std::vector<double> ns;
   constexpr int kBatch = 100000;
-  for (int b = 0; b < 7; ++b) {
+  // Three batches to warm up (the clock and the caches: the first ones at start-up ran ~30 %
+  // slower than BM_ClosedLoopRhs, which made every floor too high), then seven measured.
+  for (int b = 0; b < 10; ++b) {
     double t = 0.0;
     const auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < kBatch; ++i) {
@@ -50,6 +52,7 @@ double MeasureRhsNs() {
         std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() /
         kBatch);
   }
+  ns.erase(ns.begin(), ns.begin() + 3);
   std::sort(ns.begin(), ns.end());
   return ns[3];
 }
