@@ -19,10 +19,10 @@ int ReproduceCommand(int argc, char** argv) {
   po::options_description opts("smclab reproduce options");
   exp::ReproduceOptions o;
   int threads = 0;
-  opts.add_options()("help,h", "show this help")(
-      "out,o", po::value(&o.out)->default_value("results/paper"), "output folder")(
+  opts.add_options()("help,h", "show this help")("out,o", po::value(&o.out)->default_value(o.out),
+                                                 "output folder")(
       "retune", "rerun every tuning first (the commands recorded in data/gains/*.ini)")(
-      "seeds", po::value(&o.seeds)->default_value(20),
+      "seeds", po::value(&o.seeds)->default_value(o.seeds),
       "robustness: noise seeds per row, from 2001 (held out from tuning)")(
       "no-plots", "skip the figures (no matplotlib needed)")(
       "set", po::value(&o.sets)->composing(),

@@ -7,6 +7,7 @@
 #include "progress_printer.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/core/format.hpp"
 #include "smclab/exp/workprec.hpp"
 
 namespace po = boost::program_options;
@@ -21,15 +22,18 @@ int WorkPrecCommand(int argc, char** argv) {
               rtols = "1e-3,1e-4,1e-5,1e-6,1e-7,1e-8",
               steps = "1e-3,5e-4,2.5e-4,1.25e-4,6.25e-5,3.125e-5";
   opts.add_options()("help,h", "show this help")(
-      "controller,c", po::value(&spec.controller)->default_value("nnbtsmc"), "preset name")(
+      "controller,c", po::value(&spec.controller)->default_value(spec.controller), "preset name")(
       "out,o", po::value(&out)->default_value(out), "output folder")(
       "cases", po::value(&cases)->default_value(cases),
       "comma list: smooth (tanh robust term and Coulomb) | events (exact signs, event-located)")(
       "methods", po::value(&methods)->default_value(methods), "comma list of solver.method values")(
       "rtols", po::value(&rtols)->default_value(rtols), "relative tolerances (atol = rtol/100)")(
       "steps", po::value(&steps)->default_value(steps), "rk4 fixed steps h [s]")(
-      "ref-rtol", po::value(&spec.ref_rtol)->default_value(1e-11),
-      "reference: CVODE BDF at this rtol")("repeats", po::value(&spec.repeats)->default_value(3),
+      "ref-rtol",
+      po::value(&spec.ref_rtol)
+          ->default_value(spec.ref_rtol, core::FormatNumber("%g", spec.ref_rtol)),
+      "reference: CVODE BDF at this rtol")("repeats",
+                                           po::value(&spec.repeats)->default_value(spec.repeats),
                                            "timed runs per point (median)")(
       "set", po::value(&spec.sets)->composing(), "key=value for every run (e.g. sim.T=5)")(
       "no-plots", "skip workprec.png (no matplotlib needed)")("quiet,q",
