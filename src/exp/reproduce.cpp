@@ -640,7 +640,7 @@ std::string ChecksText(const Claim& claim, const ClaimVerdict& v) {
   for (std::size_t k = 0; k < claim.checks.size(); ++k) {
     const Check& c = claim.checks[k];
     const CheckResult& r = v.checks[k];
-    const std::string rel = c.relation == Relation::kLess ? " < " : " > ";
+    const std::string rel = std::string(" ") + core::NameOf(kRelationNames, c.relation) + " ";
     std::string rhs = c.other.empty()
                           ? core::FormatOrDash("%.4g", c.bound)
                           : (c.factor != 1.0 ? core::FormatOrDash("%g", c.factor) + " × " : "") +
@@ -711,9 +711,8 @@ std::string ReportClaims(const Results& r, const core::Config& base) {
     const ClaimVerdict v = CheckClaim(c, value);
     rep += std::to_string(i + 1) + ". **\"" + c.quote + "\"**" +
            (c.scope.empty() ? "" : " (" + c.scope + ")") + ": ";
-    rep += v.outcome == ClaimOutcome::kConfirmed ? "**confirmed**" + c.all_hold
-           : v.outcome == ClaimOutcome::kPartly  ? std::string("**partly**")
-                                                 : std::string("**not confirmed**");
+    rep += std::string("**") + core::NameOf(kClaimOutcomeNames, v.outcome) + "**" +
+           (v.outcome == ClaimOutcome::kConfirmed ? c.all_hold : "");
     rep += " — " + (i < notes.size() ? notes[i]() : std::string()) +
            "\n   Checked: " + ChecksText(c, v) + ".\n";
   }

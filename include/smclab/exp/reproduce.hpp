@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "smclab/core/names.hpp"
 #include "smclab/core/progress.hpp"
 
 namespace smclab::exp {
@@ -41,6 +42,8 @@ struct ReproduceOptions {
 ///   metric(row) relation factor × metric(other)   (or relation `bound` when other is empty),
 /// with metric one of rms1, rms2, rms (their sum), tv (TV(τ1)/s + TV(τ2)/s), reach [s].
 enum class Relation { kLess, kGreater };
+inline constexpr core::NameTable<Relation, 2> kRelationNames{
+    {{Relation::kLess, "<"}, {Relation::kGreater, ">"}}};
 struct Check {
   std::string row, metric;
   Relation relation{Relation::kLess};
@@ -58,6 +61,10 @@ struct Claim {
 const std::vector<Claim>& PaperClaims();
 
 enum class ClaimOutcome { kConfirmed, kPartly, kNotConfirmed };
+inline constexpr core::NameTable<ClaimOutcome, 3> kClaimOutcomeNames{
+    {{ClaimOutcome::kConfirmed, "confirmed"},
+     {ClaimOutcome::kPartly, "partly"},
+     {ClaimOutcome::kNotConfirmed, "not confirmed"}}};
 struct CheckResult {
   double lhs{0.0}, rhs{0.0};  ///< The two sides, rhs with its factor.
   bool holds{false};          ///< False when either side is NaN (a missing row).
