@@ -49,6 +49,10 @@ ControllerSpec ControllerSpecFromConfig(const core::Config& c) {
   p.Fw = c.GetVec2("controller.Fw", Range::NonNegative());
   p.leak = c.GetDouble("controller.leak", Range::NonNegative());
   p.W0 = c.GetDouble("controller.W0");
+  p.freeze_when_saturated =
+      core::ParseName(kSaturatedAdaptationNames, "controller.saturated_adaptation",
+                      c.GetString("controller.saturated_adaptation")) ==
+      SaturatedAdaptation::kFreeze;
   RbfSpec& r = spec.rbf;
   r.levels = c.GetList("controller.centres");
   r.widths = c.GetList("controller.widths", Range::Positive());

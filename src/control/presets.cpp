@@ -26,6 +26,9 @@ void RegisterControlParams(core::ParamRegistry* r) {
   r->Add({"controller.leak", "0", "1/s",
           "sigma-modification leakage kappa: What' = F_w phi s^T - kappa What (0 = paper)"});
   r->Add({"controller.W0", "0", "N*m", "initial RBF weights, every entry (paper: 0)"});
+  r->Add({"controller.saturated_adaptation", "freeze", "-",
+          "while a joint's actuator saturates (plant.tau_max): freeze its RBF weights | "
+          "integrate (the law as if unlimited)"});
   r->Add({"controller.neurons", "7", "-", "RBF neurons n (1..64), centres from spread"});
   r->Add({"controller.spread", "1.5", "-",
           "centre levels evenly on [-spread, spread], same level in all 10 inputs"});

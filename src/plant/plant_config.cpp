@@ -24,6 +24,10 @@ void RegisterPlantParams(core::ParamRegistry* r) {
   r->Add({"plant.coulomb_eps", "1e-3", "rad/s", "width of a smooth Coulomb switch"});
   r->Add({"plant.q0", "0,0", "rad", "initial joint angles q(0) (paper: 0)"});
   r->Add({"plant.qd0", "0,0", "rad/s", "initial joint velocities qdot(0) (paper: 0)"});
+  r->Add({"plant.tau_max", "0,0", "N*m",
+          "actuator limit per joint: the plant receives clamp(tau, -tau_max, tau_max); 0 = none "
+          "(paper). data/scenarios/practical.ini: 150,65 (twice the largest static gravity "
+          "load)"});
   r->Add({"mass.profile", "table", "-",
           "link-mass profile m(t): table | constant | sinusoid | steps (paper Fig. 3 is lost; "
           "the default table is our assumption)"});
@@ -146,6 +150,7 @@ Scenario ScenarioFromConfig(const core::Config& c) {
   s.coulomb_eps = c.GetDouble("plant.coulomb_eps", Range::Positive());
   s.q0 = c.GetVec2("plant.q0");
   s.qd0 = c.GetVec2("plant.qd0");
+  s.tau_max = c.GetVec2("plant.tau_max", Range::NonNegative());
   return s;
 }
 

@@ -72,7 +72,10 @@ LoopSolution ClosedLoop::Solve(double t, const double* z, const SegmentState& se
                                   stick_slip && seg.mode[kCoulomb2] == 0.0};
   const Vec2 c(seg.mode[kCoulomb1], seg.mode[kCoulomb2]);
   // q̈(τ) for this segment's active set (affine in τ), and the stuck joints' Coulomb torques.
-  auto accel = [&](const Vec2& tau, Vec2* f) {
+  const plant::Scenario& sc = *scenario_;
+  const bool saturates = sc.saturates();
+  auto accel = [&](const Vec2& tau_commanded, Vec2* f) {
+    const Vec2 tau = saturates ? sc.Saturate(tau_commanded) : tau_commanded;
     if (stick_slip) {
       return scenario_->arm.CalcAccelerationStickSlip(in.q, in.qdot, in.masses, tau, c, stuck,
                                                       tau_d, f);
@@ -82,7 +85,10 @@ LoopSolution ClosedLoop::Solve(double t, const double* z, const SegmentState& se
   };
   r.qdd = accel(r.control.tau, &r.stick_torque);
   r.u = in.robust_sign;
-  if (!slide[0] && !slide[1]) return r;
+  if (!slide[0] && !slide[1]) {
+    if (saturates) Saturate(&r, xd, nx);
+    return r;
+  }
 
   // Equivalent control on the sliding surfaces (see the header).
   const Vec2 b = controller_->robust_gain();
@@ -120,9 +126,28 @@ LoopSolution ClosedLoop::Solve(double t, const double* z, const SegmentState& se
     applied[i] = std::clamp(u[i], -1.0, 1.0);
   }
   r.control.tau += b.cwiseProduct(applied);
+  if (saturates) {
+    // clamp() makes q̈(τ) piecewise affine: evaluate it at the torque applied, not by A.
+    r.qdd = accel(r.control.tau, &r.stick_torque);
+    Saturate(&r, xd, nx);
+    return r;
+  }
   r.qdd += A * applied;
   r.stick_torque += F * applied;
   return r;
+}
+
+void ClosedLoop::Saturate(LoopSolution* r, double* xdot, std::size_t nx) const {
+  const Vec2& limit = scenario_->tau_max;
+  for (int j = 0; j < 2 && !sampled_; ++j) {
+    if (!(limit[j] > 0.0)) continue;
+    // Gate 1 up to (1 − kSaturationFade)·τ_max, 0 from τ_max on, linear between: a freeze that
+    // switched at τ_max alone would make ż jump there (an unlocated discontinuity).
+    const double fade = kSaturationFade * limit[j];
+    const double gate = std::clamp((limit[j] - std::abs(r->control.tau[j])) / fade, 0.0, 1.0);
+    if (gate < 1.0) controller_->AdaptWhileSaturated(j, gate, {xdot, nx});
+  }
+  r->control.tau = scenario_->Saturate(r->control.tau);  // what the plant receives
 }
 
 bool ClosedLoop::CalcRhs(double t, const double* z, const SegmentState& seg, double* zdot) const {
@@ -172,6 +197,14 @@ LoopSample ClosedLoop::CalcSample(double t, const double* z, const SegmentState&
     std::array<double, 2 * control::kMaxNeurons> scratch{};
     double* xdot = xdot_out != nullptr ? xdot_out : scratch.data();
     controller_->Calc(in, {z + 4, nx}, {xdot, nx}, &out.control);
+    // The commanded torque is held; the plant receives it saturated (Solve), and the weights
+    // updated at this sample freeze for a joint whose command exceeds its limit.
+    for (int j = 0; j < 2; ++j) {
+      const double limit = scenario_->tau_max[j];
+      if (limit > 0.0 && std::abs(out.control.tau[j]) > limit) {
+        controller_->AdaptWhileSaturated(j, 0.0, {xdot, nx});
+      }
+    }
     out.ref = in.ref;
     out.masses = in.masses;
     out.tau_d = scenario_->disturbance.At(t, seg.noise_k);

@@ -441,7 +441,7 @@ class Runner final : public OdeSystem {
     const double* z = z_.data();
     LoopSample smp = loop_.CalcSample(t, z, seg_, nullptr);
     RecordTracking(k, smp.ref.q);
-    if (loop_.sampled()) smp.control.tau = seg_.tau_held;
+    if (loop_.sampled()) smp.control.tau = loop_.scenario().Saturate(seg_.tau_held);
     traj->t.push_back(t_grid);
     traj->q.emplace_back(z[0], z[1]);
     traj->qd.emplace_back(z[2], z[3]);

@@ -105,6 +105,9 @@ INSTANTIATE_TEST_SUITE_P(
                 "'solver.erk_table' = 'verner'"},
         BadCase{"--controller nnbsmc --set switch.zeno_events=-1", "'switch.zeno_events' = '-1'"},
         BadCase{"--controller nnbsmc --set switch.zeno_window=0", "'switch.zeno_window' = '0'"},
+        BadCase{"--controller nnbsmc --set plant.tau_max=-1,5", "'plant.tau_max' = '-1,5'"},
+        BadCase{"--controller nnbsmc --set controller.saturated_adaptation=project",
+                "'controller.saturated_adaptation' = 'project'"},
         BadCase{"--set sim.T=1", "--controller is required"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       return "case" + std::to_string(info.index);

@@ -54,6 +54,14 @@ class Controller {
   /// A per-joint size of the internal states, for the trajectory's w_norm columns: ‖Ŵ(:, j)‖
   /// for the RBF controllers, zero for a law without states.
   Vec2 CalcStateNorm(std::span<const double> x) const { return DoCalcStateNorm(x); }
+  /// The actuator of `joint` saturates: what the adaptation does meanwhile, applied to ẋ with a
+  /// gate in [0, 1] (0 = fully saturated; the simulator fades it in just below the limit so that
+  /// ẋ stays continuous). The RBF controllers scale that joint's weight derivatives by the gate
+  /// (freeze) unless configured to integrate on; a law without states does nothing. Anti-windup:
+  /// weights that keep learning from an error the torque cannot act on grow without bound.
+  void AdaptWhileSaturated(int joint, double gate, std::span<double> xdot) const {
+    DoAdaptWhileSaturated(joint, gate, xdot);
+  }
 
   /// b of the robust term: τ depends on ControlInput::robust_sign u affinely, τ(u) = τ(0) + b ⊙ u
   /// (zero for a law without one). The simulator's Filippov sliding (DESIGN §3) relies on it.
@@ -77,6 +85,7 @@ class Controller {
   virtual void DoSetInitialStates(std::span<double> x) const;
   virtual Vec2 DoRobustGain() const { return Vec2::Zero(); }
   virtual Vec2 DoCalcStateNorm(std::span<const double>) const { return Vec2::Zero(); }
+  virtual void DoAdaptWhileSaturated(int, double, std::span<double>) const {}
   virtual Vec2 DoCalcReferenceAcceleration(const ControlInput& in) const { return in.ref.qdd; }
 
   std::string name_;

@@ -21,6 +21,11 @@ inline constexpr core::NameTable<ControllerKind, 3> kControllerKindNames{
      {ControllerKind::kPdGravity, "pd-gravity"},
      {ControllerKind::kComputedTorque, "computed-torque"}}};
 
+/// controller.saturated_adaptation.
+enum class SaturatedAdaptation { kFreeze, kIntegrate };
+inline constexpr core::NameTable<SaturatedAdaptation, 2> kSaturatedAdaptationNames{
+    {{SaturatedAdaptation::kFreeze, "freeze"}, {SaturatedAdaptation::kIntegrate, "integrate"}}};
+
 /// The RBF layout as configured: explicit centre levels (controller.centres) or `neurons` levels
 /// evenly on [−spread, spread]; one width for every neuron or one each (controller.widths).
 struct RbfSpec {

@@ -17,6 +17,9 @@ struct NnSmcParams {
   Vec2 Fw{10.0, 10.0};  ///< Adaptation gain F_w (F_w·I per joint) [N·m/rad].
   double leak{0.0};  ///< σ-modification κ: Ŵ̇ = F_w φ sᵀ − κŴ [1/s]; 0 = the paper's law.
   double W0{0.0};    ///< Initial weights Ŵ(0) (every entry) [N·m]; the paper's is 0.
+  /// While joint j's actuator saturates: true = Ŵ(:, j) frozen (Ŵ̇(:, j) = 0), false = the law
+  /// integrates on (controller.saturated_adaptation = freeze | integrate).
+  bool freeze_when_saturated{true};
   void Validate() const;  ///< Throws core::ConfigError naming the key.
 };
 
@@ -43,6 +46,7 @@ class NnSmcController final : public Controller {
   void DoSetInitialStates(std::span<double> x) const override;
   Vec2 DoRobustGain() const override { return params_.b; }
   Vec2 DoCalcStateNorm(std::span<const double> x) const override;
+  void DoAdaptWhileSaturated(int joint, double gate, std::span<double> xdot) const override;
   Vec2 DoCalcReferenceAcceleration(const ControlInput& in) const override;
 
   NnSmcParams params_;

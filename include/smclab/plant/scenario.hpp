@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <memory>
 
 #include "smclab/core/config.hpp"
@@ -22,6 +23,18 @@ struct Scenario {
   double coulomb_eps{1e-3};  ///< Width ε of a smooth Coulomb switch [rad/s].
   Vec2 q0{Vec2::Zero()};     ///< q(0) [rad]; the paper's is 0.
   Vec2 qd0{Vec2::Zero()};    ///< q̇(0) [rad/s]; the paper's is 0.
+  /// Actuator limit per joint [N·m]: the plant receives clamp(τ, −τ_max, τ_max); 0 = no limit
+  /// (the paper's scenario). See README "Actuator limits".
+  Vec2 tau_max{Vec2::Zero()};
+  bool saturates() const { return (tau_max.array() > 0.0).any(); }
+  /// The torque the plant receives for a commanded τ.
+  Vec2 Saturate(const Vec2& tau) const {
+    Vec2 out = tau;
+    for (int i = 0; i < 2; ++i) {
+      if (tau_max[i] > 0.0) out[i] = std::clamp(tau[i], -tau_max[i], tau_max[i]);
+    }
+    return out;
+  }
 };
 
 /// Registers the keys plant.*, mass.*, noise.*, ref.* with their defaults.

@@ -99,6 +99,12 @@ class ClosedLoop {
   LoopSample CalcSample(double t, const double* z, const SegmentState& seg, double* xdot_out) const;
 
  private:
+  /// plant.tau_max: r's torque becomes what the plant receives; a joint commanded past its
+  /// limit has its adaptation handled by the controller (continuous mode; in sampled-data mode
+  /// that is done at the sample, CalcSample).
+  void Saturate(LoopSolution* r, double* xdot, std::size_t nx) const;
+  /// Continuous mode: the adaptation fades out over the last 2 % of τ_max.
+  static constexpr double kSaturationFade = 0.02;
   const plant::Scenario* scenario_;
   const control::Controller* controller_;
   bool sampled_;
