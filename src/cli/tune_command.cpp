@@ -138,14 +138,15 @@ int TuneCommand(int argc, char** argv) {
     for (const auto& g : o.state.history) failed += g.failures;
     std::printf("  failed candidates (penalised, not fatal): %ld of the GA's %ld evaluations\n",
                 failed, o.state.evaluations);
-    if (!o.interrupted && !spec.holdout_seeds.empty()) {
+    if (!o.interrupted && !spec.HeldOut().empty()) {
       std::string why;
       for (const auto& [status, count] : o.holdout.failure_status) {
         why += (why.empty() ? " (" : ", ") + status + " " + std::to_string(count);
       }
       if (!why.empty()) why += ")";
-      std::printf("  held-out (%zu seeds): %.6g +- %.3g, %d failed%s\n", spec.holdout_seeds.size(),
-                  o.holdout.mean, o.holdout.stddev, o.holdout.failures, why.c_str());
+      std::printf("  held-out (%zu scenarios): %.6g +- %.3g, worst %.6g, %d failed%s\n",
+                  spec.HeldOut().size(), o.holdout.mean, o.holdout.stddev, o.holdout.worst,
+                  o.holdout.failures, why.c_str());
     }
     std::printf("  wrote %s, %s (checkpoint %s), %.1f s\n", out.c_str(), o.history_path.c_str(),
                 o.checkpoint_path.c_str(), o.wall_seconds);

@@ -30,7 +30,7 @@ std::vector<std::uint64_t> Seeds(std::uint64_t first, int n) {
 /// The options and the variables they are bound to; one instance per parse.
 struct Binding {
   TuneArgs args;
-  std::string refine, selection, crossover, mutation, profiles;
+  std::string refine, selection, crossover, mutation, profiles, aggregate;
   int threads = 0, train = 1, holdout = 10;
   core::U64 seed, train_first{1}, holdout_first{1001};
   po::options_description opts{"smclab tune options"};
@@ -47,6 +47,7 @@ struct Binding {
     crossover = core::NameOf(tune::kCrossoverNames, ga_defaults.crossover);
     mutation = core::NameOf(tune::kMutationNames, ga_defaults.mutation);
     seed = core::U64{ga_defaults.seed};
+    aggregate = core::NameOf(kAggregateNames, spec_defaults.aggregate);
     opts.add_options()("help,h", "show this help")("controller,c", po::value(&spec.preset),
                                                    "preset name (smclab list)")(
         "config", po::value(&spec.config_files)->composing(), "INI file(s), merged in order")(
@@ -87,6 +88,11 @@ struct Binding {
                                        "held-out scenarios scored after tuning")(
         "holdout-first", po::value(&holdout_first)->default_value(holdout_first),
         "first held-out noise seed")(
+        "scenarios", po::value(&spec.scenarios_file),
+        "training and held-out scenarios from a CSV file (set,first_seed,seeds,profiles,configs; "
+        "e.g. data/scenarios/tuning_practical.csv), instead of the seeds and profiles options")(
+        "aggregate", po::value(&aggregate)->default_value(aggregate),
+        "cost over the training scenarios: mean | worst")(
         "w-chatter", po::value(&spec.w_chatter)->default_value(spec_defaults.w_chatter),
         "cost weight on TV(tau1)+TV(tau2) per second")(
         "w-effort", po::value(&spec.w_effort)->default_value(spec_defaults.w_effort),
@@ -131,6 +137,17 @@ TuneArgs ParseTuneArgs(const std::vector<std::string>& argv) {
   ga.mutation = core::ParseName(tune::kMutationNames, "--mutation", b.mutation);
   ga.Validate();
   a.run.refine = tune::ParseRefineMethod(b.refine);
+  a.spec.aggregate = core::ParseName(kAggregateNames, "--aggregate", b.aggregate);
+  if (!a.spec.scenarios_file.empty()) {
+    if (vm.count("train-profiles") || !vm["train-seeds"].defaulted() ||
+        !vm["holdout-seeds"].defaulted()) {
+      bad("--scenarios replaces --train-seeds, --train-profiles and --holdout-seeds; give one "
+          "or the other");
+    }
+    const ScenarioSets sets = LoadScenarioSets(plant::ResolveDataPath(a.spec.scenarios_file));
+    a.spec.train_scenarios = sets.train;
+    a.spec.holdout_scenarios = sets.holdout;
+  }
   a.spec.train_seeds = Seeds(b.train_first.value, b.train);
   a.spec.holdout_seeds = Seeds(b.holdout_first.value, b.holdout);
   for (auto s : a.spec.holdout_seeds) {

@@ -1,5 +1,7 @@
 #include "smclab/exp/tuning.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -57,6 +59,71 @@ void ApplyBound(const std::string& text, std::vector<control::Gene>* genes) {
 
 }  // namespace
 
+ScenarioSets LoadScenarioSets(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw core::InputError("scenarios '" + path + "': cannot be opened for reading");
+  ScenarioSets sets;
+  std::string line;
+  int n = 0;
+  bool header = false;
+  auto words = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream is(text);
+    std::string w;
+    while (is >> w) out.push_back(w);
+    if (out.size() == 1 && out[0] == "-") out.clear();
+    return out;
+  };
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty() || line[0] == '#') continue;
+    auto fail = [&](const std::string& why) {
+      throw core::InputError("scenarios '" + path + "' line " + std::to_string(n) + ": " + why);
+    };
+    std::vector<std::string> cells;
+    std::istringstream ls(line);
+    std::string cell;
+    while (std::getline(ls, cell, ',')) cells.push_back(cell);
+    if (!header) {
+      if (line != "set,first_seed,seeds,profiles,configs") {
+        fail("the header must be 'set,first_seed,seeds,profiles,configs'");
+      }
+      header = true;
+      continue;
+    }
+    if (cells.size() != 5) fail("expected 5 fields set,first_seed,seeds,profiles,configs");
+    std::vector<ScenarioSpec>* target = cells[0] == "train"     ? &sets.train
+                                        : cells[0] == "holdout" ? &sets.holdout
+                                                                : nullptr;
+    if (target == nullptr) fail("set '" + cells[0] + "' must be train or holdout");
+    std::uint64_t first = 0;
+    int count = 0;
+    const auto [p1, e1] =
+        std::from_chars(cells[1].data(), cells[1].data() + cells[1].size(), first);
+    const auto [p2, e2] =
+        std::from_chars(cells[2].data(), cells[2].data() + cells[2].size(), count);
+    if (e1 != std::errc() || p1 != cells[1].data() + cells[1].size()) {
+      fail("first_seed '" + cells[1] + "' must be an unsigned integer");
+    }
+    if (e2 != std::errc() || p2 != cells[2].data() + cells[2].size() || count < 1 ||
+        count > 100000) {
+      fail("seeds '" + cells[2] + "' must be an integer in [1, 100000]");
+    }
+    std::vector<std::string> profiles = words(cells[3]);
+    if (profiles.empty()) profiles.push_back("");
+    std::vector<std::string> files;
+    for (const std::string& f : words(cells[4])) files.push_back(plant::ResolveDataPath(f));
+    for (const std::string& p : profiles) {
+      for (int k = 0; k < count; ++k) {
+        target->push_back({first + static_cast<std::uint64_t>(k), p, files});
+      }
+    }
+  }
+  if (!header) throw core::InputError("scenarios '" + path + "': empty (no header)");
+  if (sets.train.empty()) throw core::InputError("scenarios '" + path + "': no train line");
+  return sets;
+}
+
 TuningProblem::TuningProblem(TuneSpec spec)
     : spec_(std::move(spec)), base_(ResolveConfig(spec_.preset, spec_.config_files, spec_.sets)) {
   base_spec_ = control::ControllerSpecFromConfig(base_);
@@ -67,7 +134,15 @@ TuningProblem::TuningProblem(TuneSpec spec)
     throw std::invalid_argument("--w-chatter and --w-effort must be >= 0, --penalty > 0");
   }
   BuildRun(base_);  // every key of the base configuration, not only the controller's
-  train_ = BuildCases(spec_.train_seeds);  // every profile builds
+  train_ = BuildCases(spec_.Training());  // every profile and scenario file builds
+  for (const ScenarioSpec& h : spec_.HeldOut()) {
+    for (const Case& t : train_) {
+      if (h == t.spec) {
+        throw std::invalid_argument("held-out scenario (seed " + std::to_string(h.seed) +
+                                    ") is also a training scenario");
+      }
+    }
+  }
   // Both corners of the box and the base gains must build (catches a bad bound now).
   (void)control::MakeController(SpecAt(std::vector<double>(genes_.size(), 0.0)),
                                 train_.front().scenario);
@@ -76,23 +151,49 @@ TuningProblem::TuningProblem(TuneSpec spec)
   (void)control::MakeController(base_spec_, train_.front().scenario);
 }
 
-TuningProblem::Case TuningProblem::BuildCase(std::uint64_t seed, const std::string& profile) const {
+std::vector<ScenarioSpec> TuneSpec::Training() const {
+  if (!train_scenarios.empty()) return train_scenarios;
+  std::vector<ScenarioSpec> out;
+  for (const std::string& p : profiles.empty() ? std::vector<std::string>{""} : profiles) {
+    for (std::uint64_t seed : train_seeds) out.push_back({seed, p, {}});
+  }
+  return out;
+}
+
+std::vector<ScenarioSpec> TuneSpec::HeldOut() const {
+  if (!scenarios_file.empty()) return holdout_scenarios;
+  std::vector<ScenarioSpec> out;
+  for (const std::string& p : profiles.empty() ? std::vector<std::string>{""} : profiles) {
+    for (std::uint64_t seed : holdout_seeds) out.push_back({seed, p, {}});
+  }
+  return out;
+}
+
+TuningProblem::Case TuningProblem::BuildCase(const ScenarioSpec& sc) const {
   std::vector<std::string> sets = spec_.sets;
-  sets.push_back("noise.seed=" + std::to_string(seed));
-  if (!profile.empty()) sets.push_back("mass.profile=" + profile);
-  const core::Config config = ResolveConfig(spec_.preset, spec_.config_files, sets);
-  return {seed, profile, plant::ScenarioFromConfig(config), sim::SimOptionsFromConfig(config),
-          metrics::MetricsOptionsFromConfig(config)};
+  sets.push_back("noise.seed=" + std::to_string(sc.seed));
+  if (!sc.profile.empty()) sets.push_back("mass.profile=" + sc.profile);
+  std::vector<std::string> files = spec_.config_files;
+  files.insert(files.end(), sc.files.begin(), sc.files.end());
+  const core::Config config = ResolveConfig(spec_.preset, files, sets);
+  Case c{sc, control::ControllerSpecFromConfig(config), plant::ScenarioFromConfig(config),
+         sim::SimOptionsFromConfig(config), metrics::MetricsOptionsFromConfig(config)};
+  // A scenario file may set controller keys (e.g. saturated_adaptation), not other genes.
+  const std::vector<control::Gene> genes = control::DeclareGenes(c.controller);
+  bool same = genes.size() == genes_.size();
+  for (std::size_t i = 0; same && i < genes.size(); ++i) same = genes[i].name == genes_[i].name;
+  if (!same) {
+    throw core::InputError("scenario files '" + (sc.files.empty() ? "" : sc.files.front()) +
+                           "': change the controller's genes (its kind, surface or switching); "
+                           "a scenario may set the plant, the simulation and controller options");
+  }
+  return c;
 }
 
 std::vector<TuningProblem::Case> TuningProblem::BuildCases(
-    const std::vector<std::uint64_t>& seeds) const {
-  const std::vector<std::string> profiles =
-      spec_.profiles.empty() ? std::vector<std::string>{""} : spec_.profiles;
+    const std::vector<ScenarioSpec>& scenarios) const {
   std::vector<Case> cases;
-  for (const std::string& profile : profiles) {
-    for (std::uint64_t seed : seeds) cases.push_back(BuildCase(seed, profile));
-  }
+  for (const ScenarioSpec& sc : scenarios) cases.push_back(BuildCase(sc));
   return cases;
 }
 
@@ -124,8 +225,12 @@ std::vector<double> TuningProblem::BaseGenes() const {
   return u;
 }
 
-double TuningProblem::CaseCost(const control::ControllerSpec& controller_spec, const Case& c,
-                               bool* failed, std::string* status) const {
+double TuningProblem::CaseCost(const std::vector<double>& u, const Case& c, bool* failed,
+                               std::string* status) const {
+  control::ControllerSpec controller_spec = c.controller;
+  for (std::size_t i = 0; i < genes_.size(); ++i) {
+    genes_[i].Write(genes_[i].Decode(u[i]), &controller_spec);
+  }
   const std::unique_ptr<control::Controller> controller =
       control::MakeController(controller_spec, c.scenario);
   const double T = c.sim.t_final;
@@ -170,37 +275,46 @@ double TuningProblem::CaseCost(const control::ControllerSpec& controller_spec, c
 
 double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed,
                                    const std::string& profile, std::string* status) const {
-  return CaseCost(SpecAt(u), BuildCase(seed, profile), failed, status);
+  return CaseCost(u, BuildCase({seed, profile, {}}), failed, status);
 }
 
 tune::Evaluation TuningProblem::Evaluate(const std::vector<double>& u) const {
   tune::Evaluation e;
-  const control::ControllerSpec spec = SpecAt(u);
   for (const Case& c : train_) {
     bool failed = false;
-    e.cost += CaseCost(spec, c, &failed, nullptr);
+    const double cost = CaseCost(u, c, &failed, nullptr);
+    e.cost = spec_.aggregate == Aggregate::kWorst ? std::max(e.cost, cost) : e.cost + cost;
     e.failed = e.failed || failed;
   }
-  e.cost /= static_cast<double>(train_.size());
+  if (spec_.aggregate == Aggregate::kMean) e.cost /= static_cast<double>(train_.size());
   return e;
 }
 
 Score TuningProblem::ScoreOn(const std::vector<double>& u, const std::vector<std::uint64_t>& seeds,
                              int threads) const {
+  TuneSpec by_seeds = spec_;
+  by_seeds.scenarios_file.clear();
+  by_seeds.holdout_seeds = seeds;
+  return ScoreOnScenarios(u, by_seeds.HeldOut(), threads);
+}
+
+Score TuningProblem::ScoreOnScenarios(const std::vector<double>& u,
+                                      const std::vector<ScenarioSpec>& scenarios,
+                                      int threads) const {
   Score s;
-  const std::vector<Case> cases = BuildCases(seeds);
-  const control::ControllerSpec spec = SpecAt(u);
+  const std::vector<Case> cases = BuildCases(scenarios);
   const std::size_t n = cases.size();
   s.per_scenario.resize(n);
   std::vector<char> failed(n, 0);
   std::vector<std::string> status(n);
   tune::ParallelFor(static_cast<int>(n), threads, [&](int i) {
     bool f = false;
-    s.per_scenario[i] = CaseCost(spec, cases[i], &f, &status[i]);
+    s.per_scenario[i] = CaseCost(u, cases[i], &f, &status[i]);
     failed[i] = f;
   });
   for (std::size_t i = 0; i < n; ++i) {
     s.mean += s.per_scenario[i];
+    s.worst = std::max(s.worst, s.per_scenario[i]);
     s.failures += failed[i];
     if (failed[i]) ++s.failure_status[status[i]];
   }
@@ -219,6 +333,13 @@ std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
   j["genes"] = genes;
   j["train"] = spec_.train_seeds;
   if (!spec_.profiles.empty()) j["profiles"] = spec_.profiles;  // absent: old fingerprints hold
+  if (!spec_.scenarios_file.empty()) {                          // likewise
+    nlohmann::ordered_json sc = nlohmann::ordered_json::array();
+    for (const ScenarioSpec& t : spec_.train_scenarios) sc.push_back({t.seed, t.profile, t.files});
+    j["scenarios"] = sc;
+  }
+  if (spec_.aggregate != Aggregate::kMean)
+    j["aggregate"] = NameOf(kAggregateNames, spec_.aggregate);
   j["weights"] = {spec_.w_chatter, spec_.w_effort, spec_.penalty};
   // Not the generation count, the refinement or the held-out seeds: they do not change the
   // generations already run, so a checkpoint can be resumed with more generations.
@@ -362,6 +483,17 @@ std::string HistoryPathFor(const std::string& gains) {
 }
 
 namespace {
+std::string Profiles(const TuneSpec& spec);
+
+/// "1 seed(s) from 1 x mass profiles ...", or "N scenarios of FILE".
+std::string TrainingWhat(const TuneSpec& spec) {
+  if (!spec.scenarios_file.empty()) {
+    return std::to_string(spec.train_scenarios.size()) + " scenarios of " + spec.scenarios_file;
+  }
+  return std::to_string(spec.train_seeds.size()) + " seed(s) from " +
+         std::to_string(spec.train_seeds.front()) + Profiles(spec);
+}
+
 std::string Profiles(const TuneSpec& spec) {
   if (spec.profiles.empty()) return "";
   std::string out = " x mass profiles";
@@ -385,11 +517,9 @@ void WriteTuneOutputs(const TuningProblem& problem, const TuneRunOptions& opt, c
                    {"cost", o.refine.cost}};
   res["training_seeds"] = spec.train_seeds;
   res["training_score"] = o.refine.cost;
-  res["holdout"] = {{"seeds", spec.holdout_seeds},
-                    {"mean", o.holdout.mean},
-                    {"stddev", o.holdout.stddev},
-                    {"failures", o.holdout.failures},
-                    {"per_seed", o.holdout.per_scenario}};
+  res["holdout"] = {{"seeds", spec.holdout_seeds},    {"mean", o.holdout.mean},
+                    {"worst", o.holdout.worst},       {"stddev", o.holdout.stddev},
+                    {"failures", o.holdout.failures}, {"per_seed", o.holdout.per_scenario}};
   long failures = 0;
   for (const auto& h : o.state.history) failures += h.failures;
   res["failures_during_ga"] = failures;
@@ -401,17 +531,21 @@ void WriteTuneOutputs(const TuningProblem& problem, const TuneRunOptions& opt, c
       "smclab tune " + std::string(o.interrupted ? "(INTERRUPTED: best so far) " : "") +
           "controller " + spec.preset + ", fingerprint " + fingerprint,
       "command: " + opt.command_line,
-      "training score (mean RMS1+RMS2" + std::string(weighted ? " + weights" : "") + " over " +
-          std::to_string(spec.train_seeds.size()) + " seed(s) from " +
-          std::to_string(spec.train_seeds.front()) + Profiles(spec) + "): " + score,
+      "training score (" + std::string(NameOf(kAggregateNames, spec.aggregate)) + " RMS1+RMS2" +
+          std::string(weighted ? " + weights" : "") + " over " + TrainingWhat(spec) + "): " + score,
   };
-  if (!o.interrupted && !spec.holdout_seeds.empty()) {
-    char held[128];
-    std::snprintf(held, sizeof held, "%.6g +- %.3g (%d failed)", o.holdout.mean, o.holdout.stddev,
-                  o.holdout.failures);
-    comments.push_back("held-out score over " + std::to_string(spec.holdout_seeds.size()) +
-                       " seeds from " + std::to_string(spec.holdout_seeds.front()) +
-                       Profiles(spec) + ": " + held);
+  const std::vector<ScenarioSpec> held_out = spec.HeldOut();
+  if (!o.interrupted && !held_out.empty()) {
+    char held[160];
+    std::snprintf(held, sizeof held, "%.6g +- %.3g, worst %.6g (%d failed)", o.holdout.mean,
+                  o.holdout.stddev, o.holdout.worst, o.holdout.failures);
+    comments.push_back(
+        "held-out score over " +
+        (spec.scenarios_file.empty()
+             ? std::to_string(spec.holdout_seeds.size()) + " seeds from " +
+                   std::to_string(spec.holdout_seeds.front()) + Profiles(spec)
+             : std::to_string(held_out.size()) + " scenarios of " + spec.scenarios_file) +
+        ": " + held);
   }
   comments.push_back("use: smclab simulate --controller " + spec.preset + " --config " + opt.out);
   core::WriteFilesAtomic({{opt.out, GainsIni(problem, o.refine.x, comments)},
@@ -495,11 +629,12 @@ TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
                             opt.refine_evals, opt.stop);
   }
   o.interrupted = gar.interrupted || (opt.stop && opt.stop->load());
-  if (!o.interrupted && !spec.holdout_seeds.empty()) {
+  const std::vector<ScenarioSpec> held_out = spec.HeldOut();
+  if (!o.interrupted && !held_out.empty()) {
     if (opt.progress && cluster.root()) {
-      opt.progress({"held-out", 0.0, static_cast<double>(spec.holdout_seeds.size()), ""});
+      opt.progress({"held-out", 0.0, static_cast<double>(held_out.size()), ""});
     }
-    o.holdout = problem.ScoreOn(o.refine.x, spec.holdout_seeds, opt.ga.threads);
+    o.holdout = problem.ScoreOnScenarios(o.refine.x, held_out, opt.ga.threads);
   }
   o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

@@ -178,6 +178,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"--controller nnbtsmc --bound gain=1:2", "unknown gene 'gain'"},
         BadCase{"--controller nnbtsmc --refine lbfgs", "'--refine' = 'lbfgs'"},
         BadCase{"--controller nnbtsmc --selection roulette", "'--selection' = 'roulette'"},
+        BadCase{"--controller nnbtsmc --aggregate median", "'--aggregate' = 'median'"},
+        BadCase{"--controller nnbtsmc --scenarios /nonexistent.csv", "cannot be opened"},
+        BadCase{"--controller nnbtsmc --scenarios data/scenarios/tuning_practical.csv "
+                "--train-seeds 3",
+                "--scenarios replaces --train-seeds"},
         BadCase{"--controller nnbtsmc --crossover sbxx", "'--crossover' = 'sbxx'"},
         BadCase{"--controller nnbtsmc --mutation cauchy", "'--mutation' = 'cauchy'"},
         BadCase{"--controller nnbtsmc --resume", "written by a tuning with another configuration"},

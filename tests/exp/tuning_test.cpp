@@ -11,6 +11,8 @@
 namespace smclab::exp {
 namespace {
 
+namespace fs = std::filesystem;
+
 TuneSpec Spec(const std::string& preset, std::vector<std::string> sets = {}) {
   TuneSpec s;
   s.preset = preset;
@@ -72,6 +74,74 @@ TEST(TuningProblem, TypedScoringEqualsTheGainsFileReadBack) {
     }
   }
   std::filesystem::remove(ini);
+}
+
+// Scenario sets from a file: each line is seeds × profiles with its configuration files; the
+// mean and the worst aggregate are the mean and the maximum of the per-scenario costs computed
+// one by one; a scenario file's controller options reach the controller (the typed path builds
+// each scenario's own spec); bad lines name the file, line and field.
+TEST(TuningProblem, ScenarioSetsFromAFileAggregateByMeanOrWorst) {
+  const fs::path dir = fs::temp_directory_path() / "smclab_scenarios";
+  fs::create_directories(dir);
+  { std::ofstream(dir / "limit.ini") << "[plant]\ntau_max = 60,20\n"; }
+  {
+    std::ofstream(dir / "windup.ini")
+        << "[plant]\ntau_max = 60,20\n[controller]\nsaturated_adaptation = integrate\n";
+  }
+  const std::string csv = (dir / "sets.csv").string();
+  {
+    std::ofstream(csv) << "# comment\nset,first_seed,seeds,profiles,configs\n"
+                          "train,3,2,table constant,-\n"
+                          "train,3,1,-,"
+                       << (dir / "limit.ini").string()
+                       << "\n"
+                          "train,3,1,-,"
+                       << (dir / "windup.ini").string()
+                       << "\n"
+                          "holdout,900,2,-,-\n";
+  }
+  const ScenarioSets sets = LoadScenarioSets(csv);
+  ASSERT_EQ(sets.train.size(), 6u);  // 2 seeds × 2 profiles, then two single scenarios
+  EXPECT_EQ(sets.train[1].seed, 4u);
+  EXPECT_EQ(sets.train[2].profile, "constant");
+  EXPECT_EQ(sets.holdout.size(), 2u);
+  TuneSpec spec = Spec("nnbsmc", {"sim.T=1"});
+  spec.scenarios_file = csv;
+  spec.train_scenarios = sets.train;
+  spec.holdout_scenarios = sets.holdout;
+  const TuningProblem mean(spec);
+  spec.aggregate = Aggregate::kWorst;
+  const TuningProblem worst(spec);
+  const std::vector<double> u = mean.BaseGenes();
+  const Score each = mean.ScoreOnScenarios(u, sets.train);
+  double sum = 0.0, max = 0.0;
+  for (double c : each.per_scenario) {
+    sum += c;
+    max = std::max(max, c);
+  }
+  EXPECT_EQ(mean.Evaluate(u).cost, sum / 6.0);
+  EXPECT_EQ(worst.Evaluate(u).cost, max);
+  EXPECT_EQ(each.worst, max);
+  // The two limited scenarios differ only by the adaptation policy their file sets.
+  EXPECT_NE(each.per_scenario[4], each.per_scenario[5]);
+  // A held-out scenario that is also a training one is refused.
+  spec.holdout_scenarios = {sets.train[0]};
+  EXPECT_THROW(TuningProblem{spec}, std::invalid_argument);
+  for (const auto& [text, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"set,first_seed,seeds,profiles,configs\ntest,1,1,-,-\n", "line 2: set 'test'"},
+           {"set,first_seed,seeds,profiles,configs\ntrain,1,0,-,-\n", "line 2: seeds '0'"},
+           {"set,first_seed,seeds,profiles,configs\ntrain,-1,1,-,-\n", "first_seed '-1'"},
+           {"seed,profile\ntrain,1,1,-,-\n", "line 1: the header"},
+           {"set,first_seed,seeds,profiles,configs\nholdout,1,1,-,-\n", "no train line"}}) {
+    { std::ofstream(csv) << text; }
+    try {
+      LoadScenarioSets(csv);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  }
+  fs::remove_all(dir);
 }
 
 // The score-only run (no trajectory, tracking sums on the grid) gives simulate's metric exactly,

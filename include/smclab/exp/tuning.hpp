@@ -15,6 +15,30 @@
 
 namespace smclab::exp {
 
+/// One scenario a candidate is scored on: a noise seed, a mass profile ("" = the configured one)
+/// and configuration files merged after the tuning's own (before its --set), e.g.
+/// data/scenarios/practical.ini.
+struct ScenarioSpec {
+  std::uint64_t seed{1};
+  std::string profile;
+  std::vector<std::string> files;
+  bool operator==(const ScenarioSpec&) const = default;
+};
+
+/// Training and held-out scenario sets read from a --scenarios file: CSV lines
+/// `set,first_seed,seeds,profiles,configs` (set = train | holdout; profiles and configs
+/// space-separated, '-' for none); each line is seeds × profiles × (its configs merged together).
+/// Throws core::InputError naming the file, line and field.
+struct ScenarioSets {
+  std::vector<ScenarioSpec> train, holdout;
+};
+ScenarioSets LoadScenarioSets(const std::string& path);
+
+/// How a candidate's costs over its training scenarios become one (--aggregate).
+enum class Aggregate { kMean, kWorst };
+inline constexpr core::NameTable<Aggregate, 2> kAggregateNames{
+    {{Aggregate::kMean, "mean"}, {Aggregate::kWorst, "worst"}}};
+
 /// What to tune and how to score it (DESIGN §5): "simulate and score" over training scenarios.
 struct TuneSpec {
   std::string preset;
@@ -26,6 +50,13 @@ struct TuneSpec {
   /// Mass profiles (values of mass.profile) each seed is run with; empty = the configured one.
   /// Training and held-out scenarios are seeds × profiles.
   std::vector<std::string> profiles;
+  /// --scenarios FILE: the sets, replacing seeds × profiles (empty = not given).
+  std::string scenarios_file;
+  std::vector<ScenarioSpec> train_scenarios, holdout_scenarios;
+  Aggregate aggregate{Aggregate::kMean};
+  /// The training and held-out scenarios: the file's, else seeds × profiles (profile-major).
+  std::vector<ScenarioSpec> Training() const;
+  std::vector<ScenarioSpec> HeldOut() const;
   double w_chatter{0.0};  ///< Weight on TV(τ1) + TV(τ2) per second [rad per N·m/s].
   double w_effort{0.0};   ///< Weight on ∫τᵀτ dt.
   double penalty{10.0};   ///< Cost of a failed run: penalty·(1 + unfinished fraction).
@@ -34,6 +65,7 @@ struct TuneSpec {
 /// Score of one candidate over a scenario set.
 struct Score {
   double mean{0}, stddev{0};
+  double worst{0};  ///< The largest per-scenario cost.
   int failures{0};
   std::vector<double> per_scenario;
   /// Failed scenarios by status ("event-budget", "cvode-failure", ...), for the summary.
@@ -70,6 +102,9 @@ class TuningProblem {
   /// standard deviation.
   Score ScoreOn(const std::vector<double>& u, const std::vector<std::uint64_t>& seeds,
                 int threads = 1) const;
+  /// The same over explicit scenarios (e.g. TuneSpec::HeldOut()).
+  Score ScoreOnScenarios(const std::vector<double>& u, const std::vector<ScenarioSpec>& scenarios,
+                         int threads = 1) const;
   /// Cost of one scenario (a noise seed, and a mass profile unless empty): RMS1 + RMS2
   /// (+ weights); sets *failed.
   double ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed,
@@ -83,15 +118,16 @@ class TuningProblem {
  private:
   /// One scenario to score on: a noise seed and a mass profile, built from text once.
   struct Case {
-    std::uint64_t seed{0};
-    std::string profile;
+    ScenarioSpec spec;
+    control::ControllerSpec controller;  ///< The scenario's own base (its files may set keys).
     plant::Scenario scenario;
     sim::SimOptions sim;
     metrics::MetricsOptions metrics;
   };
-  Case BuildCase(std::uint64_t seed, const std::string& profile) const;
-  std::vector<Case> BuildCases(const std::vector<std::uint64_t>& seeds) const;
-  double CaseCost(const control::ControllerSpec& controller, const Case& c, bool* failed,
+  Case BuildCase(const ScenarioSpec& scenario) const;
+  std::vector<Case> BuildCases(const std::vector<ScenarioSpec>& scenarios) const;
+  /// Cost of candidate u on a prepared case.
+  double CaseCost(const std::vector<double>& u, const Case& c, bool* failed,
                   std::string* status) const;
 
   TuneSpec spec_;
