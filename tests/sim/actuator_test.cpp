@@ -88,5 +88,25 @@ TEST(Actuator, PracticalScenarioTakesTheGainsFiles) {
   EXPECT_LT(std::sqrt(sq2 / n), 0.01);
 }
 
+// The first gains tuned for the practical scenario (data/gains/practical/nnbsmc.ini, the worst
+// case over data/scenarios/tuning_practical.csv) track in it after the reaching phase, and lose
+// less than a third of their continuous-time RMS to the limits and the sampling (1.28× here; the
+// issue's 1.25× is not met, README).
+TEST(Actuator, PracticalGainsTrackInThePracticalScenario) {
+  const std::string dir = std::string(SMCLAB_SOURCE_DIR) + "/data/";
+  const std::string gains = dir + "gains/practical/nnbsmc.ini";
+  const exp::RunSetup practical =
+      exp::BuildRun(exp::ResolveConfig("nnbsmc", {gains, dir + "scenarios/practical.ini"}, {}));
+  const exp::RunResult p = exp::Execute(practical);
+  const exp::RunResult c = exp::Execute(exp::BuildRun(exp::ResolveConfig("nnbsmc", {gains}, {})));
+  ASSERT_TRUE(p.sim.summary.ok && c.sim.summary.ok);
+  EXPECT_LT(p.metrics.joint[0].rms_window, 0.01);
+  EXPECT_LT(p.metrics.joint[1].rms_window, 0.01);
+  const double rp = p.metrics.joint[0].rms + p.metrics.joint[1].rms;
+  const double rc = c.metrics.joint[0].rms + c.metrics.joint[1].rms;
+  EXPECT_LT(rp, 1.3 * rc);
+  EXPECT_LT(std::max(c.metrics.joint[0].peak_tau, c.metrics.joint[1].peak_tau), 500.0);
+}
+
 }  // namespace
 }  // namespace smclab::sim
