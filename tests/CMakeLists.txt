@@ -10,7 +10,7 @@ add_executable(smclab_tests
   sim/simulate_test.cpp sim/discontinuity_test.cpp sim/integrator_test.cpp
   sim/filippov_test.cpp sim/actuator_test.cpp
   metrics/metrics_test.cpp
-  tune/ga_test.cpp
+  tune/ga_test.cpp tune/nsga2_test.cpp
   exp/run_test.cpp exp/tuning_test.cpp exp/reproduction_test.cpp exp/workprec_test.cpp
   exp/bench_test.cpp)
 target_link_libraries(smclab_tests PRIVATE smclab GTest::gtest_main)

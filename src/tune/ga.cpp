@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "smclab/core/random.hpp"
+#include "stream.hpp"
 
 namespace smclab::tune {
 
@@ -63,30 +64,11 @@ bool ParallelFor(int n, int threads, const std::function<void(int)>& f,
 
 namespace {
 
-/// Sequential draws from the counter-based generator, keyed by (seed, generation, purpose).
-class Stream {
- public:
-  Stream(std::uint64_t seed, int generation, std::uint64_t purpose)
-      : seed_(seed), stream_(core::Mix64(static_cast<std::uint64_t>(generation) * 16 + purpose)) {}
-  double Uniform() { return core::UniformAt(seed_, stream_, counter_++); }
-  int Index(int n) { return std::min(n - 1, static_cast<int>(Uniform() * n)); }
-  double Normal() {  // Box–Muller
-    const double u1 = std::max(Uniform(), 1e-300), u2 = Uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-  }
-
- private:
-  std::uint64_t seed_, stream_, counter_{0};
-};
+using detail::Stream;
 
 constexpr std::uint64_t kInit = 1, kSelect = 2, kCross = 3, kMutate = 4;
 
-/// Keeps a coordinate in [0, 1] by reflection at the walls (then clamping for far jumps).
-double Reflect(double u) {
-  if (u < 0.0) u = -u;
-  if (u > 1.0) u = 2.0 - u;
-  return std::clamp(u, 0.0, 1.0);
-}
+using detail::Reflect;
 
 void Crossover(const GaOptions& o, Stream* rng, const std::vector<double>& a,
                const std::vector<double>& b, std::vector<double>* c1, std::vector<double>* c2) {
