@@ -43,6 +43,52 @@ extern "C" void OnSigterm(int) {
   ::_exit(143);
 }
 
+/// --algorithm nsga2: the Pareto front, its knee as the gains file, one process.
+int ParetoCommand(const exp::TuneArgs& args, const exp::TuningProblem& problem, int argc,
+                  char** argv) {
+  if (tune::Cluster::Get().distributed()) {
+    std::cerr << "smclab tune: error: --algorithm nsga2 runs in one process (threads) for now; "
+                 "start it without mpirun\n";
+    return kExitBadInput;
+  }
+  exp::ParetoRunOptions opt;
+  opt.nsga2 = args.nsga2;
+  opt.out = args.run.out;
+  opt.plots = args.plots;
+  opt.stop = &g_stop;
+  opt.command_line = "smclab tune";
+  for (int i = 1; i < argc; ++i) opt.command_line += std::string(" ") + argv[i];
+  ProgressPrinter printer;
+  if (!args.quiet) opt.progress = printer.Callback();
+  exp::ParetoOutcome o;
+  try {
+    o = exp::RunParetoTuning(problem, opt);
+  } catch (const core::WriteError& e) {
+    std::cerr << "smclab tune: error: " << e.what() << "\n";
+    return kExitWriteFailed;
+  } catch (const std::exception& e) {
+    std::cerr << "smclab tune: error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  printer.Finish();
+  if (o.result.generations_run == 0) {
+    std::fprintf(stderr,
+                 "smclab tune: interrupted before the first generation finished; "
+                 "nothing written\n");
+    return kExitInterrupted;
+  }
+  if (!args.quiet || o.interrupted) {
+    std::printf(
+        "%s: NSGA-II front of %zu members after %d generations (%ld evaluations), "
+        "hypervolume %.6g\n",
+        o.interrupted ? "interrupted" : "tuned", o.result.front.size(), o.result.generations_run,
+        o.result.evaluations_count, o.hypervolume.empty() ? 0.0 : o.hypervolume.back());
+    std::printf("  wrote %s (the knee, member %d), %s, %s/, %s, %.1f s\n", opt.out.c_str(), o.knee,
+                o.csv_path.c_str(), o.members_dir.c_str(), o.history_path.c_str(), o.wall_seconds);
+  }
+  return o.interrupted ? kExitInterrupted : kExitOk;
+}
+
 }  // namespace
 
 int TuneCommand(int argc, char** argv) {
@@ -93,6 +139,8 @@ int TuneCommand(int argc, char** argv) {
   }
 
   std::signal(SIGINT, OnSigint);
+  if (args.algorithm == exp::TuneAlgorithm::kNsga2)
+    return ParetoCommand(args, *problem, argc, argv);
   if (tune::Cluster::Get().distributed()) {
     const std::string msg =
         "smclab tune: stopped by the MPI launcher (a rank failed or the job was cancelled); " +

@@ -30,7 +30,8 @@ std::vector<std::uint64_t> Seeds(std::uint64_t first, int n) {
 /// The options and the variables they are bound to; one instance per parse.
 struct Binding {
   TuneArgs args;
-  std::string refine, selection, crossover, mutation, profiles, aggregate;
+  std::string refine, selection, crossover, mutation, profiles, aggregate, algorithm{"ga"},
+      objectives;
   int threads = 0, train = 1, holdout = 10;
   core::U64 seed, train_first{1}, holdout_first{1001};
   po::options_description opts{"smclab tune options"};
@@ -88,6 +89,12 @@ struct Binding {
                                        "held-out scenarios scored after tuning")(
         "holdout-first", po::value(&holdout_first)->default_value(holdout_first),
         "first held-out noise seed")(
+        "algorithm", po::value(&algorithm)->default_value(algorithm),
+        "ga (the paper's: one cost) | nsga2 (a Pareto front of --objectives; default population "
+        "64 x 60 generations)")(
+        "objectives", po::value(&objectives),
+        "nsga2: comma list of rms, chatter, peak_tau, effort (e.g. rms,chatter,peak_tau)")(
+        "no-plots", "nsga2: no <stem>.pareto.png")(
         "scenarios", po::value(&spec.scenarios_file),
         "training and held-out scenarios from a CSV file (set,first_seed,seeds,profiles,configs; "
         "e.g. data/scenarios/tuning_practical.csv), instead of the seeds and profiles options")(
@@ -138,6 +145,35 @@ TuneArgs ParseTuneArgs(const std::vector<std::string>& argv) {
   ga.Validate();
   a.run.refine = tune::ParseRefineMethod(b.refine);
   a.spec.aggregate = core::ParseName(kAggregateNames, "--aggregate", b.aggregate);
+  a.algorithm = core::ParseName(kTuneAlgorithmNames, "--algorithm", b.algorithm);
+  a.plots = vm.count("no-plots") == 0;
+  if (a.algorithm == TuneAlgorithm::kNsga2) {
+    if (b.objectives.empty()) bad("--algorithm nsga2 needs --objectives, e.g. rms,chatter");
+    std::size_t start = 0;
+    while (true) {
+      const auto comma = b.objectives.find(',', start);
+      const std::string name =
+          b.objectives.substr(start, comma == std::string::npos ? comma : comma - start);
+      const Objective o = core::ParseName(kObjectiveNames, "--objectives", name);
+      if (std::find(a.spec.objectives.begin(), a.spec.objectives.end(), o) !=
+          a.spec.objectives.end()) {
+        bad("--objectives '" + b.objectives + "': " + name + " given twice");
+      }
+      a.spec.objectives.push_back(o);
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    if (a.spec.objectives.size() > 3)
+      bad("--objectives: at most 3 (the hypervolume is exact up to 3)");
+    if (a.run.resume) bad("--resume: nsga2 runs keep no checkpoint yet; rerun without --resume");
+    a.nsga2.population = vm["population"].defaulted() ? 64 : a.run.ga.population;
+    a.nsga2.generations = vm["generations"].defaulted() ? 60 : a.run.ga.generations;
+    a.nsga2.seed = a.run.ga.seed;
+    a.nsga2.threads = a.run.ga.threads;
+    a.nsga2.Validate();
+  } else if (!b.objectives.empty()) {
+    bad("--objectives needs --algorithm nsga2 (the GA minimises one cost)");
+  }
   if (!a.spec.scenarios_file.empty()) {
     if (vm.count("train-profiles") || !vm["train-seeds"].defaulted() ||
         !vm["holdout-seeds"].defaulted()) {

@@ -273,6 +273,70 @@ double TuningProblem::CaseCost(const std::vector<double>& u, const Case& c, bool
   return cost;
 }
 
+tune::MultiEvaluation TuningProblem::CasesObjectives(const std::vector<double>& u,
+                                                     const std::vector<Case>& cases) const {
+  const std::size_t m = spec_.objectives.size();
+  tune::MultiEvaluation e;
+  e.objectives.assign(m, 0.0);
+  int completed = 0;
+  for (const Case& c : cases) {
+    control::ControllerSpec controller_spec = c.controller;
+    for (std::size_t i = 0; i < genes_.size(); ++i) {
+      genes_[i].Write(genes_[i].Decode(u[i]), &controller_spec);
+    }
+    const auto controller = control::MakeController(controller_spec, c.scenario);
+    const sim::SimulationResult r = sim::Simulate(c.scenario, *controller, c.sim);
+    if (!r.summary.ok || r.trajectory.size() < 2) {
+      const double T = c.sim.t_final;
+      e.violation = std::max(e.violation, 1.0 + (T - r.summary.t_end) / T);
+      continue;
+    }
+    const metrics::Metrics mt = metrics::ComputeMetrics(r.trajectory, c.metrics);
+    for (std::size_t k = 0; k < m; ++k) {
+      double v = 0.0;
+      switch (spec_.objectives[k]) {
+        case Objective::kRms:
+          v = mt.joint[0].rms + mt.joint[1].rms;
+          break;
+        case Objective::kChatter:
+          v = mt.joint[0].tv_per_s + mt.joint[1].tv_per_s;
+          break;
+        case Objective::kPeakTau:
+          v = std::max(mt.joint[0].peak_tau, mt.joint[1].peak_tau);
+          break;
+        case Objective::kEffort:
+          v = mt.effort;
+          break;
+      }
+      e.objectives[k] = spec_.aggregate == Aggregate::kWorst
+                            ? (completed == 0 ? v : std::max(e.objectives[k], v))
+                            : e.objectives[k] + v;
+    }
+    ++completed;
+  }
+  for (double& v : e.objectives) {
+    if (completed == 0) {
+      v = spec_.penalty;
+    } else if (spec_.aggregate == Aggregate::kMean) {
+      v /= completed;
+    }
+    if (!std::isfinite(v)) {
+      v = spec_.penalty;
+      e.violation = std::max(e.violation, 1.0);
+    }
+  }
+  return e;
+}
+
+tune::MultiEvaluation TuningProblem::EvaluateObjectives(const std::vector<double>& u) const {
+  return CasesObjectives(u, train_);
+}
+
+tune::MultiEvaluation TuningProblem::EvaluateObjectivesOn(
+    const std::vector<double>& u, const std::vector<ScenarioSpec>& scenarios) const {
+  return CasesObjectives(u, BuildCases(scenarios));
+}
+
 double TuningProblem::ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed,
                                    const std::string& profile, std::string* status) const {
   return CaseCost(u, BuildCase({seed, profile, {}}), failed, status);
@@ -338,8 +402,14 @@ std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
     for (const ScenarioSpec& t : spec_.train_scenarios) sc.push_back({t.seed, t.profile, t.files});
     j["scenarios"] = sc;
   }
-  if (spec_.aggregate != Aggregate::kMean)
+  if (spec_.aggregate != Aggregate::kMean) {
     j["aggregate"] = NameOf(kAggregateNames, spec_.aggregate);
+  }
+  if (!spec_.objectives.empty()) {
+    std::vector<std::string> names;
+    for (Objective o : spec_.objectives) names.push_back(NameOf(kObjectiveNames, o));
+    j["objectives"] = names;
+  }
   j["weights"] = {spec_.w_chatter, spec_.w_effort, spec_.penalty};
   // Not the generation count, the refinement or the held-out seeds: they do not change the
   // generations already run, so a checkpoint can be resumed with more generations.

@@ -3,14 +3,23 @@
 #include <string>
 #include <vector>
 
+#include "smclab/exp/pareto.hpp"
 #include "smclab/exp/tuning.hpp"
 
 namespace smclab::exp {
 
 /// smclab tune's arguments, bound into the structs they configure (defaults taken from them).
+enum class TuneAlgorithm { kGa, kNsga2 };
+inline constexpr core::NameTable<TuneAlgorithm, 2> kTuneAlgorithmNames{
+    {{TuneAlgorithm::kGa, "ga"}, {TuneAlgorithm::kNsga2, "nsga2"}}};
+
 struct TuneArgs {
   TuneSpec spec;
   TuneRunOptions run;  ///< run.ga.threads resolved (0 = every core)
+  TuneAlgorithm algorithm{TuneAlgorithm::kGa};
+  /// --algorithm nsga2: population and generations (default 64 × 60), seed and threads as given.
+  tune::Nsga2Options nsga2;
+  bool plots{true};
   bool help{false};
   bool list_genes{false};
   bool quiet{false};

@@ -11,6 +11,7 @@
 #include "smclab/metrics/metrics.hpp"
 #include "smclab/sim/options.hpp"
 #include "smclab/tune/ga.hpp"
+#include "smclab/tune/nsga2.hpp"
 #include "smclab/tune/refine.hpp"
 
 namespace smclab::exp {
@@ -39,6 +40,15 @@ enum class Aggregate { kMean, kWorst };
 inline constexpr core::NameTable<Aggregate, 2> kAggregateNames{
     {{Aggregate::kMean, "mean"}, {Aggregate::kWorst, "worst"}}};
 
+/// Objectives of multi-objective tuning (--objectives), each aggregated over the scenarios like
+/// the cost: rms = RMS₁ + RMS₂ (the paper's), chatter = TV(τ₁)/s + TV(τ₂)/s after the transient
+/// window, peak_tau = max over joints of peak |τ|, effort = ∫τᵀτ dt.
+enum class Objective { kRms, kChatter, kPeakTau, kEffort };
+inline constexpr core::NameTable<Objective, 4> kObjectiveNames{{{Objective::kRms, "rms"},
+                                                                {Objective::kChatter, "chatter"},
+                                                                {Objective::kPeakTau, "peak_tau"},
+                                                                {Objective::kEffort, "effort"}}};
+
 /// What to tune and how to score it (DESIGN §5): "simulate and score" over training scenarios.
 struct TuneSpec {
   std::string preset;
@@ -54,6 +64,8 @@ struct TuneSpec {
   std::string scenarios_file;
   std::vector<ScenarioSpec> train_scenarios, holdout_scenarios;
   Aggregate aggregate{Aggregate::kMean};
+  /// --algorithm nsga2: the objectives, in the order given.
+  std::vector<Objective> objectives;
   /// The training and held-out scenarios: the file's, else seeds × profiles (profile-major).
   std::vector<ScenarioSpec> Training() const;
   std::vector<ScenarioSpec> HeldOut() const;
@@ -110,6 +122,14 @@ class TuningProblem {
   double ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed,
                       const std::string& profile = "", std::string* status = nullptr) const;
 
+  /// Multi-objective: the objectives over the training scenarios (aggregated like the cost), and
+  /// the violation: 0 when every run completed, else 1 + the largest unfinished share of T (the
+  /// objectives are then those of the completed runs, or the penalty if none did).
+  tune::MultiEvaluation EvaluateObjectives(const std::vector<double>& u) const;
+  /// The same over other scenarios (held out).
+  tune::MultiEvaluation EvaluateObjectivesOn(const std::vector<double>& u,
+                                             const std::vector<ScenarioSpec>& scenarios) const;
+
   /// A stable digest of everything that determines the GA's generations: configuration, genes
   /// and bounds, training seeds, cost weights, GA operators and seed (not the thread count, not
   /// the number of generations).
@@ -127,6 +147,8 @@ class TuningProblem {
   Case BuildCase(const ScenarioSpec& scenario) const;
   std::vector<Case> BuildCases(const std::vector<ScenarioSpec>& scenarios) const;
   /// Cost of candidate u on a prepared case.
+  tune::MultiEvaluation CasesObjectives(const std::vector<double>& u,
+                                        const std::vector<Case>& cases) const;
   double CaseCost(const std::vector<double>& u, const Case& c, bool* failed,
                   std::string* status) const;
 

@@ -1,0 +1,189 @@
+#include "smclab/exp/pareto.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "smclab/core/atomic_file.hpp"
+#include "smclab/core/format.hpp"
+#include "smclab/exp/plot_script.hpp"
+
+namespace smclab::exp {
+
+namespace fs = std::filesystem;
+
+int KneePoint(const std::vector<tune::MultiEvaluation>& e, const std::vector<int>& front) {
+  if (front.empty()) return -1;
+  const std::size_t m = e[front[0]].objectives.size();
+  // Objectives spanning decades (RMS from 0.03 to 3 rad, TV from 10 to 10⁵) are compared on a
+  // log scale when they are all positive.
+  std::vector<bool> logscale(m, true);
+  for (int i : front) {
+    for (std::size_t k = 0; k < m; ++k) logscale[k] = logscale[k] && e[i].objectives[k] > 0.0;
+  }
+  auto value = [&](int i, std::size_t k) {
+    return logscale[k] ? std::log(e[i].objectives[k]) : e[i].objectives[k];
+  };
+  std::vector<double> lo(m, std::numeric_limits<double>::infinity()), hi(m, -lo[0]);
+  for (int i : front) {
+    for (std::size_t k = 0; k < m; ++k) {
+      lo[k] = std::min(lo[k], value(i, k));
+      hi[k] = std::max(hi[k], value(i, k));
+    }
+  }
+  int best = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t p = 0; p < front.size(); ++p) {
+    double d = 0.0;
+    for (std::size_t k = 0; k < m; ++k) {
+      const double span = hi[k] - lo[k];
+      const double x = span > 0.0 ? (value(front[p], k) - lo[k]) / span : 0.0;
+      d += x * x;
+    }
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<int>(p);
+    }
+  }
+  return best;
+}
+
+namespace {
+
+std::vector<std::string> ObjectiveNames(const TuneSpec& spec) {
+  std::vector<std::string> names;
+  for (Objective o : spec.objectives) names.push_back(core::NameOf(kObjectiveNames, o));
+  return names;
+}
+
+std::string ParetoCsv(const TuningProblem& problem, const ParetoOutcome& o) {
+  const auto names = ObjectiveNames(problem.spec());
+  std::string csv = "member";
+  for (const auto& g : problem.genes()) csv += "," + g.name;
+  for (const auto& n : names) csv += "," + n;
+  for (const auto& n : names) csv += ",holdout_" + n;
+  csv += ",holdout_violation,knee\n";
+  const tune::Nsga2Result& r = o.result;
+  for (std::size_t p = 0; p < r.front.size(); ++p) {
+    const int i = r.front[p];
+    csv += std::to_string(p);
+    for (std::size_t g = 0; g < problem.genes().size(); ++g) {
+      csv += "," + core::FormatNumber("%.17g", problem.genes()[g].Decode(r.population[i][g]));
+    }
+    for (double v : r.evaluations[i].objectives) csv += "," + core::FormatNumber("%.10g", v);
+    const tune::MultiEvaluation& h = o.holdout[p];
+    for (double v : h.objectives) csv += "," + core::FormatNumber("%.10g", v);
+    csv += "," + core::FormatNumber("%.10g", h.violation);
+    csv += std::string(",") + (static_cast<int>(p) == o.knee ? "1" : "0") + "\n";
+  }
+  return csv;
+}
+
+}  // namespace
+
+ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const TuneSpec& spec = problem.spec();
+  if (spec.objectives.empty()) throw std::invalid_argument("--objectives: name at least one");
+  ParetoOutcome o;
+  const fs::path out(opt.out);
+  o.csv_path = fs::path(out).replace_extension(".pareto.csv").string();
+  o.members_dir = fs::path(out).replace_extension(".pareto").string();
+  o.history_path = HistoryPathFor(opt.out);
+  const int d = static_cast<int>(problem.genes().size());
+  auto on_generation = [&](int g, const tune::Nsga2Result& r) {
+    if (g == 0) {  // the reference point, fixed for the run
+      o.reference.assign(spec.objectives.size(), 0.0);
+      for (const auto& e : r.evaluations) {
+        if (e.violation > 0.0) continue;
+        for (std::size_t k = 0; k < e.objectives.size(); ++k) {
+          o.reference[k] = std::max(o.reference[k], 1.1 * e.objectives[k]);
+        }
+      }
+    }
+    std::vector<std::vector<double>> pts;
+    for (int i : r.front) pts.push_back(r.evaluations[i].objectives);
+    o.hypervolume.push_back(tune::Hypervolume(pts, o.reference));
+    if (opt.progress) {
+      opt.progress({"generation", static_cast<double>(g + 1),
+                    static_cast<double>(opt.nsga2.generations),
+                    "front " + std::to_string(r.front.size()) + "  hypervolume " +
+                        core::FormatNumber("%.4g", o.hypervolume.back())});
+    }
+  };
+  o.result =
+      tune::RunNsga2([&](const std::vector<double>& u) { return problem.EvaluateObjectives(u); }, d,
+                     opt.nsga2, opt.stop, on_generation);
+  o.interrupted = o.result.interrupted;
+  if (o.result.generations_run == 0) return o;  // nothing complete to write
+  const std::vector<ScenarioSpec> held_out = spec.HeldOut();
+  o.holdout.resize(o.result.front.size());
+  if (opt.progress) {
+    opt.progress({"held-out", 0.0, static_cast<double>(o.result.front.size()), ""});
+  }
+  tune::ParallelFor(static_cast<int>(o.result.front.size()), opt.nsga2.threads, [&](int p) {
+    const std::vector<double>& u = o.result.population[o.result.front[p]];
+    o.holdout[p] =
+        held_out.empty() ? tune::MultiEvaluation{} : problem.EvaluateObjectivesOn(u, held_out);
+  });
+  o.knee = KneePoint(o.result.evaluations, o.result.front);
+
+  // Files: the knee's gains, the front, its members' gains, the history.
+  const auto names = ObjectiveNames(spec);
+  auto describe = [&](const tune::MultiEvaluation& e) {
+    std::string s;
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      s += (k ? ", " : "") + names[k] + " " + core::FormatNumber("%.6g", e.objectives[k]);
+    }
+    return s;
+  };
+  std::vector<std::pair<std::string, std::string>> files;
+  core::PrepareOutputDir(o.members_dir);
+  for (std::size_t p = 0; p < o.result.front.size(); ++p) {
+    const int i = o.result.front[p];
+    const std::vector<std::string> comments = {
+        "smclab tune --algorithm nsga2 " +
+            std::string(o.interrupted ? "(INTERRUPTED: front so far) " : "") + "controller " +
+            spec.preset + ", fingerprint " + problem.Fingerprint(tune::GaOptions{}) +
+            ", Pareto member " + std::to_string(p) + " of " +
+            std::to_string(o.result.front.size()) +
+            (static_cast<int>(p) == o.knee ? " (the knee: closest to the ideal point with each "
+                                             "objective's log normalised over the front)"
+                                           : ""),
+        "command: " + opt.command_line,
+        "training objectives (" + std::string(core::NameOf(kAggregateNames, spec.aggregate)) +
+            " over " + std::to_string(spec.Training().size()) +
+            " scenarios): " + describe(o.result.evaluations[i]),
+        held_out.empty() ? std::string("no held-out scenarios")
+                         : "held-out objectives over " + std::to_string(held_out.size()) +
+                               " scenarios: " + describe(o.holdout[p]) +
+                               (o.holdout[p].violation > 0.0 ? " (some runs failed)" : ""),
+        "use: smclab simulate --controller " + spec.preset + " --config " + opt.out};
+    const std::string ini = GainsIni(problem, o.result.population[i], comments);
+    files.emplace_back(o.members_dir + "/member_" + std::to_string(p) + ".ini", ini);
+    if (static_cast<int>(p) == o.knee) files.emplace_back(opt.out, ini);
+  }
+  files.emplace_back(o.csv_path, ParetoCsv(problem, o));
+  nlohmann::ordered_json h;
+  nlohmann::ordered_json gens = nlohmann::ordered_json::array();
+  for (std::size_t g = 0; g < o.hypervolume.size(); ++g) {
+    gens.push_back({{"generation", g}, {"hypervolume", o.hypervolume[g]}});
+  }
+  h["algorithm"] = "nsga2";
+  h["objectives"] = names;
+  h["reference"] = o.reference;
+  h["generations"] = gens;
+  h["front_size"] = o.result.front.size();
+  h["evaluations"] = o.result.evaluations_count;
+  h["knee"] = o.knee;
+  h["complete"] = !o.interrupted;
+  files.emplace_back(o.history_path, h.dump(2) + "\n");
+  core::WriteFilesAtomic(files);
+  if (opt.plots) RunPlotScript("plot_pareto.py", o.csv_path);
+  o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return o;
+}
+
+}  // namespace smclab::exp

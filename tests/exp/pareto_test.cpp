@@ -1,0 +1,91 @@
+// smclab tune --algorithm nsga2 through the library: the files it writes, members that score in
+// simulate what the front says, the knee rule, and the same bytes on 1 and 2 threads.
+#include "smclab/exp/pareto.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "smclab/exp/run.hpp"
+
+namespace smclab::exp {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadAll(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+ParetoOutcome TunePareto(const fs::path& dir, int threads) {
+  TuneSpec spec;
+  spec.preset = "nnbsmc";
+  spec.sets = {"sim.T=1"};
+  spec.holdout_seeds = {1001};
+  spec.objectives = {Objective::kRms, Objective::kChatter};
+  const TuningProblem problem(spec);
+  ParetoRunOptions o;
+  o.nsga2.population = 8;
+  o.nsga2.generations = 3;
+  o.nsga2.threads = threads;
+  o.out = (dir / "g.ini").string();
+  o.plots = false;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return RunParetoTuning(problem, o);
+}
+
+TEST(Pareto, WritesTheFrontItsMembersAndTheKnee) {
+  const fs::path a = fs::temp_directory_path() / "smclab_pareto_1";
+  const fs::path b = fs::temp_directory_path() / "smclab_pareto_2";
+  const ParetoOutcome one = TunePareto(a, 1);
+  const ParetoOutcome two = TunePareto(b, 2);
+  ASSERT_FALSE(one.result.front.empty());
+  EXPECT_EQ(ReadAll(a / "g.pareto.csv"), ReadAll(b / "g.pareto.csv"));
+  EXPECT_EQ(ReadAll(a / "g.history.json"), ReadAll(b / "g.history.json"));
+  EXPECT_EQ(one.hypervolume.size(), 3u);
+  // One CSV row per member, the knee flagged once, and the knee's gains are the gains file.
+  const std::string csv = ReadAll(a / "g.pareto.csv");
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line.rfind("member,Kv1,", 0), 0u) << line;
+  EXPECT_NE(line.find(",rms,chatter,holdout_rms,holdout_chatter,holdout_violation,knee"),
+            std::string::npos);
+  int rows = 0, knees = 0;
+  while (std::getline(lines, line)) {
+    ++rows;
+    knees += line.back() == '1';
+  }
+  EXPECT_EQ(rows, static_cast<int>(one.result.front.size()));
+  EXPECT_EQ(knees, 1);
+  const fs::path knee = a / "g.pareto" / ("member_" + std::to_string(one.knee) + ".ini");
+  EXPECT_EQ(ReadAll(knee), ReadAll(a / "g.ini"));
+  // A member's gains file, run by simulate, gives the front's training objectives.
+  const int i = one.result.front[one.knee];
+  const RunResult r = Execute(BuildRun(ResolveConfig("nnbsmc", {knee.string()}, {"sim.T=1"})));
+  ASSERT_TRUE(r.has_metrics);
+  EXPECT_EQ(r.metrics.joint[0].rms + r.metrics.joint[1].rms,
+            one.result.evaluations[i].objectives[0]);
+  EXPECT_EQ(r.metrics.joint[0].tv_per_s + r.metrics.joint[1].tv_per_s,
+            one.result.evaluations[i].objectives[1]);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Pareto, KneeIsClosestToTheIdealOnLogNormalisedObjectives) {
+  // (0.01, 100), (0.1, 10), (1, 1): on log scales the middle one is the knee; linearly the
+  // first two would tie near the ideal.
+  const std::vector<tune::MultiEvaluation> e = {
+      {{0.01, 100.0}, 0.0}, {{0.1, 10.0}, 0.0}, {{1.0, 1.0}, 0.0}, {{0.05, 90.0}, 0.0}};
+  EXPECT_EQ(KneePoint(e, {0, 1, 2}), 1);
+  EXPECT_EQ(KneePoint(e, {}), -1);
+}
+
+}  // namespace
+}  // namespace smclab::exp
