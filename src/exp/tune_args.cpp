@@ -32,6 +32,7 @@ struct Binding {
   TuneArgs args;
   std::string refine, selection, crossover, mutation, profiles, aggregate, algorithm{"ga"},
       objectives;
+  std::vector<std::string> constraints;
   int threads = 0, train = 1, holdout = 10;
   core::U64 seed, train_first{1}, holdout_first{1001};
   po::options_description opts{"smclab tune options"};
@@ -94,6 +95,9 @@ struct Binding {
         "64 x 60 generations)")(
         "objectives", po::value(&objectives),
         "nsga2: comma list of rms, chatter, peak_tau, effort (e.g. rms,chatter,peak_tau)")(
+        "constraint", po::value(&constraints)->composing(),
+        "nsga2: NAME<=VALUE on an aggregated objective (rms, chatter, peak_tau, effort), e.g. "
+        "rms<=0.1: candidates above it are infeasible (constrained domination)")(
         "no-plots", "nsga2: no <stem>.pareto.png")(
         "scenarios", po::value(&spec.scenarios_file),
         "training and held-out scenarios from a CSV file (set,first_seed,seeds,profiles,configs; "
@@ -163,16 +167,28 @@ TuneArgs ParseTuneArgs(const std::vector<std::string>& argv) {
       if (comma == std::string::npos) break;
       start = comma + 1;
     }
-    if (a.spec.objectives.size() > 3)
+    if (a.spec.objectives.size() > 3) {
       bad("--objectives: at most 3 (the hypervolume is exact up to 3)");
+    }
+    for (const std::string& c : b.constraints) {
+      const auto le = c.find("<=");
+      const std::string name = le == std::string::npos ? c : c.substr(0, le);
+      const auto bound =
+          le == std::string::npos ? std::nullopt : core::ParseDouble(c.substr(le + 2));
+      if (!bound || !(*bound > 0.0)) {
+        bad("--constraint '" + c + "': must be NAME<=VALUE with VALUE > 0, e.g. rms<=0.1");
+      }
+      a.spec.constraints.push_back(
+          {core::ParseName(kObjectiveNames, "--constraint", name), *bound});
+    }
     if (a.run.resume) bad("--resume: nsga2 runs keep no checkpoint yet; rerun without --resume");
     a.nsga2.population = vm["population"].defaulted() ? 64 : a.run.ga.population;
     a.nsga2.generations = vm["generations"].defaulted() ? 60 : a.run.ga.generations;
     a.nsga2.seed = a.run.ga.seed;
     a.nsga2.threads = a.run.ga.threads;
     a.nsga2.Validate();
-  } else if (!b.objectives.empty()) {
-    bad("--objectives needs --algorithm nsga2 (the GA minimises one cost)");
+  } else if (!b.objectives.empty() || !b.constraints.empty()) {
+    bad("--objectives and --constraint need --algorithm nsga2 (the GA minimises one cost)");
   }
   if (!a.spec.scenarios_file.empty()) {
     if (vm.count("train-profiles") || !vm["train-seeds"].defaulted() ||

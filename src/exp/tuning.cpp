@@ -1,6 +1,7 @@
 #include "smclab/exp/tuning.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -275,9 +276,9 @@ double TuningProblem::CaseCost(const std::vector<double>& u, const Case& c, bool
 
 tune::MultiEvaluation TuningProblem::CasesObjectives(const std::vector<double>& u,
                                                      const std::vector<Case>& cases) const {
-  const std::size_t m = spec_.objectives.size();
+  constexpr std::size_t kAll = kObjectiveNames.size();
+  std::array<double, kAll> agg{};  // every objective, aggregated over the completed runs
   tune::MultiEvaluation e;
-  e.objectives.assign(m, 0.0);
   int completed = 0;
   for (const Case& c : cases) {
     control::ControllerSpec controller_spec = c.controller;
@@ -292,37 +293,34 @@ tune::MultiEvaluation TuningProblem::CasesObjectives(const std::vector<double>& 
       continue;
     }
     const metrics::Metrics mt = metrics::ComputeMetrics(r.trajectory, c.metrics);
-    for (std::size_t k = 0; k < m; ++k) {
-      double v = 0.0;
-      switch (spec_.objectives[k]) {
-        case Objective::kRms:
-          v = mt.joint[0].rms + mt.joint[1].rms;
-          break;
-        case Objective::kChatter:
-          v = mt.joint[0].tv_per_s + mt.joint[1].tv_per_s;
-          break;
-        case Objective::kPeakTau:
-          v = std::max(mt.joint[0].peak_tau, mt.joint[1].peak_tau);
-          break;
-        case Objective::kEffort:
-          v = mt.effort;
-          break;
-      }
-      e.objectives[k] = spec_.aggregate == Aggregate::kWorst
-                            ? (completed == 0 ? v : std::max(e.objectives[k], v))
-                            : e.objectives[k] + v;
+    std::array<double, kAll> v{};
+    v[static_cast<int>(Objective::kRms)] = mt.joint[0].rms + mt.joint[1].rms;
+    v[static_cast<int>(Objective::kChatter)] = mt.joint[0].tv_per_s + mt.joint[1].tv_per_s;
+    v[static_cast<int>(Objective::kPeakTau)] = std::max(mt.joint[0].peak_tau, mt.joint[1].peak_tau);
+    v[static_cast<int>(Objective::kEffort)] = mt.effort;
+    for (std::size_t k = 0; k < kAll; ++k) {
+      agg[k] = spec_.aggregate == Aggregate::kWorst
+                   ? (completed == 0 ? v[k] : std::max(agg[k], v[k]))
+                   : agg[k] + v[k];
     }
     ++completed;
   }
-  for (double& v : e.objectives) {
+  for (double& a : agg) {
     if (completed == 0) {
-      v = spec_.penalty;
+      a = spec_.penalty;
     } else if (spec_.aggregate == Aggregate::kMean) {
-      v /= completed;
+      a /= completed;
     }
-    if (!std::isfinite(v)) {
-      v = spec_.penalty;
+    if (!std::isfinite(a)) {
+      a = spec_.penalty;
       e.violation = std::max(e.violation, 1.0);
+    }
+  }
+  for (Objective o : spec_.objectives) e.objectives.push_back(agg[static_cast<int>(o)]);
+  if (completed > 0) {  // constraints count only when the runs themselves succeeded
+    for (const ObjectiveBound& b : spec_.constraints) {
+      const double x = agg[static_cast<int>(b.objective)];
+      if (x > b.bound) e.violation += (x - b.bound) / b.bound;
     }
   }
   return e;
@@ -409,6 +407,13 @@ std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
     std::vector<std::string> names;
     for (Objective o : spec_.objectives) names.push_back(NameOf(kObjectiveNames, o));
     j["objectives"] = names;
+  }
+  if (!spec_.constraints.empty()) {
+    nlohmann::ordered_json cs = nlohmann::ordered_json::array();
+    for (const ObjectiveBound& b : spec_.constraints) {
+      cs.push_back({NameOf(kObjectiveNames, b.objective), b.bound});
+    }
+    j["constraints"] = cs;
   }
   j["weights"] = {spec_.w_chatter, spec_.w_effort, spec_.penalty};
   // Not the generation count, the refinement or the held-out seeds: they do not change the

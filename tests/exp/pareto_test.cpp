@@ -22,8 +22,10 @@ std::string ReadAll(const fs::path& p) {
   return ss.str();
 }
 
-ParetoOutcome TunePareto(const fs::path& dir, int threads) {
+ParetoOutcome TunePareto(const fs::path& dir, int threads,
+                         std::vector<ObjectiveBound> constraints = {}) {
   TuneSpec spec;
+  spec.constraints = std::move(constraints);
   spec.preset = "nnbsmc";
   spec.sets = {"sim.T=1"};
   spec.holdout_seeds = {1001};
@@ -76,6 +78,23 @@ TEST(Pareto, WritesTheFrontItsMembersAndTheKnee) {
             one.result.evaluations[i].objectives[1]);
   fs::remove_all(a);
   fs::remove_all(b);
+}
+
+// A constraint is a constraint, not a penalty: every member of the front meets it, and the
+// front is a different one.
+TEST(Pareto, ConstrainedFrontMeetsItsBound) {
+  const fs::path dir = fs::temp_directory_path() / "smclab_pareto_c";
+  const ParetoOutcome free = TunePareto(dir, 2);
+  double worst = 0.0;
+  for (int i : free.result.front) worst = std::max(worst, free.result.evaluations[i].objectives[0]);
+  const double bound = 0.5 * worst;
+  const ParetoOutcome c = TunePareto(dir, 2, {{Objective::kRms, bound}});
+  ASSERT_FALSE(c.result.front.empty());
+  for (int i : c.result.front) {
+    EXPECT_LE(c.result.evaluations[i].objectives[0], bound);
+    EXPECT_EQ(c.result.evaluations[i].violation, 0.0);
+  }
+  fs::remove_all(dir);
 }
 
 TEST(Pareto, KneeIsClosestToTheIdealOnLogNormalisedObjectives) {

@@ -49,6 +49,14 @@ inline constexpr core::NameTable<Objective, 4> kObjectiveNames{{{Objective::kRms
                                                                 {Objective::kPeakTau, "peak_tau"},
                                                                 {Objective::kEffort, "effort"}}};
 
+/// A constraint on an aggregated objective (--constraint rms<=0.1): a candidate above its bound
+/// is infeasible by (value − bound)/bound, judged by constrained domination, not a penalty that
+/// shapes the front.
+struct ObjectiveBound {
+  Objective objective{Objective::kRms};
+  double bound{0.0};  ///< > 0.
+};
+
 /// What to tune and how to score it (DESIGN §5): "simulate and score" over training scenarios.
 struct TuneSpec {
   std::string preset;
@@ -66,6 +74,7 @@ struct TuneSpec {
   Aggregate aggregate{Aggregate::kMean};
   /// --algorithm nsga2: the objectives, in the order given.
   std::vector<Objective> objectives;
+  std::vector<ObjectiveBound> constraints;  ///< --algorithm nsga2 --constraint NAME<=VALUE
   /// The training and held-out scenarios: the file's, else seeds × profiles (profile-major).
   std::vector<ScenarioSpec> Training() const;
   std::vector<ScenarioSpec> HeldOut() const;
