@@ -55,6 +55,7 @@ int ParetoCommand(const exp::TuneArgs& args, const exp::TuningProblem& problem, 
   opt.nsga2 = args.nsga2;
   opt.out = args.run.out;
   opt.plots = args.plots;
+  opt.resume = args.run.resume;
   opt.stop = &g_stop;
   opt.command_line = "smclab tune";
   for (int i = 1; i < argc; ++i) opt.command_line += std::string(" ") + argv[i];
@@ -63,6 +64,9 @@ int ParetoCommand(const exp::TuneArgs& args, const exp::TuningProblem& problem, 
   exp::ParetoOutcome o;
   try {
     o = exp::RunParetoTuning(problem, opt);
+  } catch (const std::invalid_argument& e) {  // a foreign or corrupt checkpoint: before any work
+    std::cerr << "smclab tune: error: " << e.what() << "\n";
+    return kExitBadInput;
   } catch (const core::WriteError& e) {
     std::cerr << "smclab tune: error: " << e.what() << "\n";
     return kExitWriteFailed;
@@ -131,7 +135,9 @@ int TuneCommand(int argc, char** argv) {
                   "/gains.ini");
     }
     fingerprint = problem->Fingerprint(run.ga);
-    if (run.resume) exp::ReadCheckpoint(exp::CheckpointPathFor(out), fingerprint);
+    if (run.resume && args.algorithm == exp::TuneAlgorithm::kGa) {
+      exp::ReadCheckpoint(exp::CheckpointPathFor(out), fingerprint);
+    }
     const std::string dir = std::filesystem::path(out).parent_path().string();
     core::PrepareOutputDir(dir.empty() ? "." : dir);
   } catch (const std::invalid_argument& e) {

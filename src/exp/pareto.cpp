@@ -3,10 +3,13 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "smclab/core/atomic_file.hpp"
+#include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
 #include "smclab/exp/plot_script.hpp"
 
@@ -83,6 +86,93 @@ std::string ParetoCsv(const TuningProblem& problem, const ParetoOutcome& o) {
 
 }  // namespace
 
+namespace {
+
+std::string Nsga2Fingerprint(const TuningProblem& problem, const tune::Nsga2Options& n) {
+  tune::GaOptions g;  // the problem's digest, with what decides NSGA-II's generations
+  g.population = n.population;
+  g.seed = n.seed;
+  g.crossover_prob = n.crossover_prob;
+  g.sbx_eta = n.sbx_eta;
+  g.poly_eta = n.poly_eta;
+  g.mutation_prob = n.mutation_prob;
+  return "nsga2-" + problem.Fingerprint(g);
+}
+
+std::string CheckpointJson(const ParetoOutcome& o, const tune::Nsga2Result& r,
+                           const std::string& fingerprint) {
+  nlohmann::ordered_json j;
+  j["format"] = "smclab-nsga2-checkpoint-1";
+  j["fingerprint"] = fingerprint;
+  j["generations_run"] = r.generations_run;
+  j["evaluations"] = r.evaluations_count;
+  j["population"] = r.population;
+  nlohmann::ordered_json ev = nlohmann::ordered_json::array();
+  for (const auto& e : r.evaluations)
+    ev.push_back({{"objectives", e.objectives}, {"violation", e.violation}});
+  j["evaluated"] = ev;
+  j["reference"] = o.reference;
+  j["hypervolume"] = o.hypervolume;
+  return j.dump(1) + "\n";
+}
+
+/// The checkpoint, checked against this run before anything of it is used.
+tune::Nsga2Result ReadCheckpoint(const std::string& path, const std::string& fingerprint,
+                                 const TuningProblem& problem, const tune::Nsga2Options& n,
+                                 ParetoOutcome* o) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw core::InputError("checkpoint '" + path + "': cannot be opened for reading");
+  tune::Nsga2Result r;
+  auto bad = [&](const std::string& why) {
+    throw core::InputError("checkpoint '" + path + "': " + why);
+  };
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (j.at("format") != "smclab-nsga2-checkpoint-1") bad("not an smclab nsga2 checkpoint");
+    if (j.at("fingerprint") != fingerprint) {
+      bad("written by a tuning with another configuration, objectives or settings");
+    }
+    r.generations_run = j.at("generations_run").get<int>();
+    r.evaluations_count = j.at("evaluations").get<long>();
+    r.population = j.at("population").get<std::vector<std::vector<double>>>();
+    for (const auto& e : j.at("evaluated")) {
+      r.evaluations.push_back(
+          {e.at("objectives").get<std::vector<double>>(), e.at("violation").get<double>()});
+    }
+    o->reference = j.at("reference").get<std::vector<double>>();
+    o->hypervolume = j.at("hypervolume").get<std::vector<double>>();
+  } catch (const core::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    bad(std::string("unreadable (") + e.what() + ")");
+  }
+  const std::size_t m = problem.spec().objectives.size();
+  if (r.generations_run < 1 || r.generations_run > n.generations)
+    bad("generations_run out of range");
+  if (static_cast<int>(r.population.size()) != n.population ||
+      r.evaluations.size() != r.population.size()) {
+    bad("population size does not match --population");
+  }
+  for (const auto& x : r.population) {
+    if (x.size() != problem.genes().size()) bad("a member has the wrong number of genes");
+    for (double u : x) {
+      if (!(u >= 0.0 && u <= 1.0)) bad("a gene outside the unit cube");
+    }
+  }
+  for (const auto& e : r.evaluations) {
+    if (e.objectives.size() != m || !(e.violation >= 0.0)) bad("an evaluation of the wrong shape");
+    for (double v : e.objectives) {
+      if (!std::isfinite(v)) bad("a non-finite objective");
+    }
+  }
+  if (o->reference.size() != m || static_cast<int>(o->hypervolume.size()) != r.generations_run) {
+    bad("reference point or hypervolume history of the wrong size");
+  }
+  return r;
+}
+
+}  // namespace
+
 ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   const TuneSpec& spec = problem.spec();
@@ -92,6 +182,10 @@ ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptio
   o.csv_path = fs::path(out).replace_extension(".pareto.csv").string();
   o.members_dir = fs::path(out).replace_extension(".pareto").string();
   o.history_path = HistoryPathFor(opt.out);
+  o.checkpoint_path = CheckpointPathFor(opt.out);
+  const std::string fingerprint = Nsga2Fingerprint(problem, opt.nsga2);
+  std::optional<tune::Nsga2Result> resume;
+  if (opt.resume) resume = ReadCheckpoint(o.checkpoint_path, fingerprint, problem, opt.nsga2, &o);
   const int d = static_cast<int>(problem.genes().size());
   auto on_generation = [&](int g, const tune::Nsga2Result& r) {
     if (g == 0) {  // the reference point, fixed for the run
@@ -106,6 +200,7 @@ ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptio
     std::vector<std::vector<double>> pts;
     for (int i : r.front) pts.push_back(r.evaluations[i].objectives);
     o.hypervolume.push_back(tune::Hypervolume(pts, o.reference));
+    core::WriteFileAtomic(o.checkpoint_path, CheckpointJson(o, r, fingerprint));
     if (opt.progress) {
       opt.progress({"generation", static_cast<double>(g + 1),
                     static_cast<double>(opt.nsga2.generations),
@@ -115,7 +210,7 @@ ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptio
   };
   o.result =
       tune::RunNsga2([&](const std::vector<double>& u) { return problem.EvaluateObjectives(u); }, d,
-                     opt.nsga2, opt.stop, on_generation);
+                     opt.nsga2, opt.stop, on_generation, resume ? &*resume : nullptr);
   o.interrupted = o.result.interrupted;
   if (o.result.generations_run == 0) return o;  // nothing complete to write
   const std::vector<ScenarioSpec> held_out = spec.HeldOut();
@@ -146,9 +241,8 @@ ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptio
     const std::vector<std::string> comments = {
         "smclab tune --algorithm nsga2 " +
             std::string(o.interrupted ? "(INTERRUPTED: front so far) " : "") + "controller " +
-            spec.preset + ", fingerprint " + problem.Fingerprint(tune::GaOptions{}) +
-            ", Pareto member " + std::to_string(p) + " of " +
-            std::to_string(o.result.front.size()) +
+            spec.preset + ", fingerprint " + fingerprint + ", Pareto member " + std::to_string(p) +
+            " of " + std::to_string(o.result.front.size()) +
             (static_cast<int>(p) == o.knee ? " (the knee: closest to the ideal point with each "
                                              "objective's log normalised over the front)"
                                            : ""),

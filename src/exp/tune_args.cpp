@@ -181,7 +181,6 @@ TuneArgs ParseTuneArgs(const std::vector<std::string>& argv) {
       a.spec.constraints.push_back(
           {core::ParseName(kObjectiveNames, "--constraint", name), *bound});
     }
-    if (a.run.resume) bad("--resume: nsga2 runs keep no checkpoint yet; rerun without --resume");
     a.nsga2.population = vm["population"].defaulted() ? 64 : a.run.ga.population;
     a.nsga2.generations = vm["generations"].defaulted() ? 60 : a.run.ga.generations;
     a.nsga2.seed = a.run.ga.seed;

@@ -247,10 +247,32 @@ void Summarise(const Nsga2Options& o, Nsga2Result* r) {
 
 }  // namespace
 
+namespace {
+Nsga2Result Continue(const MultiObjective& objective, const Nsga2Options& o,
+                     const std::atomic<bool>* stop,
+                     const std::function<void(int, const Nsga2Result&)>& on_generation,
+                     Nsga2Result r);
+}  // namespace
+
 Nsga2Result RunNsga2(const MultiObjective& objective, int dims, const Nsga2Options& o,
                      const std::atomic<bool>* stop,
-                     const std::function<void(int, const Nsga2Result&)>& on_generation) {
+                     const std::function<void(int, const Nsga2Result&)>& on_generation,
+                     const Nsga2Result* resume) {
   o.Validate();
+  if (resume != nullptr && resume->generations_run > 0) {
+    if (static_cast<int>(resume->population.size()) != o.population ||
+        resume->evaluations.size() != resume->population.size()) {
+      throw std::invalid_argument("nsga2 resume: the population does not match --population");
+    }
+    for (const auto& x : resume->population) {
+      if (static_cast<int>(x.size()) != dims) {
+        throw std::invalid_argument("nsga2 resume: a member has the wrong number of genes");
+      }
+    }
+    Nsga2Result r = *resume;
+    r.interrupted = false;
+    return Continue(objective, o, stop, on_generation, r);
+  }
   Nsga2Result r;
   Stream init(o.seed, 0, kInit);
   std::vector<std::vector<double>> pop(o.population, std::vector<double>(dims));
@@ -268,7 +290,15 @@ Nsga2Result RunNsga2(const MultiObjective& objective, int dims, const Nsga2Optio
   Summarise(o, &r);
   r.generations_run = 1;
   if (on_generation) on_generation(0, r);
-  for (int g = 1; g < o.generations; ++g) {
+  return Continue(objective, o, stop, on_generation, r);
+}
+
+namespace {
+Nsga2Result Continue(const MultiObjective& objective, const Nsga2Options& o,
+                     const std::atomic<bool>* stop,
+                     const std::function<void(int, const Nsga2Result&)>& on_generation,
+                     Nsga2Result r) {
+  for (int g = r.generations_run; g < o.generations; ++g) {
     const std::vector<std::vector<double>> kids =
         Offspring(o, r.population, Rank(r.evaluations), g);
     std::vector<MultiEvaluation> kid_ev;
@@ -294,5 +324,6 @@ Nsga2Result RunNsga2(const MultiObjective& objective, int dims, const Nsga2Optio
   }
   return r;
 }
+}  // namespace
 
 }  // namespace smclab::tune

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "smclab/core/error.hpp"
 #include "smclab/exp/run.hpp"
 
 namespace smclab::exp {
@@ -23,7 +24,8 @@ std::string ReadAll(const fs::path& p) {
 }
 
 ParetoOutcome TunePareto(const fs::path& dir, int threads,
-                         std::vector<ObjectiveBound> constraints = {}) {
+                         std::vector<ObjectiveBound> constraints = {}, int generations = 3,
+                         bool resume = false) {
   TuneSpec spec;
   spec.constraints = std::move(constraints);
   spec.preset = "nnbsmc";
@@ -33,12 +35,15 @@ ParetoOutcome TunePareto(const fs::path& dir, int threads,
   const TuningProblem problem(spec);
   ParetoRunOptions o;
   o.nsga2.population = 8;
-  o.nsga2.generations = 3;
+  o.nsga2.generations = generations;
+  o.resume = resume;
   o.nsga2.threads = threads;
   o.out = (dir / "g.ini").string();
   o.plots = false;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  if (!resume) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
   return RunParetoTuning(problem, o);
 }
 
@@ -95,6 +100,26 @@ TEST(Pareto, ConstrainedFrontMeetsItsBound) {
     EXPECT_EQ(c.result.evaluations[i].violation, 0.0);
   }
   fs::remove_all(dir);
+}
+
+// The checkpoint written after every generation resumes to the uninterrupted run's bytes, and
+// one edited by hand (a gene outside the unit cube) is refused before any work.
+TEST(Pareto, ResumesFromItsCheckpointAndRefusesAnEditedOne) {
+  const fs::path a = fs::temp_directory_path() / "smclab_pareto_whole";
+  const fs::path b = fs::temp_directory_path() / "smclab_pareto_part";
+  TunePareto(a, 2, {}, 4);
+  TunePareto(b, 1, {}, 2);
+  TunePareto(b, 2, {}, 4, /*resume=*/true);
+  EXPECT_EQ(ReadAll(a / "g.pareto.csv"), ReadAll(b / "g.pareto.csv"));
+  EXPECT_EQ(ReadAll(a / "g.history.json"), ReadAll(b / "g.history.json"));
+  std::string cp = ReadAll(b / "g.checkpoint.json");
+  const auto at = cp.find("\"population\": [\n  [\n   ");
+  ASSERT_NE(at, std::string::npos);
+  cp.insert(at + std::string("\"population\": [\n  [\n   ").size(), "7");  // 0.x -> 70.x
+  { std::ofstream(b / "g.checkpoint.json") << cp; }
+  EXPECT_THROW(TunePareto(b, 1, {}, 4, true), core::InputError);
+  fs::remove_all(a);
+  fs::remove_all(b);
 }
 
 TEST(Pareto, KneeIsClosestToTheIdealOnLogNormalisedObjectives) {

@@ -83,5 +83,29 @@ TEST(Nsga2, ConvergesOnZdt1AndIsTheSameOnAnyThreadCount) {
   EXPECT_EQ(one.evaluations_count, 64L * 120L);
 }
 
+// Resuming from a generation's result ends where the uninterrupted run ends, bit for bit.
+TEST(Nsga2, ResumeEqualsTheUninterruptedRun) {
+  const MultiObjective f = [](const std::vector<double>& x) {
+    return MultiEvaluation{{x[0] + x[1], (1 - x[0]) * (1 - x[0]) + x[2]}, x[1] > 0.9 ? x[1] : 0.0};
+  };
+  Nsga2Options o;
+  o.population = 12;
+  o.generations = 9;
+  o.reference = {3, 3};
+  const Nsga2Result whole = RunNsga2(f, 3, o);
+  o.generations = 4;
+  const Nsga2Result part = RunNsga2(f, 3, o);
+  o.generations = 9;
+  o.threads = 2;
+  const Nsga2Result resumed = RunNsga2(f, 3, o, nullptr, {}, &part);
+  EXPECT_EQ(resumed.population, whole.population);
+  EXPECT_EQ(resumed.hypervolume, whole.hypervolume);
+  EXPECT_EQ(resumed.evaluations_count, whole.evaluations_count);
+  EXPECT_EQ(resumed.generations_run, 9);
+  Nsga2Result bad = part;
+  bad.population.pop_back();
+  EXPECT_THROW(RunNsga2(f, 3, o, nullptr, {}, &bad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace smclab::tune

@@ -15,6 +15,7 @@ struct ParetoRunOptions {
   tune::Nsga2Options nsga2;
   std::string out;  ///< The knee point's gains INI; <stem>.pareto.csv, <stem>.pareto/ beside it.
   bool plots{true};
+  bool resume{false};  ///< Continue from <stem>.checkpoint.json (written after every generation).
   std::string command_line;
   core::ProgressCallback progress;
   const std::atomic<bool>* stop{nullptr};
@@ -26,7 +27,7 @@ struct ParetoOutcome {
   int knee{-1};                                ///< Index into result.front.
   std::vector<double> reference;               ///< Hypervolume reference point.
   std::vector<double> hypervolume;             ///< Per generation.
-  std::string csv_path, members_dir, history_path;
+  std::string csv_path, members_dir, history_path, checkpoint_path;
   bool interrupted{false};
   double wall_seconds{0.0};
 };

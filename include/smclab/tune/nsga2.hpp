@@ -66,9 +66,12 @@ struct Nsga2Result {
 };
 
 /// Runs NSGA-II; *stop ends it after the evaluations in flight (the last complete generation is
-/// returned). `on_generation(g, result)` after each generation.
+/// returned). `on_generation(g, result)` after each generation. With `resume` (a result of an
+/// earlier run with the same options, e.g. read back from a checkpoint) it continues after that
+/// result's last generation and ends where the uninterrupted run would.
 Nsga2Result RunNsga2(const MultiObjective& objective, int dims, const Nsga2Options& options,
                      const std::atomic<bool>* stop = nullptr,
-                     const std::function<void(int, const Nsga2Result&)>& on_generation = {});
+                     const std::function<void(int, const Nsga2Result&)>& on_generation = {},
+                     const Nsga2Result* resume = nullptr);
 
 }  // namespace smclab::tune
