@@ -20,6 +20,7 @@ int BenchCommand(int argc, char** argv) {
   exp::BenchSpec spec;
   std::string out = "results/bench", configs, profiles = "constant,payload,heavy,sinusoid",
               switching = "exact,relay,smooth,sampled";
+  std::string tau_max, ts;
   int threads = 0;
   U64 first_seed;
   opts.add_options()("help,h", "show this help")("out,o", po::value(&out)->default_value(out),
@@ -34,6 +35,11 @@ int BenchCommand(int argc, char** argv) {
       "comma list: constant | payload (default table) | heavy | sinusoid")(
       "switching", po::value(&switching)->default_value(switching),
       "comma list: exact (event-located sign) | smooth (tanh) | sat | sampled (1 ms ZOH)")(
+      "tau-max", po::value(&tau_max),
+      "actuator-limit axis: values of plant.tau_max separated by '/', '-' for the "
+      "configuration's own (e.g. -/150,65)")(
+      "ts", po::value(&ts),
+      "sample-time axis of the sampled option: comma list [s] (default 1e-3)")(
       "set", po::value(&spec.sets)->composing(), "key=value for every run (e.g. sim.T=5)")(
       "threads", po::value(&threads)->default_value(0), "threads (0 = all cores)")(
       "no-plots", "skip pareto.png (no matplotlib needed)")("quiet,q", "print nothing on success");
@@ -59,6 +65,27 @@ int BenchCommand(int argc, char** argv) {
     if (!configs.empty()) spec.only = SplitList("--configs", configs);
     spec.profiles = SplitList("--profiles", profiles);
     spec.switching = SplitList("--switching", switching);
+    if (!tau_max.empty()) {
+      spec.tau_max.clear();
+      std::size_t start = 0;
+      while (true) {
+        const auto slash = tau_max.find('/', start);
+        const std::string v =
+            tau_max.substr(start, slash == std::string::npos ? slash : slash - start);
+        if (v.empty()) {
+          throw core::ConfigError("--tau-max", tau_max, "must be values separated by '/'");
+        }
+        spec.tau_max.push_back(v == "-" ? "" : v);
+        if (slash == std::string::npos) break;
+        start = slash + 1;
+      }
+    }
+    if (!ts.empty()) {
+      spec.ts = ParseDoubles("--ts", ts);
+      for (double t : spec.ts) {
+        if (!(t > 0.0)) throw core::ConfigError("--ts", ts, "every sample time must be > 0");
+      }
+    }
     ProgressPrinter printer;
     if (!quiet && tune::Cluster::Get().root()) spec.progress = printer.Callback();
     // Every bad input is reported here, before anything is written.

@@ -131,19 +131,38 @@ std::vector<BenchTask> PlanBench(const BenchSpec& spec) {
     const std::string robust = has_robust ? "sign" : "none";
     std::vector<std::string> done;  // options that collapse to one label run once
     for (const std::string& option : spec.switching) {
-      const auto [label, sw_sets] = SwitchingSets(option, robust);
-      if (std::find(done.begin(), done.end(), label) != done.end()) continue;
-      done.push_back(label);
-      for (const std::string& profile : spec.profiles) {
-        for (int k = 0; k < spec.seeds; ++k) {
-          BenchTask t = probe;
-          t.switching = label;
-          t.profile = profile;
-          t.seed = spec.first_seed + static_cast<std::uint64_t>(k);
-          t.sets = Concat(Concat(Concat(base, ProfileSets(profile)), sw_sets),
-                          {"noise.seed=" + std::to_string(t.seed)});
-          if (k == 0) (void)BuildRun(TaskConfig(t));  // bad keys fail here, before any run
-          tasks.push_back(std::move(t));
+      const auto [base_label, sw_sets] = SwitchingSets(option, robust);
+      // The sample-time axis multiplies "sampled" only; the limit axis every option.
+      const std::vector<double> sample_times =
+          option == "sampled" ? spec.ts : std::vector<double>{1e-3};
+      for (double ts : sample_times) {
+        for (const std::string& limit : spec.tau_max) {
+          std::string label = base_label;
+          std::vector<std::string> axis_sets = sw_sets;
+          if (option == "sampled" && ts != 1e-3) {
+            label += " Ts=" + core::FormatNumber("%g", ts);
+            axis_sets.push_back("sim.Ts=" + core::FormatNumber("%.17g", ts));
+          }
+          if (!limit.empty()) {
+            std::string shown = limit;
+            std::replace(shown.begin(), shown.end(), ',', '/');  // the label is a CSV cell
+            label += " tau_max=" + shown;
+            axis_sets.push_back("plant.tau_max=" + limit);
+          }
+          if (std::find(done.begin(), done.end(), label) != done.end()) continue;
+          done.push_back(label);
+          for (const std::string& profile : spec.profiles) {
+            for (int k = 0; k < spec.seeds; ++k) {
+              BenchTask t = probe;
+              t.switching = label;
+              t.profile = profile;
+              t.seed = spec.first_seed + static_cast<std::uint64_t>(k);
+              t.sets = Concat(Concat(Concat(base, ProfileSets(profile)), axis_sets),
+                              {"noise.seed=" + std::to_string(t.seed)});
+              if (k == 0) (void)BuildRun(TaskConfig(t));  // bad keys fail here, before any run
+              tasks.push_back(std::move(t));
+            }
+          }
         }
       }
     }

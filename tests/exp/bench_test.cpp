@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -37,6 +38,34 @@ TEST(Bench, PlansTheMatrixAndCollapsesOptionsWithoutARobustTerm) {
     EXPECT_EQ(t.sets.back(), "noise.seed=" + std::to_string(t.seed));
   }
   EXPECT_EQ(none, 2 * 4);
+}
+
+// The actuator-limit and sample-time axes: every option × limit, "sampled" × sample times, each
+// a label of its own carrying its settings; the defaults add nothing (the committed benchmark's
+// bytes are unchanged, compared by hand).
+TEST(Bench, ActuatorLimitAndSampleTimeAreAxesOfTheMatrix) {
+  BenchSpec s = Tiny();
+  s.only = {"NNBSMC"};
+  s.seeds = 1;
+  s.profiles = {"constant"};
+  s.switching = {"smooth", "sampled"};
+  s.tau_max = {"", "60,20"};
+  s.ts = {1e-3, 2e-3};
+  const std::vector<BenchTask> tasks = PlanBench(s);
+  std::vector<std::string> labels;
+  for (const BenchTask& t : tasks) labels.push_back(t.switching);
+  EXPECT_EQ(labels, (std::vector<std::string>{"smooth", "smooth tau_max=60/20", "sampled",
+                                              "sampled tau_max=60/20", "sampled Ts=0.002",
+                                              "sampled Ts=0.002 tau_max=60/20"}));
+  auto has = [](const BenchTask& t, const std::string& set) {
+    return std::find(t.sets.begin(), t.sets.end(), set) != t.sets.end();
+  };
+  EXPECT_TRUE(has(tasks[1], "plant.tau_max=60,20"));
+  EXPECT_FALSE(has(tasks[0], "plant.tau_max=60,20"));
+  EXPECT_TRUE(has(tasks[5], "sim.Ts=0.002"));
+  EXPECT_TRUE(has(tasks[5], "plant.tau_max=60,20"));
+  s.tau_max = {"-5,1"};
+  EXPECT_THROW(PlanBench(s), core::ConfigError);
 }
 
 std::string Csv(const BenchResult& r) {

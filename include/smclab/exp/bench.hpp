@@ -28,6 +28,13 @@ struct BenchSpec {
   /// 1 ms with zero-order hold). A configuration without a robust term runs "none" once in
   /// place of exact/relay/smooth/sat.
   std::vector<std::string> switching{"exact", "relay", "smooth", "sampled"};
+  /// Actuator-limit axis: values of plant.tau_max ("150,65"); "" = the configuration's own. A
+  /// value other than "" is appended to the switching label ("smooth tau_max=150/65"), so each
+  /// is a row of its own in the summary.
+  std::vector<std::string> tau_max{""};
+  /// Controller sample times for the "sampled" option [s]; the default 1 ms keeps the label
+  /// "sampled", others label it "sampled Ts=0.002".
+  std::vector<double> ts{1e-3};
   std::vector<std::string> sets;  ///< key=value for every run (e.g. sim.T=5).
   int threads{1};
   core::ProgressCallback progress;  ///< one event per finished run; empty = silent
