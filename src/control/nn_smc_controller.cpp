@@ -100,8 +100,7 @@ Vec2 NnSmcController::DoCalcStateNorm(std::span<const double> x) const {
   return norm;
 }
 
-void NnSmcController::DoAdaptWhileSaturated(int joint, double gate,
-                                            std::span<double> xdot) const {
+void NnSmcController::DoAdaptWhileSaturated(int joint, double gate, std::span<double> xdot) const {
   if (!params_.freeze_when_saturated) return;
   const int n = rbf_.size();
   for (int i = 0; i < n; ++i) xdot[joint * n + i] *= gate;  // column j of Ŵ̇

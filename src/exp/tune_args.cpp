@@ -21,6 +21,18 @@ std::string Short(double x) {
   return buf;
 }
 
+/// "a,b,,c" -> {a, b, "", c}: the items, empty ones kept for the caller to refuse.
+std::vector<std::string> SplitCommas(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = text.find(',', start);
+    out.push_back(text.substr(start, comma == std::string::npos ? comma : comma - start));
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
 std::vector<std::uint64_t> Seeds(std::uint64_t first, int n) {
   std::vector<std::uint64_t> s;
   for (int i = 0; i < n; ++i) s.push_back(first + static_cast<std::uint64_t>(i));
@@ -153,19 +165,13 @@ TuneArgs ParseTuneArgs(const std::vector<std::string>& argv) {
   a.plots = vm.count("no-plots") == 0;
   if (a.algorithm == TuneAlgorithm::kNsga2) {
     if (b.objectives.empty()) bad("--algorithm nsga2 needs --objectives, e.g. rms,chatter");
-    std::size_t start = 0;
-    while (true) {
-      const auto comma = b.objectives.find(',', start);
-      const std::string name =
-          b.objectives.substr(start, comma == std::string::npos ? comma : comma - start);
+    for (const std::string& name : SplitCommas(b.objectives)) {
       const Objective o = core::ParseName(kObjectiveNames, "--objectives", name);
       if (std::find(a.spec.objectives.begin(), a.spec.objectives.end(), o) !=
           a.spec.objectives.end()) {
         bad("--objectives '" + b.objectives + "': " + name + " given twice");
       }
       a.spec.objectives.push_back(o);
-      if (comma == std::string::npos) break;
-      start = comma + 1;
     }
     if (a.spec.objectives.size() > 3) {
       bad("--objectives: at most 3 (the hypervolume is exact up to 3)");
@@ -206,15 +212,10 @@ TuneArgs ParseTuneArgs(const std::vector<std::string>& argv) {
       if (s == t) bad("held-out seed " + std::to_string(s) + " is also a training seed");
     }
   }
-  std::size_t start = 0;
-  while (!b.profiles.empty()) {
-    const auto comma = b.profiles.find(',', start);
-    const std::string p =
-        b.profiles.substr(start, comma == std::string::npos ? comma : comma - start);
+  for (const std::string& p :
+       b.profiles.empty() ? std::vector<std::string>{} : SplitCommas(b.profiles)) {
     if (p.empty()) bad("--train-profiles '" + b.profiles + "': an empty profile name");
     a.spec.profiles.push_back(p);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
   return a;
 }

@@ -152,22 +152,21 @@ TuningProblem::TuningProblem(TuneSpec spec)
   (void)control::MakeController(base_spec_, train_.front().scenario);
 }
 
-std::vector<ScenarioSpec> TuneSpec::Training() const {
-  if (!train_scenarios.empty()) return train_scenarios;
+std::vector<ScenarioSpec> TuneSpec::SeedsTimesProfiles(
+    const std::vector<std::uint64_t>& seeds) const {
   std::vector<ScenarioSpec> out;
   for (const std::string& p : profiles.empty() ? std::vector<std::string>{""} : profiles) {
-    for (std::uint64_t seed : train_seeds) out.push_back({seed, p, {}});
+    for (std::uint64_t seed : seeds) out.push_back({seed, p, {}});
   }
   return out;
 }
 
+std::vector<ScenarioSpec> TuneSpec::Training() const {
+  return train_scenarios.empty() ? SeedsTimesProfiles(train_seeds) : train_scenarios;
+}
+
 std::vector<ScenarioSpec> TuneSpec::HeldOut() const {
-  if (!scenarios_file.empty()) return holdout_scenarios;
-  std::vector<ScenarioSpec> out;
-  for (const std::string& p : profiles.empty() ? std::vector<std::string>{""} : profiles) {
-    for (std::uint64_t seed : holdout_seeds) out.push_back({seed, p, {}});
-  }
-  return out;
+  return scenarios_file.empty() ? SeedsTimesProfiles(holdout_seeds) : holdout_scenarios;
 }
 
 TuningProblem::Case TuningProblem::BuildCase(const ScenarioSpec& sc) const {
@@ -198,10 +197,14 @@ std::vector<TuningProblem::Case> TuningProblem::BuildCases(
   return cases;
 }
 
-control::ControllerSpec TuningProblem::SpecAt(const std::vector<double>& u) const {
-  control::ControllerSpec spec = base_spec_;
+control::ControllerSpec TuningProblem::WithGenes(const std::vector<double>& u,
+                                                 control::ControllerSpec spec) const {
   for (std::size_t i = 0; i < genes_.size(); ++i) genes_[i].Write(genes_[i].Decode(u[i]), &spec);
   return spec;
+}
+
+control::ControllerSpec TuningProblem::SpecAt(const std::vector<double>& u) const {
+  return WithGenes(u, base_spec_);
 }
 
 std::vector<std::string> TuningProblem::Assignments(const std::vector<double>& u) const {
@@ -228,12 +231,8 @@ std::vector<double> TuningProblem::BaseGenes() const {
 
 double TuningProblem::CaseCost(const std::vector<double>& u, const Case& c, bool* failed,
                                std::string* status) const {
-  control::ControllerSpec controller_spec = c.controller;
-  for (std::size_t i = 0; i < genes_.size(); ++i) {
-    genes_[i].Write(genes_[i].Decode(u[i]), &controller_spec);
-  }
   const std::unique_ptr<control::Controller> controller =
-      control::MakeController(controller_spec, c.scenario);
+      control::MakeController(WithGenes(u, c.controller), c.scenario);
   const double T = c.sim.t_final;
   sim::IntegrationSummary summary;
   bool scored = false;  // the run finished with at least one grid point to score
@@ -281,11 +280,7 @@ tune::MultiEvaluation TuningProblem::CasesObjectives(const std::vector<double>& 
   tune::MultiEvaluation e;
   int completed = 0;
   for (const Case& c : cases) {
-    control::ControllerSpec controller_spec = c.controller;
-    for (std::size_t i = 0; i < genes_.size(); ++i) {
-      genes_[i].Write(genes_[i].Decode(u[i]), &controller_spec);
-    }
-    const auto controller = control::MakeController(controller_spec, c.scenario);
+    const auto controller = control::MakeController(WithGenes(u, c.controller), c.scenario);
     const sim::SimulationResult r = sim::Simulate(c.scenario, *controller, c.sim);
     if (!r.summary.ok || r.trajectory.size() < 2) {
       const double T = c.sim.t_final;
@@ -354,10 +349,7 @@ tune::Evaluation TuningProblem::Evaluate(const std::vector<double>& u) const {
 
 Score TuningProblem::ScoreOn(const std::vector<double>& u, const std::vector<std::uint64_t>& seeds,
                              int threads) const {
-  TuneSpec by_seeds = spec_;
-  by_seeds.scenarios_file.clear();
-  by_seeds.holdout_seeds = seeds;
-  return ScoreOnScenarios(u, by_seeds.HeldOut(), threads);
+  return ScoreOnScenarios(u, spec_.SeedsTimesProfiles(seeds), threads);
 }
 
 Score TuningProblem::ScoreOnScenarios(const std::vector<double>& u,
@@ -558,7 +550,12 @@ std::string HistoryPathFor(const std::string& gains) {
 }
 
 namespace {
-std::string Profiles(const TuneSpec& spec);
+std::string Profiles(const TuneSpec& spec) {
+  if (spec.profiles.empty()) return "";
+  std::string out = " x mass profiles";
+  for (const auto& p : spec.profiles) out += " " + p;
+  return out;
+}
 
 /// "1 seed(s) from 1 x mass profiles ...", or "N scenarios of FILE".
 std::string TrainingWhat(const TuneSpec& spec) {
@@ -567,13 +564,6 @@ std::string TrainingWhat(const TuneSpec& spec) {
   }
   return std::to_string(spec.train_seeds.size()) + " seed(s) from " +
          std::to_string(spec.train_seeds.front()) + Profiles(spec);
-}
-
-std::string Profiles(const TuneSpec& spec) {
-  if (spec.profiles.empty()) return "";
-  std::string out = " x mass profiles";
-  for (const auto& p : spec.profiles) out += " " + p;
-  return out;
 }
 /// The gains INI (with its provenance comments) and the history JSON, both atomically.
 void WriteTuneOutputs(const TuningProblem& problem, const TuneRunOptions& opt, const TuneOutcome& o,

@@ -168,13 +168,11 @@ class Runner final : public OdeSystem {
         // Coulomb stick-slip: a sliding joint stops where q̇_i = 0; a stuck one breaks away where
         // the torque needed to hold it reaches F_c. No band is needed: sticking is a state.
         const int joint = JointOf(c);
-        g[i] = mode == 0.0
-                   ? loop_.coulomb_limit() - std::abs(loop_.StickTorque(joint, t, z, seg_))
-                   : z[2 + joint];
+        g[i] = mode == 0.0 ? loop_.coulomb_limit() - std::abs(loop_.StickTorque(joint, t, z, seg_))
+                           : z[2 + joint];
         continue;
       }
-      g[i] = seg_.locked[c] ? mode
-                               : loop_.SwitchValue(c, t, z) + mode * opt_.guard.hysteresis;
+      g[i] = seg_.locked[c] ? mode : loop_.SwitchValue(c, t, z) + mode * opt_.guard.hysteresis;
     }
   }
 

@@ -191,8 +191,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "'--constraint' = 'jerk'"},
         BadCase{"--controller nnbtsmc --algorithm nsga2 --objectives rms --population 9",
                 "must be even"},
-        BadCase{"--controller nnbtsmc --algorithm nsga2 --objectives rms --resume",
-                "checkpoint"},
+        BadCase{"--controller nnbtsmc --algorithm nsga2 --objectives rms --resume", "checkpoint"},
         BadCase{"--controller nnbtsmc --scenarios /nonexistent.csv", "cannot be opened"},
         BadCase{"--controller nnbtsmc --scenarios data/scenarios/tuning_practical.csv "
                 "--train-seeds 3",

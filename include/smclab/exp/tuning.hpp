@@ -77,6 +77,8 @@ struct TuneSpec {
   std::vector<ObjectiveBound> constraints;  ///< --algorithm nsga2 --constraint NAME<=VALUE
   /// The training and held-out scenarios: the file's, else seeds × profiles (profile-major).
   std::vector<ScenarioSpec> Training() const;
+  /// `seeds` × the mass profiles, profile-major.
+  std::vector<ScenarioSpec> SeedsTimesProfiles(const std::vector<std::uint64_t>& seeds) const;
   std::vector<ScenarioSpec> HeldOut() const;
   double w_chatter{0.0};  ///< Weight on TV(τ1) + TV(τ2) per second [rad per N·m/s].
   double w_effort{0.0};   ///< Weight on ∫τᵀτ dt.
@@ -153,6 +155,9 @@ class TuningProblem {
     sim::SimOptions sim;
     metrics::MetricsOptions metrics;
   };
+  /// `spec` with the genes at unit-space point u written in.
+  control::ControllerSpec WithGenes(const std::vector<double>& u,
+                                    control::ControllerSpec spec) const;
   Case BuildCase(const ScenarioSpec& scenario) const;
   std::vector<Case> BuildCases(const std::vector<ScenarioSpec>& scenarios) const;
   /// Cost of candidate u on a prepared case.

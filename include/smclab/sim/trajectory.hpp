@@ -17,7 +17,8 @@ struct Trajectory {
   std::vector<Vec2> q_ref, qd_ref;  ///< q_d, q̇_d
   std::vector<Vec2> tau, s, tau_d;  ///< τ, s, τ_d
   std::vector<plant::Masses> m;     ///< m1(t), m2(t)
-  std::vector<Vec2> w_norm;         ///< Controller::CalcStateNorm: ‖Ŵ(:, j)‖ per joint (0 without a network)
+  std::vector<Vec2>
+      w_norm;  ///< Controller::CalcStateNorm: ‖Ŵ(:, j)‖ per joint (0 without a network)
 
   std::size_t size() const { return t.size(); }
   void Reserve(std::size_t n);
