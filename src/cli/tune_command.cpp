@@ -81,6 +81,15 @@ int ParetoCommand(const exp::TuneArgs& args, const exp::TuningProblem& problem, 
                  "nothing written\n");
     return kExitInterrupted;
   }
+  if (o.result.front.empty()) {
+    std::fprintf(stderr,
+                 "smclab tune: no feasible candidate in %ld evaluations over %d generations: "
+                 "every one failed a run or a --constraint (smallest violation %.3g, as a "
+                 "fraction of its bound); no gains written (loosen the constraints, or --resume "
+                 "with more --generations)\n",
+                 o.result.evaluations_count, o.result.generations_run, o.least_violation);
+    return o.interrupted ? kExitInterrupted : kExitRunFailed;
+  }
   if (!args.quiet || o.interrupted) {
     std::printf(
         "%s: NSGA-II front of %zu members after %d generations (%ld evaluations), "

@@ -1,5 +1,6 @@
 #include "smclab/exp/pareto.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -213,6 +214,15 @@ ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptio
                      opt.nsga2, opt.stop, on_generation, resume ? &*resume : nullptr);
   o.interrupted = o.result.interrupted;
   if (o.result.generations_run == 0) return o;  // nothing complete to write
+  if (o.result.front.empty()) {
+    // No candidate met its runs and constraints: no gains to write (the checkpoint stays, so
+    // --resume with more generations continues).
+    o.least_violation = std::numeric_limits<double>::infinity();
+    for (const tune::MultiEvaluation& e : o.result.evaluations) {
+      o.least_violation = std::min(o.least_violation, e.violation);
+    }
+    return o;
+  }
   const std::vector<ScenarioSpec> held_out = spec.HeldOut();
   o.holdout.resize(o.result.front.size());
   if (opt.progress) {

@@ -106,10 +106,11 @@ struct Binding {
         "ga (the paper's: one cost) | nsga2 (a Pareto front of --objectives; default population "
         "64 x 60 generations)")(
         "objectives", po::value(&objectives),
-        "nsga2: comma list of rms, chatter, peak_tau, effort (e.g. rms,chatter,peak_tau)")(
+        "nsga2: comma list of rms, chatter, peak_tau, effort, rms_window, rms_spread (e.g. "
+        "rms,chatter,peak_tau)")(
         "constraint", po::value(&constraints)->composing(),
-        "nsga2: NAME<=VALUE on an aggregated objective (rms, chatter, peak_tau, effort), e.g. "
-        "rms<=0.1: candidates above it are infeasible (constrained domination)")(
+        "nsga2: NAME<=VALUE on any objective's name, e.g. rms<=0.1 or rms_window<=0.01: "
+        "candidates above it are infeasible (constrained domination)")(
         "no-plots", "nsga2: no <stem>.pareto.png")(
         "scenarios", po::value(&spec.scenarios_file),
         "training and held-out scenarios from a CSV file (set,first_seed,seeds,profiles,configs; "

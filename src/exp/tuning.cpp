@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -276,9 +277,11 @@ double TuningProblem::CaseCost(const std::vector<double>& u, const Case& c, bool
 tune::MultiEvaluation TuningProblem::CasesObjectives(const std::vector<double>& u,
                                                      const std::vector<Case>& cases) const {
   constexpr std::size_t kAll = kObjectiveNames.size();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
   std::array<double, kAll> agg{};  // every objective, aggregated over the completed runs
   tune::MultiEvaluation e;
   int completed = 0;
+  double rms_lo = 0.0, rms_hi = 0.0;  // for rms_spread
   for (const Case& c : cases) {
     const auto controller = control::MakeController(WithGenes(u, c.controller), c.scenario);
     const sim::SimulationResult r = sim::Simulate(c.scenario, *controller, c.sim);
@@ -293,6 +296,11 @@ tune::MultiEvaluation TuningProblem::CasesObjectives(const std::vector<double>& 
     v[static_cast<int>(Objective::kChatter)] = mt.joint[0].tv_per_s + mt.joint[1].tv_per_s;
     v[static_cast<int>(Objective::kPeakTau)] = std::max(mt.joint[0].peak_tau, mt.joint[1].peak_tau);
     v[static_cast<int>(Objective::kEffort)] = mt.effort;
+    v[static_cast<int>(Objective::kRmsWindow)] =
+        std::max(mt.joint[0].rms_window, mt.joint[1].rms_window);
+    const double rms = v[static_cast<int>(Objective::kRms)];
+    rms_lo = completed == 0 ? rms : std::min(rms_lo, rms);
+    rms_hi = completed == 0 ? rms : std::max(rms_hi, rms);
     for (std::size_t k = 0; k < kAll; ++k) {
       agg[k] = spec_.aggregate == Aggregate::kWorst
                    ? (completed == 0 ? v[k] : std::max(agg[k], v[k]))
@@ -300,9 +308,14 @@ tune::MultiEvaluation TuningProblem::CasesObjectives(const std::vector<double>& 
     }
     ++completed;
   }
-  for (double& a : agg) {
+  agg[static_cast<int>(Objective::kRmsSpread)] =
+      rms_lo > 0.0 ? rms_hi / rms_lo : (rms_hi > 0.0 ? kInf : 1.0);
+  for (std::size_t k = 0; k < kAll; ++k) {
+    double& a = agg[k];
     if (completed == 0) {
       a = spec_.penalty;
+    } else if (k == static_cast<std::size_t>(Objective::kRmsSpread)) {
+      // a ratio, not a sum: not divided by the count
     } else if (spec_.aggregate == Aggregate::kMean) {
       a /= completed;
     }

@@ -217,6 +217,23 @@ TEST(Cli, TuneUnreadableCheckpoint) {
   EXPECT_FALSE(fs::exists(dir / "g.ini"));
 }
 
+// A front with no feasible member is a failed tuning, said in one line: no gains file, no front
+// files (it did claim a knee "member -1" before).
+TEST(Cli, NsgaTwoWithNothingFeasibleExitsThreeAndWritesNoGains) {
+  const fs::path dir = FreshDir("tune_infeasible");
+  fs::create_directories(dir);
+  const Outcome r = RunSmclab(
+      "tune --controller nnbsmc --set sim.T=1 --algorithm nsga2 --objectives rms,chatter "
+      "--constraint 'rms_window<=1e-9' --population 4 --generations 1 --holdout-seeds 0 "
+      "--no-plots --quiet --out " +
+      (dir / "g.ini").string());
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("no feasible candidate in 4 evaluations"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "g.ini"));
+  EXPECT_FALSE(fs::exists(dir / "g.pareto.csv"));
+  EXPECT_FALSE(fs::exists(dir / "g.history.json"));
+}
+
 // Progress belongs to the command line: in a log (stderr is a pipe here) a line per stage event
 // with its count, nothing with --quiet; the results go to stdout either way.
 TEST(Cli, ProgressLinesInALogAndNoneWhenQuiet) {

@@ -144,6 +144,47 @@ TEST(TuningProblem, ScenarioSetsFromAFileAggregateByMeanOrWorst) {
   fs::remove_all(dir);
 }
 
+// The objectives the tracking criteria are made of: rms_window is the larger link's RMS over the
+// window of the run simulate makes, rms_spread the largest over the smallest scenario rms —
+// independent of --aggregate — and a constraint on either makes a candidate infeasible.
+TEST(TuningProblem, WindowRmsAndSpreadObjectivesAreTheRunsMetrics) {
+  TuneSpec spec = Spec("nnbsmc", {"sim.T=2", "metrics.window_start=1"});
+  spec.train_seeds = {1, 2};
+  spec.objectives = {Objective::kRms, Objective::kRmsWindow, Objective::kRmsSpread};
+  const TuningProblem mean(spec);
+  spec.aggregate = Aggregate::kWorst;
+  const TuningProblem worst(spec);
+  const std::vector<double> u = mean.BaseGenes();
+  // The candidate's gains as the file the tuner writes (decoded genes: the base values to the
+  // last bit or so), run the way simulate runs it.
+  const std::string ini = (fs::temp_directory_path() / "smclab_window_gains.ini").string();
+  { std::ofstream(ini) << GainsIni(mean, u, {"test"}); }
+  double rms[2], win[2];
+  for (int k = 0; k < 2; ++k) {
+    const RunResult r = Execute(BuildRun(ResolveConfig(
+        "nnbsmc", {ini},
+        {"sim.T=2", "metrics.window_start=1", "noise.seed=" + std::to_string(k + 1)})));
+    ASSERT_TRUE(r.has_metrics);
+    rms[k] = r.metrics.joint[0].rms + r.metrics.joint[1].rms;
+    win[k] = std::max(r.metrics.joint[0].rms_window, r.metrics.joint[1].rms_window);
+  }
+  ASSERT_NE(rms[0], rms[1]);
+  const tune::MultiEvaluation m = mean.EvaluateObjectives(u);
+  const tune::MultiEvaluation w = worst.EvaluateObjectives(u);
+  ASSERT_EQ(m.objectives.size(), 3u);
+  EXPECT_EQ(m.objectives[1], (win[0] + win[1]) / 2);
+  EXPECT_EQ(w.objectives[1], std::max(win[0], win[1]));
+  const double spread = std::max(rms[0], rms[1]) / std::min(rms[0], rms[1]);
+  EXPECT_EQ(m.objectives[2], spread);
+  EXPECT_EQ(w.objectives[2], spread);
+  EXPECT_EQ(m.violation, 0.0);
+  spec.constraints = {{Objective::kRmsSpread, 0.5 * (1.0 + spread)}};
+  EXPECT_GT(TuningProblem(spec).EvaluateObjectives(u).violation, 0.0);
+  spec.constraints = {{Objective::kRmsWindow, 2.0 * std::max(win[0], win[1])}};
+  EXPECT_EQ(TuningProblem(spec).EvaluateObjectives(u).violation, 0.0);
+  fs::remove(ini);
+}
+
 // The score-only run (no trajectory, tracking sums on the grid) gives simulate's metric exactly,
 // smooth and with located sign events, for a training score and a weighted one alike.
 TEST(TuningProblem, ScoreOnlyRunEqualsTheFullRunsMetricBitForBit) {

@@ -29,6 +29,9 @@ struct ParetoOutcome {
   std::vector<double> hypervolume;             ///< Per generation.
   std::string csv_path, members_dir, history_path, checkpoint_path;
   bool interrupted{false};
+  /// With an empty front (no candidate completed its runs and met the constraints): the
+  /// smallest violation in the last population; nothing but the checkpoint was written.
+  double least_violation{0.0};
   double wall_seconds{0.0};
 };
 
@@ -43,7 +46,8 @@ int KneePoint(const std::vector<tune::MultiEvaluation>& evaluations, const std::
 /// <stem>.pareto/member_K.ini (every member's gains), <stem>.history.json (per generation:
 /// front size, hypervolume against the reference point — 1.1 × each objective's worst over the
 /// first generation's feasible members — and evaluations) and, with plots, <stem>.pareto.png.
-/// Interrupted: the last complete generation's front, marked as such.
+/// Interrupted: the last complete generation's front, marked as such. An empty front (nothing
+/// feasible) writes none of these files; see ParetoOutcome::least_violation.
 ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptions& options);
 
 }  // namespace smclab::exp

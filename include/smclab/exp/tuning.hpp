@@ -40,14 +40,21 @@ enum class Aggregate { kMean, kWorst };
 inline constexpr core::NameTable<Aggregate, 2> kAggregateNames{
     {{Aggregate::kMean, "mean"}, {Aggregate::kWorst, "worst"}}};
 
-/// Objectives of multi-objective tuning (--objectives), each aggregated over the scenarios like
-/// the cost: rms = RMS₁ + RMS₂ (the paper's), chatter = TV(τ₁)/s + TV(τ₂)/s after the transient
-/// window, peak_tau = max over joints of peak |τ|, effort = ∫τᵀτ dt.
-enum class Objective { kRms, kChatter, kPeakTau, kEffort };
-inline constexpr core::NameTable<Objective, 4> kObjectiveNames{{{Objective::kRms, "rms"},
-                                                                {Objective::kChatter, "chatter"},
-                                                                {Objective::kPeakTau, "peak_tau"},
-                                                                {Objective::kEffort, "effort"}}};
+/// Objectives of multi-objective tuning (--objectives) and what --constraint may bound, each
+/// aggregated over the scenarios like the cost: rms = RMS₁ + RMS₂ (the paper's), chatter =
+/// TV(τ₁)/s + TV(τ₂)/s after the transient window, peak_tau = max over joints of peak |τ|,
+/// effort = ∫τᵀτ dt, rms_window = max over joints of the RMS over the window [window_start, T]
+/// (the "RMS over t ≥ 2 s per link"). rms_spread = the largest over the smallest rms of
+/// the scenarios, whatever --aggregate says: 1 when the gains track alike everywhere, 1.25 when
+/// e.g. the sampled, saturated scenario costs 25 % more RMS than the continuous one.
+enum class Objective { kRms, kChatter, kPeakTau, kEffort, kRmsWindow, kRmsSpread };
+inline constexpr core::NameTable<Objective, 6> kObjectiveNames{
+    {{Objective::kRms, "rms"},
+     {Objective::kChatter, "chatter"},
+     {Objective::kPeakTau, "peak_tau"},
+     {Objective::kEffort, "effort"},
+     {Objective::kRmsWindow, "rms_window"},
+     {Objective::kRmsSpread, "rms_spread"}}};
 
 /// A constraint on an aggregated objective (--constraint rms<=0.1): a candidate above its bound
 /// is infeasible by (value − bound)/bound, judged by constrained domination, not a penalty that
