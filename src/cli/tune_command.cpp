@@ -43,14 +43,10 @@ extern "C" void OnSigterm(int) {
   ::_exit(143);
 }
 
-/// --algorithm nsga2: the Pareto front, its knee as the gains file, one process.
+/// --algorithm nsga2: the Pareto front, its knee as the gains file; across MPI ranks when
+/// started by mpirun (rank 0 writes and prints).
 int ParetoCommand(const exp::TuneArgs& args, const exp::TuningProblem& problem, int argc,
                   char** argv) {
-  if (tune::Cluster::Get().distributed()) {
-    std::cerr << "smclab tune: error: --algorithm nsga2 runs in one process (threads) for now; "
-                 "start it without mpirun\n";
-    return kExitBadInput;
-  }
   exp::ParetoRunOptions opt;
   opt.nsga2 = args.nsga2;
   opt.out = args.run.out;
@@ -59,8 +55,9 @@ int ParetoCommand(const exp::TuneArgs& args, const exp::TuningProblem& problem, 
   opt.stop = &g_stop;
   opt.command_line = "smclab tune";
   for (int i = 1; i < argc; ++i) opt.command_line += std::string(" ") + argv[i];
+  const bool root = tune::Cluster::Get().root();
   ProgressPrinter printer;
-  if (!args.quiet) opt.progress = printer.Callback();
+  if (!args.quiet && root) opt.progress = printer.Callback();
   exp::ParetoOutcome o;
   try {
     o = exp::RunParetoTuning(problem, opt);
@@ -75,6 +72,11 @@ int ParetoCommand(const exp::TuneArgs& args, const exp::TuningProblem& problem, 
     return kExitInternal;
   }
   printer.Finish();
+  if (!root) {
+    return o.result.generations_run == 0 || o.interrupted ? kExitInterrupted
+           : o.result.front.empty()                       ? kExitRunFailed
+                                                          : kExitOk;
+  }
   if (o.result.generations_run == 0) {
     std::fprintf(stderr,
                  "smclab tune: interrupted before the first generation finished; "
@@ -154,8 +156,6 @@ int TuneCommand(int argc, char** argv) {
   }
 
   std::signal(SIGINT, OnSigint);
-  if (args.algorithm == exp::TuneAlgorithm::kNsga2)
-    return ParetoCommand(args, *problem, argc, argv);
   if (tune::Cluster::Get().distributed()) {
     const std::string msg =
         "smclab tune: stopped by the MPI launcher (a rank failed or the job was cancelled); " +
@@ -166,6 +166,8 @@ int TuneCommand(int argc, char** argv) {
     std::memcpy(g_term_msg, msg.data(), g_term_len);
     std::signal(SIGTERM, OnSigterm);
   }
+  if (args.algorithm == exp::TuneAlgorithm::kNsga2)
+    return ParetoCommand(args, *problem, argc, argv);
   const bool quiet = args.quiet;
   ProgressPrinter printer;
   if (!quiet && tune::Cluster::Get().root()) run.progress = printer.Callback();

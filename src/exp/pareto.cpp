@@ -13,6 +13,7 @@
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
 #include "smclab/exp/plot_script.hpp"
+#include "smclab/tune/cluster.hpp"
 
 namespace smclab::exp {
 
@@ -166,7 +167,8 @@ tune::Nsga2Result ReadCheckpoint(const std::string& path, const std::string& fin
       if (!std::isfinite(v)) bad("a non-finite objective");
     }
   }
-  if (o->reference.size() != m || static_cast<int>(o->hypervolume.size()) != r.generations_run) {
+  if ((!o->reference.empty() && o->reference.size() != m) ||
+      static_cast<int>(o->hypervolume.size()) != r.generations_run) {
     bad("reference point or hypervolume history of the wrong size");
   }
   return r;
@@ -188,8 +190,51 @@ ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptio
   std::optional<tune::Nsga2Result> resume;
   if (opt.resume) resume = ReadCheckpoint(o.checkpoint_path, fingerprint, problem, opt.nsga2, &o);
   const int d = static_cast<int>(problem.genes().size());
+  // Across MPI ranks every rank runs the same NSGA-II; each batch of evaluations is dealt over
+  // the ranks and gathered on all of them by index (objectives, then the violation), so every
+  // rank holds the same population. A stop (SIGINT) is decided together at the next gather.
+  const tune::Cluster& cluster = tune::Cluster::Get();
+  tune::Nsga2Options nsga2 = opt.nsga2;
+  const std::atomic<bool>* stop = opt.stop;
+  std::atomic<bool> collective_stop{false};
+  const std::size_t m = spec.objectives.size();
+  auto map_batch = [&](int n, const std::function<tune::MultiEvaluation(int)>& f,
+                       std::vector<tune::MultiEvaluation>* out, const std::atomic<bool>* halt) {
+    std::vector<double> all;
+    const bool ok = cluster.MapAll(
+        n, static_cast<int>(m) + 1, nsga2.threads,
+        [&](int i, double* rec) {
+          const tune::MultiEvaluation e = f(i);
+          std::copy_n(e.objectives.begin(), m, rec);
+          rec[m] = e.violation;
+        },
+        &all, halt);
+    if (!ok) {
+      collective_stop = true;
+      return false;
+    }
+    out->assign(static_cast<std::size_t>(n), {});
+    for (int i = 0; i < n; ++i) {
+      const double* rec = all.data() + static_cast<std::size_t>(i) * (m + 1);
+      (*out)[i].objectives.assign(rec, rec + m);
+      (*out)[i].violation = rec[m];
+    }
+    return true;
+  };
+  if (cluster.distributed()) {
+    stop = &collective_stop;
+    nsga2.evaluate_batch = [&](const std::vector<std::vector<double>>& xs,
+                               std::vector<tune::MultiEvaluation>* out) {
+      return map_batch(
+          static_cast<int>(xs.size()),
+          [&](int i) { return problem.EvaluateObjectives(xs[static_cast<std::size_t>(i)]); }, out,
+          opt.stop);
+    };
+  }
   auto on_generation = [&](int g, const tune::Nsga2Result& r) {
-    if (g == 0) {  // the reference point, fixed for the run
+    if (o.reference.empty() && !r.front.empty()) {
+      // The reference point, fixed for the rest of the run at the first generation with a
+      // feasible member (under tight constraints that need not be the first).
       o.reference.assign(spec.objectives.size(), 0.0);
       for (const auto& e : r.evaluations) {
         if (e.violation > 0.0) continue;
@@ -200,7 +245,8 @@ ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptio
     }
     std::vector<std::vector<double>> pts;
     for (int i : r.front) pts.push_back(r.evaluations[i].objectives);
-    o.hypervolume.push_back(tune::Hypervolume(pts, o.reference));
+    o.hypervolume.push_back(o.reference.empty() ? 0.0 : tune::Hypervolume(pts, o.reference));
+    if (!cluster.root()) return;  // rank 0 writes and reports
     core::WriteFileAtomic(o.checkpoint_path, CheckpointJson(o, r, fingerprint));
     if (opt.progress) {
       opt.progress({"generation", static_cast<double>(g + 1),
@@ -211,7 +257,7 @@ ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptio
   };
   o.result =
       tune::RunNsga2([&](const std::vector<double>& u) { return problem.EvaluateObjectives(u); }, d,
-                     opt.nsga2, opt.stop, on_generation, resume ? &*resume : nullptr);
+                     nsga2, stop, on_generation, resume ? &*resume : nullptr);
   o.interrupted = o.result.interrupted;
   if (o.result.generations_run == 0) return o;  // nothing complete to write
   if (o.result.front.empty()) {
@@ -228,11 +274,16 @@ ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptio
   if (opt.progress) {
     opt.progress({"held-out", 0.0, static_cast<double>(o.result.front.size()), ""});
   }
-  tune::ParallelFor(static_cast<int>(o.result.front.size()), opt.nsga2.threads, [&](int p) {
+  auto score_held_out = [&](int p) {
     const std::vector<double>& u = o.result.population[o.result.front[p]];
-    o.holdout[p] =
-        held_out.empty() ? tune::MultiEvaluation{} : problem.EvaluateObjectivesOn(u, held_out);
-  });
+    return held_out.empty() ? tune::MultiEvaluation{} : problem.EvaluateObjectivesOn(u, held_out);
+  };
+  const int front_n = static_cast<int>(o.result.front.size());
+  if (cluster.distributed() && !held_out.empty()) {
+    map_batch(front_n, score_held_out, &o.holdout, nullptr);  // runs to the end, as below
+  } else {
+    tune::ParallelFor(front_n, opt.nsga2.threads, [&](int p) { o.holdout[p] = score_held_out(p); });
+  }
   o.knee = KneePoint(o.result.evaluations, o.result.front);
 
   // Files: the knee's gains, the front, its members' gains, the history.
@@ -245,6 +296,7 @@ ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptio
     return s;
   };
   std::vector<std::pair<std::string, std::string>> files;
+  if (!cluster.root()) return o;  // rank 0 writes
   core::PrepareOutputDir(o.members_dir);
   for (std::size_t p = 0; p < o.result.front.size(); ++p) {
     const int i = o.result.front[p];

@@ -1,7 +1,14 @@
 #include "smclab/tune/cluster.hpp"
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <cstdlib>
+#include <deque>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include "smclab/tune/ga.hpp"
 
@@ -47,8 +54,13 @@ void Cluster::Init(int* argc, char*** argv) {
   // A launcher started us; MPI_Init even for one rank, so mpirun -np 1 behaves like -np K.
   // Rank failures end the job (MPI_ERRORS_ARE_FATAL, mpirun's default): the survivors are
   // stopped by the launcher, and the checkpoint on disk is the last complete generation's.
-  Check(MPI_Init(argc, argv), "MPI_Init");
+  // Only the main thread calls MPI; MapAll's worker threads only compute.
+  int provided = MPI_THREAD_SINGLE;
+  Check(MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
   g_mpi_started = true;
+  if (provided < MPI_THREAD_FUNNELED) {
+    throw std::runtime_error("this MPI library offers no MPI_THREAD_FUNNELED support");
+  }
   Check(MPI_Comm_rank(MPI_COMM_WORLD, &g_cluster.rank_), "MPI_Comm_rank");
   Check(MPI_Comm_size(MPI_COMM_WORLD, &g_cluster.size_), "MPI_Comm_size");
 #else
@@ -97,6 +109,28 @@ bool Cluster::AnyOf(bool flag) const {
   return flag;
 }
 
+#ifdef SMCLAB_HAVE_MPI
+namespace {
+
+constexpr int kTagRequest = 7101;  // worker rank -> root: "an index, please"
+constexpr int kTagIndex = 7102;    // root -> worker rank: the next index, or -1 when none is left
+constexpr int kTagDone = 7103;     // worker rank -> root: all its threads have finished
+
+/// Sleeps between polls of a nonblocking MPI operation: Open MPI's blocking calls spin, which
+/// would take a core from the simulations on a rank with as many threads as cores.
+void Nap() { std::this_thread::sleep_for(std::chrono::microseconds(100)); }
+
+void WaitPolitely(MPI_Request* req) {
+  for (int done = 0;;) {
+    Check(MPI_Test(req, &done, MPI_STATUS_IGNORE), "MPI_Test");
+    if (done) return;
+    Nap();
+  }
+}
+
+}  // namespace
+#endif
+
 bool Cluster::MapAll(int n, int width, int threads, const std::function<void(int, double*)>& f,
                      std::vector<double>* all, const std::atomic<bool>* stop) const {
   all->assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(width), 0.0);
@@ -105,32 +139,148 @@ bool Cluster::MapAll(int n, int width, int threads, const std::function<void(int
         n, threads, [&](int i) { f(i, all->data() + static_cast<std::size_t>(i) * width); }, stop);
   }
 #ifdef SMCLAB_HAVE_MPI
-  // This rank's items, i = rank, rank + size, ...
-  std::vector<int> mine;
-  for (int i = rank_; i < n; i += size_) mine.push_back(i);
-  std::vector<double> local(mine.size() * static_cast<std::size_t>(width));
-  const bool complete = ParallelFor(
-      static_cast<int>(mine.size()), threads,
-      [&](int k) { f(mine[k], local.data() + static_cast<std::size_t>(k) * width); }, stop);
-  if (AnyOf(!complete)) return false;
+  // Dynamic dealing: rank 0 hands out item indices one at a time, to its own threads (through
+  // an atomic counter) and to the other ranks' threads (through messages its main thread
+  // answers), so a rank that drew cheap candidates asks for more instead of idling while
+  // another finishes expensive ones. Only main threads call MPI (MPI_THREAD_FUNNELED). Which
+  // rank computed an item changes nothing in it: results go back by index.
+  const int T = std::max(1, threads);
+  std::mutex mu;
+  std::condition_variable cv;
+  std::vector<int> mine;      // the items this rank computed, in the order they finished
+  std::vector<double> local;  // their records, in that order
+  std::atomic<bool> stopped{false};
+  auto compute = [&](int i) {
+    std::vector<double> rec(static_cast<std::size_t>(width), 0.0);
+    f(i, rec.data());
+    std::lock_guard<std::mutex> lock(mu);
+    mine.push_back(i);
+    local.insert(local.end(), rec.begin(), rec.end());
+  };
+  auto halted = [&] { return stop != nullptr && stop->load(); };
+  std::vector<std::thread> pool;
+  if (rank_ == 0) {
+    std::atomic<int> next{0};
+    auto take = [&]() -> int {
+      if (halted()) {
+        stopped = true;
+        return -1;
+      }
+      const int i = next.fetch_add(1);
+      return i < n ? i : -1;
+    };
+    for (int t = 0; t < T; ++t) {
+      pool.emplace_back([&] {
+        for (int i = take(); i >= 0; i = take()) compute(i);
+      });
+    }
+    for (int finished = 0; finished < size_ - 1;) {
+      int flag = 0;
+      MPI_Status st;
+      Check(MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), "MPI_Iprobe");
+      if (!flag) {
+        Nap();
+        continue;
+      }
+      int msg = 0;
+      Check(
+          MPI_Recv(&msg, 1, MPI_INT, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+          "MPI_Recv");
+      if (st.MPI_TAG == kTagDone) {
+        ++finished;
+      } else {
+        const int i = take();
+        Check(MPI_Send(&i, 1, MPI_INT, st.MPI_SOURCE, kTagIndex, MPI_COMM_WORLD), "MPI_Send");
+      }
+    }
+  } else {
+    // The main thread brokers: one request in flight per thread waiting for work.
+    std::deque<int> queue;
+    int waiting = 0, running = T;
+    bool exhausted = false;
+    for (int t = 0; t < T; ++t) {
+      pool.emplace_back([&] {
+        for (;;) {
+          int i = -1;
+          {
+            std::unique_lock<std::mutex> lock(mu);
+            ++waiting;
+            cv.notify_all();
+            cv.wait(lock, [&] { return !queue.empty() || exhausted; });
+            --waiting;
+            if (queue.empty() || halted()) {
+              if (halted()) stopped = true;
+              --running;
+              cv.notify_all();
+              return;
+            }
+            i = queue.front();
+            queue.pop_front();
+          }
+          compute(i);
+        }
+      });
+    }
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mu);
+        cv.wait(lock, [&] {
+          return running == 0 || (!exhausted && waiting > static_cast<int>(queue.size()));
+        });
+        if (running == 0) break;
+      }
+      int req = rank_, i = -1;
+      MPI_Request r;
+      Check(MPI_Isend(&req, 1, MPI_INT, 0, kTagRequest, MPI_COMM_WORLD, &r), "MPI_Isend");
+      WaitPolitely(&r);
+      Check(MPI_Irecv(&i, 1, MPI_INT, 0, kTagIndex, MPI_COMM_WORLD, &r), "MPI_Irecv");
+      WaitPolitely(&r);
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (i < 0) {
+          exhausted = true;
+        } else {
+          queue.push_back(i);
+        }
+      }
+      cv.notify_all();
+    }
+    int done = 1;
+    MPI_Request r;
+    Check(MPI_Isend(&done, 1, MPI_INT, 0, kTagDone, MPI_COMM_WORLD, &r), "MPI_Isend");
+    WaitPolitely(&r);
+  }
+  for (std::thread& t : pool) t.join();
+  if (AnyOf(stopped.load())) return false;
+  // Every rank gets every record, placed by index.
+  int count = static_cast<int>(mine.size());
   std::vector<int> counts(size_), displs(size_);
-  for (int r = 0, off = 0; r < size_; ++r) {
-    const int items = r < n ? (n - r + size_ - 1) / size_ : 0;
-    counts[r] = items * width;
-    displs[r] = off;
-    off += counts[r];
+  Check(MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD),
+        "MPI_Allgather");
+  int total = 0;
+  for (int r = 0; r < size_; ++r) {
+    displs[r] = total;
+    total += counts[r];
+  }
+  if (total != n)
+    throw std::runtime_error("MPI dealing lost items: " + std::to_string(total) + " of " +
+                             std::to_string(n));
+  std::vector<int> items(static_cast<std::size_t>(n));
+  Check(MPI_Allgatherv(mine.data(), count, MPI_INT, items.data(), counts.data(), displs.data(),
+                       MPI_INT, MPI_COMM_WORLD),
+        "MPI_Allgatherv");
+  std::vector<int> dcounts(size_), ddispls(size_);
+  for (int r = 0; r < size_; ++r) {
+    dcounts[r] = counts[r] * width;
+    ddispls[r] = displs[r] * width;
   }
   std::vector<double> gathered(static_cast<std::size_t>(n) * width);
-  Check(MPI_Allgatherv(local.data(), static_cast<int>(local.size()), MPI_DOUBLE, gathered.data(),
-                       counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD),
+  Check(MPI_Allgatherv(local.data(), count * width, MPI_DOUBLE, gathered.data(), dcounts.data(),
+                       ddispls.data(), MPI_DOUBLE, MPI_COMM_WORLD),
         "MPI_Allgatherv");
-  // Back into item order: rank r's k-th record is item r + k·size.
-  for (int r = 0; r < size_; ++r) {
-    for (int k = 0; k * width < counts[r]; ++k) {
-      const int item = r + k * size_;
-      std::copy_n(gathered.data() + displs[r] + static_cast<std::size_t>(k) * width, width,
-                  all->data() + static_cast<std::size_t>(item) * width);
-    }
+  for (int k = 0; k < n; ++k) {
+    std::copy_n(gathered.data() + static_cast<std::size_t>(k) * width, width,
+                all->data() + static_cast<std::size_t>(items[k]) * width);
   }
   return true;
 #else

@@ -225,8 +225,11 @@ std::vector<std::vector<double>> Offspring(const Nsga2Options& o,
   return kids;
 }
 
-bool EvaluateAll(const MultiObjective& f, const std::vector<std::vector<double>>& xs, int threads,
-                 const std::atomic<bool>* stop, std::vector<MultiEvaluation>* out) {
+bool EvaluateAll(const MultiObjective& f, const Nsga2Options& o,
+                 const std::vector<std::vector<double>>& xs, const std::atomic<bool>* stop,
+                 std::vector<MultiEvaluation>* out) {
+  if (o.evaluate_batch) return o.evaluate_batch(xs, out);
+  const int threads = o.threads;
   out->assign(xs.size(), {});
   return ParallelFor(
       static_cast<int>(xs.size()), threads, [&](int i) { (*out)[i] = f(xs[i]); }, stop);
@@ -280,7 +283,7 @@ Nsga2Result RunNsga2(const MultiObjective& objective, int dims, const Nsga2Optio
     for (double& u : x) u = init.Uniform();
   }
   std::vector<MultiEvaluation> ev;
-  if (!EvaluateAll(objective, pop, o.threads, stop, &ev)) {
+  if (!EvaluateAll(objective, o, pop, stop, &ev)) {
     r.interrupted = true;
     return r;
   }
@@ -302,7 +305,7 @@ Nsga2Result Continue(const MultiObjective& objective, const Nsga2Options& o,
     const std::vector<std::vector<double>> kids =
         Offspring(o, r.population, Rank(r.evaluations), g);
     std::vector<MultiEvaluation> kid_ev;
-    if (!EvaluateAll(objective, kids, o.threads, stop, &kid_ev)) {
+    if (!EvaluateAll(objective, o, kids, stop, &kid_ev)) {
       r.interrupted = true;
       break;
     }

@@ -102,6 +102,29 @@ TEST(Pareto, ConstrainedFrontMeetsItsBound) {
   fs::remove_all(dir);
 }
 
+// Under a constraint the first generation cannot meet, the reference point is fixed at the first
+// generation that has a feasible member: the hypervolume is 0 until then and positive after (it
+// stayed 0 for the whole run when the reference was taken from generation 0 regardless).
+TEST(Pareto, ReferencePointWaitsForTheFirstFeasibleGeneration) {
+  const fs::path dir = fs::temp_directory_path() / "smclab_pareto_ref";
+  auto best_rms = [](const ParetoOutcome& o) {
+    double best = 1e300;
+    for (int i : o.result.front) best = std::min(best, o.result.evaluations[i].objectives[0]);
+    return best;
+  };
+  const double r0 = best_rms(TunePareto(dir, 2, {}, 1));
+  const double r6 = best_rms(TunePareto(dir, 2, {}, 6));
+  ASSERT_LT(r6, r0);
+  const ParetoOutcome c = TunePareto(dir, 2, {{Objective::kRms, 0.5 * (r0 + r6)}}, 6);
+  ASSERT_FALSE(c.result.front.empty());
+  ASSERT_EQ(c.hypervolume.size(), 6u);
+  EXPECT_EQ(c.hypervolume.front(), 0.0);
+  EXPECT_GT(c.hypervolume.back(), 0.0);
+  ASSERT_EQ(c.reference.size(), 2u);
+  EXPECT_GT(c.reference[0], 0.0);
+  fs::remove_all(dir);
+}
+
 // The checkpoint written after every generation resumes to the uninterrupted run's bytes, and
 // one edited by hand (a gene outside the unit cube) is refused before any work.
 TEST(Pareto, ResumesFromItsCheckpointAndRefusesAnEditedOne) {

@@ -39,6 +39,28 @@ TEST(Mpi, TuneOnTwoRanksGivesTheBytesOfOneProcess) {
   EXPECT_EQ(Slurp(dir / "one.checkpoint.json"), Slurp(dir / "two.checkpoint.json"));
 }
 
+// NSGA-II across ranks: candidates dealt dynamically, results back by index — the front, the
+// history and the checkpoint are the one process's bytes; rank 1 writes nothing.
+TEST(Mpi, NsgaTwoOnTwoRanksGivesTheBytesOfOneProcess) {
+  const fs::path dir = FreshDir("mpi_nsga2");
+  fs::create_directories(dir);
+  const std::string t =
+      "tune --controller nnbsmc --set sim.T=1 --algorithm nsga2 --objectives rms,chatter "
+      "--population 8 --generations 3 --holdout-seeds 2 --threads 2 --no-plots --quiet --out ";
+  Outcome r = RunSmclab(t + (dir / "one.ini").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Mpi(t + (dir / "two.ini").string());
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_EQ(GainsBody(Slurp(dir / "one.ini")), GainsBody(Slurp(dir / "two.ini")));
+  EXPECT_EQ(Slurp(dir / "one.pareto.csv"), Slurp(dir / "two.pareto.csv"));
+  EXPECT_EQ(Slurp(dir / "one.history.json"), Slurp(dir / "two.history.json"));
+  const std::string c1 = Slurp(dir / "one.checkpoint.json"),
+                    c2 = Slurp(dir / "two.checkpoint.json");
+  ASSERT_FALSE(c1.empty());
+  // The fingerprint is the same too: the checkpoints differ in nothing.
+  EXPECT_EQ(c1, c2);
+}
+
 TEST(Mpi, BenchOnTwoRanksGivesTheBytesOfOneProcess) {
   const fs::path one = FreshDir("mpi_bench_one"), two = FreshDir("mpi_bench_two");
   const std::string b =

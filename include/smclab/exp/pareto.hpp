@@ -45,9 +45,9 @@ int KneePoint(const std::vector<tune::MultiEvaluation>& evaluations, const std::
 /// <stem>.pareto.csv (member, genes by name, objectives as named, held-out objectives, knee),
 /// <stem>.pareto/member_K.ini (every member's gains), <stem>.history.json (per generation:
 /// front size, hypervolume against the reference point — 1.1 × each objective's worst over the
-/// first generation's feasible members — and evaluations) and, with plots, <stem>.pareto.png.
-/// Interrupted: the last complete generation's front, marked as such. An empty front (nothing
-/// feasible) writes none of these files; see ParetoOutcome::least_violation.
+/// feasible members of the first generation that has any (0 before it) — and evaluations) and, with
+/// plots, <stem>.pareto.png. Interrupted: the last complete generation's front, marked as such. An
+/// empty front (nothing feasible) writes none of these files; see ParetoOutcome::least_violation.
 ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptions& options);
 
 }  // namespace smclab::exp

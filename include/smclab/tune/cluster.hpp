@@ -8,10 +8,12 @@
 namespace smclab::tune {
 
 /// The processes of one run: MPI_COMM_WORLD when smclab was started by mpirun or srun (and built
-/// with MPI), else this process alone. Work is spread statically — item i belongs to rank
-/// i mod size — and every rank ends up with every result, so ranks that run the same
-/// deterministic algorithm (the GA) stay in lockstep and the results do not depend on the
-/// number of ranks or threads. Only rank 0 writes files and prints.
+/// with MPI), else this process alone. Work is dealt dynamically — rank 0 hands the next item to
+/// whichever thread of whichever rank is free, so ranks that drew cheap candidates do not idle
+/// while another finishes a 100× dearer one — and every rank ends up with every result by
+/// index, so ranks that run the same deterministic algorithm (the GA, NSGA-II) stay in lockstep
+/// and the results do not depend on the number of ranks or threads. Only rank 0 writes files
+/// and prints.
 class Cluster {
  public:
   /// Starts MPI when the environment says a launcher started us (OMPI_COMM_WORLD_SIZE from
@@ -27,9 +29,9 @@ class Cluster {
   bool distributed() const { return size_ > 1; }
   bool root() const { return rank_ == 0; }
 
-  /// Computes f(i, record) for this rank's items of 0..n−1 on `threads` local threads (record:
-  /// `width` doubles), then gives every rank the n × width results in item order. Returns false
-  /// on every rank when any rank's *stop was set (the results are then incomplete). With one
+  /// Computes f(i, record) for items of 0..n−1 dealt to this rank, on `threads` local threads
+  /// (record: `width` doubles), then gives every rank the n × width results in item order. Returns
+  /// false on every rank when any rank's *stop was set (the results are then incomplete). With one
   /// process this is ParallelFor.
   bool MapAll(int n, int width, int threads, const std::function<void(int, double*)>& f,
               std::vector<double>* all, const std::atomic<bool>* stop) const;

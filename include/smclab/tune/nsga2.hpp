@@ -51,6 +51,11 @@ struct Nsga2Options {
   /// Hypervolume reference point (one value per objective) for the per-generation history;
   /// empty = none recorded.
   std::vector<double> reference;
+  /// Evaluates a batch into *out by index; returns false when stopped (the batch is then
+  /// dropped). Empty: ParallelFor on `threads`, honouring the stop flag. The tuning sets it to
+  /// deal each generation over MPI ranks (tune::Cluster).
+  std::function<bool(const std::vector<std::vector<double>>& xs, std::vector<MultiEvaluation>* out)>
+      evaluate_batch;
   /// Throws std::invalid_argument naming the option.
   void Validate() const;
 };
