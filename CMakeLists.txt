@@ -124,7 +124,7 @@ else()
   message(STATUS "smclab: building without MPI")
 endif()
 smclab_module(exp
-  SOURCES src/exp/run.cpp src/exp/tuning.cpp src/exp/tune_args.cpp src/exp/pareto.cpp src/exp/reproduce.cpp src/exp/workprec.cpp
+  SOURCES src/exp/run.cpp src/exp/checkpoint_seal.cpp src/exp/tuning.cpp src/exp/tune_args.cpp src/exp/pareto.cpp src/exp/reproduce.cpp src/exp/workprec.cpp
           src/exp/bench.cpp src/exp/plot_script.cpp
   DEPS smclab_tune nlohmann_json::nlohmann_json)
 

@@ -147,7 +147,8 @@ int TuneCommand(int argc, char** argv) {
     }
     fingerprint = problem->Fingerprint(run.ga);
     if (run.resume && args.algorithm == exp::TuneAlgorithm::kGa) {
-      exp::ReadCheckpoint(exp::CheckpointPathFor(out), fingerprint);
+      exp::ReadCheckpoint(exp::CheckpointPathFor(out), fingerprint,
+                          {problem->genes().size(), run.ga.population, run.ga.generations});
     }
     const std::string dir = std::filesystem::path(out).parent_path().string();
     core::PrepareOutputDir(dir.empty() ? "." : dir);

@@ -12,6 +12,7 @@
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
+#include "smclab/exp/checkpoint_seal.hpp"
 #include "smclab/exp/plot_script.hpp"
 #include "smclab/tune/cluster.hpp"
 
@@ -104,7 +105,7 @@ std::string Nsga2Fingerprint(const TuningProblem& problem, const tune::Nsga2Opti
 std::string CheckpointJson(const ParetoOutcome& o, const tune::Nsga2Result& r,
                            const std::string& fingerprint) {
   nlohmann::ordered_json j;
-  j["format"] = "smclab-nsga2-checkpoint-1";
+  j["format"] = "smclab-nsga2-checkpoint-2";
   j["fingerprint"] = fingerprint;
   j["generations_run"] = r.generations_run;
   j["evaluations"] = r.evaluations_count;
@@ -115,7 +116,7 @@ std::string CheckpointJson(const ParetoOutcome& o, const tune::Nsga2Result& r,
   j["evaluated"] = ev;
   j["reference"] = o.reference;
   j["hypervolume"] = o.hypervolume;
-  return j.dump(1) + "\n";
+  return SealedJson(std::move(j), fingerprint);
 }
 
 /// The checkpoint, checked against this run before anything of it is used.
@@ -129,11 +130,15 @@ tune::Nsga2Result ReadCheckpoint(const std::string& path, const std::string& fin
     throw core::InputError("checkpoint '" + path + "': " + why);
   };
   try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    if (j.at("format") != "smclab-nsga2-checkpoint-1") bad("not an smclab nsga2 checkpoint");
+    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
+    if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
+        j["format"].get<std::string>().rfind("smclab-nsga2-checkpoint-", 0) != 0) {
+      bad("not an smclab nsga2 checkpoint");
+    }
     if (j.at("fingerprint") != fingerprint) {
       bad("written by a tuning with another configuration, objectives or settings");
     }
+    CheckSeal(j, fingerprint, path);
     r.generations_run = j.at("generations_run").get<int>();
     r.evaluations_count = j.at("evaluations").get<long>();
     r.population = j.at("population").get<std::vector<std::vector<double>>>();
@@ -149,27 +154,54 @@ tune::Nsga2Result ReadCheckpoint(const std::string& path, const std::string& fin
     bad(std::string("unreadable (") + e.what() + ")");
   }
   const std::size_t m = problem.spec().objectives.size();
-  if (r.generations_run < 1 || r.generations_run > n.generations)
-    bad("generations_run out of range");
-  if (static_cast<int>(r.population.size()) != n.population ||
-      r.evaluations.size() != r.population.size()) {
-    bad("population size does not match --population");
+  const std::size_t d = problem.genes().size();
+  if (r.generations_run < 1 || r.generations_run > n.generations) {
+    bad("field 'generations_run' is " + std::to_string(r.generations_run) + " (1 to " +
+        std::to_string(n.generations) + " for --generations " + std::to_string(n.generations) +
+        ")");
+  }
+  if (static_cast<int>(r.population.size()) != n.population) {
+    bad("field 'population' holds " + std::to_string(r.population.size()) +
+        " members (--population " + std::to_string(n.population) + ")");
+  }
+  if (r.evaluations.size() != r.population.size()) {
+    bad("field 'evaluated' holds " + std::to_string(r.evaluations.size()) + " evaluations for " +
+        std::to_string(r.population.size()) + " members");
+  }
+  if (r.evaluations_count < static_cast<long>(r.population.size())) {
+    bad("field 'evaluations' is " + std::to_string(r.evaluations_count));
   }
   for (const auto& x : r.population) {
-    if (x.size() != problem.genes().size()) bad("a member has the wrong number of genes");
+    if (x.size() != d) {
+      bad("field 'population' has a member of " + std::to_string(x.size()) +
+          " genes (the controller has " + std::to_string(d) + ")");
+    }
     for (double u : x) {
-      if (!(u >= 0.0 && u <= 1.0)) bad("a gene outside the unit cube");
+      if (!(u >= 0.0 && u <= 1.0)) bad("field 'population' has a gene outside the unit cube");
     }
   }
   for (const auto& e : r.evaluations) {
-    if (e.objectives.size() != m || !(e.violation >= 0.0)) bad("an evaluation of the wrong shape");
+    if (e.objectives.size() != m) {
+      bad("field 'evaluated' has " + std::to_string(e.objectives.size()) + " objectives (" +
+          std::to_string(m) + " in --objectives)");
+    }
+    if (!(e.violation >= 0.0) || !std::isfinite(e.violation)) {
+      bad("field 'evaluated' has a violation that is negative or not finite");
+    }
     for (double v : e.objectives) {
-      if (!std::isfinite(v)) bad("a non-finite objective");
+      if (!std::isfinite(v)) bad("field 'evaluated' has a non-finite objective");
     }
   }
-  if ((!o->reference.empty() && o->reference.size() != m) ||
-      static_cast<int>(o->hypervolume.size()) != r.generations_run) {
-    bad("reference point or hypervolume history of the wrong size");
+  if (!o->reference.empty() && o->reference.size() != m) {
+    bad("field 'reference' has " + std::to_string(o->reference.size()) + " values (" +
+        std::to_string(m) + " objectives)");
+  }
+  for (double v : o->reference) {
+    if (!std::isfinite(v) || v < 0.0) bad("field 'reference' holds a negative or non-finite value");
+  }
+  if (static_cast<int>(o->hypervolume.size()) != r.generations_run) {
+    bad("field 'hypervolume' holds " + std::to_string(o->hypervolume.size()) +
+        " generations (generations_run " + std::to_string(r.generations_run) + ")");
   }
   return r;
 }

@@ -15,6 +15,7 @@
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
 #include "smclab/core/random.hpp"
+#include "smclab/exp/checkpoint_seal.hpp"
 #include "smclab/exp/run.hpp"
 
 namespace smclab::exp {
@@ -482,7 +483,7 @@ nlohmann::ordered_json GenerationsJson(const tune::GaState& s) {
 
 std::string CheckpointJson(const tune::GaState& s, const std::string& fingerprint) {
   nlohmann::ordered_json j;
-  j["format"] = "smclab-tune-checkpoint-1";
+  j["format"] = kGaCheckpointFormat;
   j["fingerprint"] = fingerprint;
   j["generation"] = s.generation;
   j["population"] = s.population;
@@ -494,16 +495,21 @@ std::string CheckpointJson(const tune::GaState& s, const std::string& fingerprin
   j["stall_count"] = s.stall_count;
   j["evaluations"] = s.evaluations;
   j["history"] = GenerationsJson(s);
-  return j.dump(1) + "\n";
+  return SealedJson(std::move(j), fingerprint);
 }
 
-tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerprint) {
+tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerprint,
+                             const CheckpointShape& shape) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw core::InputError("checkpoint '" + path + "': cannot be opened for reading");
+  auto bad = [&](const std::string& field, const std::string& why) {
+    throw core::InputError("checkpoint '" + path + "': field '" + field + "' " + why);
+  };
   tune::GaState s;
   try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    if (j.at("format") != "smclab-tune-checkpoint-1") {
+    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
+    if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
+        j["format"].get<std::string>().rfind("smclab-tune-checkpoint-", 0) != 0) {
       throw core::InputError("checkpoint '" + path + "': not an smclab tuning checkpoint");
     }
     if (j.at("fingerprint") != fingerprint) {
@@ -513,10 +519,14 @@ tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerp
                              j.at("fingerprint").get<std::string>() + ", this run " + fingerprint +
                              ")");
     }
+    CheckSeal(j, fingerprint, path);
     s.generation = j.at("generation").get<int>();
     s.population = j.at("population").get<std::vector<std::vector<double>>>();
     s.cost = j.at("cost").get<std::vector<double>>();
-    for (int f : j.at("failed").get<std::vector<int>>()) s.failed.push_back(static_cast<char>(f));
+    for (int f : j.at("failed").get<std::vector<int>>()) {
+      if (f != 0 && f != 1) bad("failed", "holds " + std::to_string(f) + " (0 or 1 allowed)");
+      s.failed.push_back(static_cast<char>(f));
+    }
     s.best_x = j.at("best_x").get<std::vector<double>>();
     s.best_cost = j.at("best_cost").get<double>();
     s.stall_count = j.at("stall_count").get<int>();
@@ -524,16 +534,53 @@ tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerp
     for (const auto& g : j.at("history")) {
       s.history.push_back({g.at("generation").get<int>(), g.at("best").get<double>(),
                            g.at("mean").get<double>(), g.at("worst").get<double>(),
-                           g.at("failures").get<int>(), g.at("evaluations").get<long>(),
-                           g.value("wall_seconds", 0.0)});  // only in files before 0.2
+                           g.at("failures").get<int>(), g.at("evaluations").get<long>(), 0.0});
     }
   } catch (const core::InputError&) {
     throw;
   } catch (const std::exception& e) {
     throw core::InputError("checkpoint '" + path + "': unreadable (" + e.what() + ")");
   }
-  if (s.population.size() != s.cost.size() || s.population.size() != s.failed.size()) {
-    throw core::InputError("checkpoint '" + path + "': inconsistent population and costs");
+  // Every field against this run: the checksum says smclab wrote it, these that it fits.
+  const std::size_t P = static_cast<std::size_t>(shape.population);
+  if (s.generation < 0 || s.generation >= shape.generations) {
+    bad("generation", "is " + std::to_string(s.generation) + " (0 to " +
+                          std::to_string(shape.generations - 1) + " for --generations " +
+                          std::to_string(shape.generations) + ")");
+  }
+  if (s.population.size() != P) {
+    bad("population", "holds " + std::to_string(s.population.size()) + " members (--population " +
+                          std::to_string(P) + ")");
+  }
+  if (s.cost.size() != P) bad("cost", "holds " + std::to_string(s.cost.size()) + " costs");
+  if (s.failed.size() != P) bad("failed", "holds " + std::to_string(s.failed.size()) + " flags");
+  auto in_cube = [&](const std::vector<double>& x, const std::string& field) {
+    if (x.size() != shape.genes) {
+      bad(field, "has a member of " + std::to_string(x.size()) + " genes (the controller has " +
+                     std::to_string(shape.genes) + ")");
+    }
+    for (double u : x) {
+      if (!(u >= 0.0 && u <= 1.0)) bad(field, "has a gene outside the unit cube [0, 1]");
+    }
+  };
+  for (const auto& x : s.population) in_cube(x, "population");
+  in_cube(s.best_x, "best_x");
+  for (double c : s.cost) {
+    if (!std::isfinite(c) || c < 0.0) bad("cost", "holds a cost that is negative or not finite");
+  }
+  if (!std::isfinite(s.best_cost) || s.best_cost < 0.0) bad("best_cost", "is not a finite cost");
+  if (s.stall_count < 0 || s.stall_count > s.generation + 1) {
+    bad("stall_count", "is " + std::to_string(s.stall_count));
+  }
+  if (s.evaluations < static_cast<long>(P)) {
+    bad("evaluations", "is " + std::to_string(s.evaluations));
+  }
+  if (s.history.size() != static_cast<std::size_t>(s.generation) + 1) {
+    bad("history", "holds " + std::to_string(s.history.size()) + " generations (generation " +
+                       std::to_string(s.generation) + ")");
+  }
+  for (std::size_t g = 0; g < s.history.size(); ++g) {
+    if (s.history[g].generation != static_cast<int>(g)) bad("history", "is out of order");
   }
   return s;
 }
@@ -639,7 +686,10 @@ TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
   o.checkpoint_path = CheckpointPathFor(opt.out);
   const std::string fingerprint = problem.Fingerprint(opt.ga);
   std::optional<tune::GaState> resume;
-  if (opt.resume) resume = ReadCheckpoint(o.checkpoint_path, fingerprint);
+  if (opt.resume) {
+    resume = ReadCheckpoint(o.checkpoint_path, fingerprint,
+                            {problem.genes().size(), opt.ga.population, opt.ga.generations});
+  }
   const TuneSpec& spec = problem.spec();
 
   const auto t0 = std::chrono::steady_clock::now();

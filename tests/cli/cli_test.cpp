@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -215,6 +216,30 @@ TEST(Cli, TuneUnreadableCheckpoint) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("unreadable"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "g.ini"));
+}
+
+// A checkpoint edited by hand — a better "best cost" that would have gone into the gains file's
+// header as the training score — is refused before any work, with one line; the gains file
+// of the earlier run is left alone.
+TEST(Cli, TuneResumeRefusesACheckpointEditedByHand) {
+  const fs::path dir = FreshDir("tune_edited");
+  const std::string t =
+      "tune --controller nnbsmc --set sim.T=1 --population 4 --refine none "
+      "--holdout-seeds 0 --quiet --out " +
+      (dir / "g.ini").string();
+  ASSERT_EQ(RunSmclab(t + " --generations 2").code, 0);
+  const std::string gains = Slurp(dir / "g.ini");
+  std::string ck = Slurp(dir / "g.checkpoint.json");
+  const auto at = ck.find("\"best_cost\": ");
+  ASSERT_NE(at, std::string::npos);
+  const auto from = at + std::string("\"best_cost\": ").size();
+  ck.replace(from, ck.find(',', from) - from, "0.001");
+  { std::ofstream(dir / "g.checkpoint.json") << ck; }
+  const Outcome r = RunSmclab(t + " --generations 3 --resume");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("checksum does not match"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(Slurp(dir / "g.ini"), gains);
 }
 
 // A front with no feasible member is a failed tuning, said in one line: no gains file, no front

@@ -140,7 +140,12 @@ TEST(Pareto, ResumesFromItsCheckpointAndRefusesAnEditedOne) {
   ASSERT_NE(at, std::string::npos);
   cp.insert(at + std::string("\"population\": [\n  [\n   ").size(), "7");  // 0.x -> 70.x
   { std::ofstream(b / "g.checkpoint.json") << cp; }
-  EXPECT_THROW(TunePareto(b, 1, {}, 4, true), core::InputError);
+  try {
+    TunePareto(b, 1, {}, 4, true);
+    ADD_FAILURE() << "an edited checkpoint was accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum does not match"), std::string::npos) << e.what();
+  }
   fs::remove_all(a);
   fs::remove_all(b);
 }

@@ -244,7 +244,7 @@ TEST(TuningProblem, BoundsAreCheckedAgainstTheParameterDomain) {
 
 TEST(Checkpoint, RoundTripsAndRefusesAnotherConfiguration) {
   tune::GaState s;
-  s.generation = 2;
+  s.generation = 0;
   s.population = {{0.1, 0.2}, {0.3, 0.123456789012345678}};
   s.cost = {1.0, 0.5};
   s.failed = {0, 1};
@@ -252,16 +252,88 @@ TEST(Checkpoint, RoundTripsAndRefusesAnotherConfiguration) {
   s.best_cost = 0.5;
   s.evaluations = 7;
   s.history.push_back({0, 1, 2, 3, 1, 7, 0.5});
+  const CheckpointShape shape{2, 2, 5};
   const auto path = (std::filesystem::temp_directory_path() / "smclab_ckpt.json").string();
   std::ofstream(path) << CheckpointJson(s, "abc");
-  const tune::GaState r = ReadCheckpoint(path, "abc");
+  const tune::GaState r = ReadCheckpoint(path, "abc", shape);
   EXPECT_EQ(r.population, s.population);  // bit-exact doubles
+  EXPECT_EQ(r.cost, s.cost);
   EXPECT_EQ(r.failed, s.failed);
   EXPECT_EQ(r.history.size(), 1u);
-  EXPECT_THROW(ReadCheckpoint(path, "xyz"), core::InputError);
+  EXPECT_THROW(ReadCheckpoint(path, "xyz", shape), core::InputError);
   std::ofstream(path) << "{\"format\": ";
-  EXPECT_THROW(ReadCheckpoint(path, "abc"), core::InputError);
-  EXPECT_THROW(ReadCheckpoint("/nonexistent/ckpt.json", "abc"), core::InputError);
+  EXPECT_THROW(ReadCheckpoint(path, "abc", shape), core::InputError);
+  EXPECT_THROW(ReadCheckpoint("/nonexistent/ckpt.json", "abc", shape), core::InputError);
+  std::filesystem::remove(path);
+}
+
+// A checkpoint is untrusted input. Edited by hand, it fails its checksum (a stored cost would
+// otherwise go into the gains file's header as the training score); written by smclab but not
+// fitting this run — fewer genes than the controller (read past the end of a vector before),
+// another population, a generation out of range, a non-finite cost, a gene outside the unit
+// cube — it is refused naming the field.
+TEST(Checkpoint, RefusesAnEditedOrIllFittingCheckpointNamingTheField) {
+  const auto path = (std::filesystem::temp_directory_path() / "smclab_ckpt_bad.json").string();
+  auto state = [] {
+    tune::GaState s;
+    s.generation = 1;
+    s.population = {{0.1, 0.2}, {0.3, 0.4}};
+    s.cost = {1.0, 0.5};
+    s.failed = {0, 0};
+    s.best_x = {0.3, 0.4};
+    s.best_cost = 0.5;
+    s.stall_count = 1;
+    s.evaluations = 4;
+    s.history = {{0, 1, 1, 1, 0, 2, 0}, {1, 0.5, 0.7, 1, 0, 4, 0}};
+    return s;
+  };
+  const CheckpointShape shape{2, 2, 5};
+  auto expect_refused = [&](const std::string& text, const std::string& field) {
+    { std::ofstream(path) << text; }
+    try {
+      ReadCheckpoint(path, "abc", shape);
+      ADD_FAILURE() << "accepted, expected: " << field;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  { std::ofstream(path) << CheckpointJson(state(), "abc"); }
+  EXPECT_NO_THROW(ReadCheckpoint(path, "abc", shape));
+  // Edited by hand: the best cost made smaller.
+  std::string text = CheckpointJson(state(), "abc");
+  const auto at = text.find("\"best_cost\": 0.5");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, std::string("\"best_cost\": 0.5").size(), "\"best_cost\": 0.001");
+  expect_refused(text, "checksum does not match");
+  std::string unsealed = CheckpointJson(state(), "abc");
+  unsealed.erase(unsealed.find(",\n \"checksum\""), std::string::npos);
+  expect_refused(unsealed + "}\n", "no checksum");
+  // Sealed, but not this run's.
+  tune::GaState s = state();
+  s.population[1] = {0.3};
+  expect_refused(CheckpointJson(s, "abc"), "field 'population' has a member of 1 genes");
+  s = state();
+  s.best_x = {0.3, 0.4, 0.5};
+  expect_refused(CheckpointJson(s, "abc"), "field 'best_x' has a member of 3 genes");
+  s = state();
+  s.population.push_back({0.5, 0.5});
+  expect_refused(CheckpointJson(s, "abc"), "field 'population' holds 3 members (--population 2)");
+  s = state();
+  s.generation = 7;
+  expect_refused(CheckpointJson(s, "abc"), "field 'generation' is 7 (0 to 4");
+  s = state();
+  s.cost[0] = -1.0;
+  expect_refused(CheckpointJson(s, "abc"), "field 'cost'");
+  s = state();
+  s.population[0][1] = 1.5;
+  expect_refused(CheckpointJson(s, "abc"), "outside the unit cube");
+  s = state();
+  s.history.pop_back();
+  expect_refused(CheckpointJson(s, "abc"), "field 'history' holds 1 generations");
+  s = state();
+  s.failed[0] = 2;
+  expect_refused(CheckpointJson(s, "abc"), "field 'failed' holds 2");
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -185,10 +185,21 @@ class TuningProblem {
 std::string GainsIni(const TuningProblem& problem, const std::vector<double>& u,
                      const std::vector<std::string>& comments);
 
-/// Checkpoint JSON of a GA state, tagged with the fingerprint; and back. Parse errors and a
-/// fingerprint mismatch throw core::InputError naming the file.
+/// Checkpoint JSON of a GA state, tagged with the fingerprint and sealed with a checksum
+/// (exp/checkpoint_seal.hpp); and back. A checkpoint is untrusted input: parse errors, a
+/// fingerprint mismatch, a broken checksum (a cost or gene edited by hand) and every field that
+/// does not fit this run (gene count, population size, generation range, costs finite and >= 0,
+/// genes inside the unit cube, the history's length) throw core::InputError naming the file and
+/// the field, before any of it is used.
+inline constexpr const char* kGaCheckpointFormat = "smclab-tune-checkpoint-2";
+struct CheckpointShape {
+  std::size_t genes{0};
+  int population{0};
+  int generations{0};
+};
 std::string CheckpointJson(const tune::GaState& state, const std::string& fingerprint);
-tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerprint);
+tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerprint,
+                             const CheckpointShape& shape);
 
 /// History JSON: one entry per generation, plus the refinement and the final scores.
 std::string HistoryJson(const tune::GaState& state, const std::string& extra_json);
