@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "list_args.hpp"
 #include "progress_printer.hpp"
+#include "signals.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/exp/bench.hpp"
 #include "smclab/tune/cluster.hpp"
@@ -91,6 +92,7 @@ int BenchCommand(int argc, char** argv) {
     // Every bad input is reported here, before anything is written.
     const std::vector<exp::BenchTask> tasks = exp::PlanBench(spec);
     core::PrepareOutputDir(out);
+    spec.stop = InstallStopHandlers();
     const exp::BenchResult r = exp::RunBench(spec, tasks);
     if (tune::Cluster::Get().root()) exp::WriteBench(spec, r, out, vm.count("no-plots") == 0);
     printer.Finish();
@@ -103,6 +105,9 @@ int BenchCommand(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {  // ConfigError, InputError: bad input
     std::cerr << "smclab bench: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const core::Interrupted& e) {
+    std::cerr << "smclab bench: " << StopSignalName() << ": " << e.what() << "\n";
+    return InterruptedExitCode();
   } catch (const core::WriteError& e) {
     std::cerr << "smclab bench: error: " << e.what() << "\n";
     return kExitWriteFailed;

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "list_args.hpp"
 #include "progress_printer.hpp"
+#include "signals.hpp"
 #include "smclab/control/presets.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
@@ -107,6 +108,9 @@ int Simulate(int argc, char** argv) {
   // A long run (beyond a second of wall time) shows how far it got.
   smclab::cli::ProgressPrinter printer(/*quiet_for=*/1.0);
   if (!vm.count("quiet")) setup.sim.progress = printer.Callback();
+  // SIGINT, SIGTERM, SIGHUP end the run at its next output point; what it reached is written,
+  // marked incomplete (status "interrupted"), and the exit code says which signal.
+  setup.sim.stop = smclab::cli::InstallStopHandlers();
   const auto t0 = std::chrono::steady_clock::now();
   const exp::RunResult result = exp::Execute(setup);
   printer.Finish();
@@ -158,6 +162,13 @@ int Simulate(int argc, char** argv) {
         st.rhs_evals, st.jac_rhs_evals, st.jac_evals, st.err_test_fails, st.nonlin_conv_fails,
         st.events, st.restarts);
     std::printf("  wrote %s/timeseries.csv, %s/metrics.json\n", out.c_str(), out.c_str());
+  }
+  if (sum.status == sim::RunStatus::kInterrupted) {
+    std::fprintf(stderr,
+                 "smclab simulate: %s: stopped at t = %.6g s of %.6g; %s/timeseries.csv holds "
+                 "the run so far, metrics.json says \"complete\": false\n",
+                 smclab::cli::StopSignalName(), sum.t_end, setup.sim.t_final, out.c_str());
+    return smclab::cli::InterruptedExitCode();
   }
   return sum.ok ? kExitOk : kExitRunFailed;
 }

@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "list_args.hpp"
 #include "progress_printer.hpp"
+#include "signals.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/exp/reproduce.hpp"
 
@@ -52,11 +53,16 @@ int ReproduceCommand(int argc, char** argv) {
   if (!quiet) o.progress = printer.Callback();
   const auto t0 = std::chrono::steady_clock::now();
   std::string table;
+  o.stop = InstallStopHandlers();
   try {
     table = exp::Reproduce(o);
   } catch (const std::invalid_argument& e) {
     std::cerr << "smclab reproduce: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const core::Interrupted& e) {
+    printer.Finish();
+    std::cerr << "smclab reproduce: " << StopSignalName() << ": " << e.what() << "\n";
+    return InterruptedExitCode();
   } catch (const core::WriteError& e) {
     std::cerr << "smclab reproduce: error: " << e.what() << "\n";
     return kExitWriteFailed;

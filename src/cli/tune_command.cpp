@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "list_args.hpp"
 #include "progress_printer.hpp"
+#include "signals.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/exp/tune_args.hpp"
@@ -27,9 +28,6 @@ namespace po = boost::program_options;
 namespace smclab::cli {
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void OnSigint(int) { g_stop.store(true); }
 
 // Under MPI, when a rank dies the launcher stops the others (SIGTERM). Rank 0 then says what is
 // on disk before it goes; only async-signal-safe calls here, the text is prepared beforehand.
@@ -52,7 +50,7 @@ int ParetoCommand(const exp::TuneArgs& args, const exp::TuningProblem& problem, 
   opt.out = args.run.out;
   opt.plots = args.plots;
   opt.resume = args.run.resume;
-  opt.stop = &g_stop;
+  opt.stop = &g_stop_requested;
   opt.command_line = "smclab tune";
   for (int i = 1; i < argc; ++i) opt.command_line += std::string(" ") + argv[i];
   const bool root = tune::Cluster::Get().root();
@@ -73,7 +71,7 @@ int ParetoCommand(const exp::TuneArgs& args, const exp::TuningProblem& problem, 
   }
   printer.Finish();
   if (!root) {
-    return o.result.generations_run == 0 || o.interrupted ? kExitInterrupted
+    return o.result.generations_run == 0 || o.interrupted ? InterruptedExitCode()
            : o.result.front.empty()                       ? kExitRunFailed
                                                           : kExitOk;
   }
@@ -81,7 +79,7 @@ int ParetoCommand(const exp::TuneArgs& args, const exp::TuningProblem& problem, 
     std::fprintf(stderr,
                  "smclab tune: interrupted before the first generation finished; "
                  "nothing written\n");
-    return kExitInterrupted;
+    return InterruptedExitCode();
   }
   if (o.result.front.empty()) {
     std::fprintf(stderr,
@@ -90,7 +88,7 @@ int ParetoCommand(const exp::TuneArgs& args, const exp::TuningProblem& problem, 
                  "fraction of its bound); no gains written (loosen the constraints, or --resume "
                  "with more --generations)\n",
                  o.result.evaluations_count, o.result.generations_run, o.least_violation);
-    return o.interrupted ? kExitInterrupted : kExitRunFailed;
+    return o.interrupted ? InterruptedExitCode() : kExitRunFailed;
   }
   if (!args.quiet || o.interrupted) {
     std::printf(
@@ -101,7 +99,7 @@ int ParetoCommand(const exp::TuneArgs& args, const exp::TuningProblem& problem, 
     std::printf("  wrote %s (the knee, member %d), %s, %s/, %s, %.1f s\n", opt.out.c_str(), o.knee,
                 o.csv_path.c_str(), o.members_dir.c_str(), o.history_path.c_str(), o.wall_seconds);
   }
-  return o.interrupted ? kExitInterrupted : kExitOk;
+  return o.interrupted ? InterruptedExitCode() : kExitOk;
 }
 
 }  // namespace
@@ -156,8 +154,10 @@ int TuneCommand(int argc, char** argv) {
     return fail(e.what());
   }
 
-  std::signal(SIGINT, OnSigint);
+  InstallStopHandlers();  // SIGINT, SIGTERM, SIGHUP: stop after the generation in flight
   if (tune::Cluster::Get().distributed()) {
+    // Under mpirun a SIGTERM means the launcher is ending the job (a rank died): say what is
+    // on disk and go.
     const std::string msg =
         "smclab tune: stopped by the MPI launcher (a rank failed or the job was cancelled); " +
         exp::CheckpointPathFor(out) +
@@ -172,14 +172,16 @@ int TuneCommand(int argc, char** argv) {
   const bool quiet = args.quiet;
   ProgressPrinter printer;
   if (!quiet && tune::Cluster::Get().root()) run.progress = printer.Callback();
-  run.stop = &g_stop;
+  run.stop = &g_stop_requested;
   run.command_line = "smclab tune";
   for (int i = 1; i < argc; ++i) run.command_line += std::string(" ") + argv[i];
   exp::TuneOutcome o;
   try {
     o = exp::RunTuning(*problem, run);
     printer.Finish();
-    std::signal(SIGTERM, SIG_DFL);  // the files are written: nothing left to explain
+    if (tune::Cluster::Get().distributed()) {
+      std::signal(SIGTERM, SIG_DFL);  // the files are written: nothing left to explain
+    }
   } catch (const std::invalid_argument& e) {
     return fail(e.what());
   } catch (const core::WriteError& e) {
@@ -193,7 +195,7 @@ int TuneCommand(int argc, char** argv) {
     std::fprintf(stderr,
                  "smclab tune: interrupted before the first generation finished; "
                  "nothing written\n");
-    return kExitInterrupted;
+    return InterruptedExitCode();
   }
   printer.Finish();
   if (!quiet || o.interrupted) {
@@ -217,7 +219,7 @@ int TuneCommand(int argc, char** argv) {
     std::printf("  wrote %s, %s (checkpoint %s), %.1f s\n", out.c_str(), o.history_path.c_str(),
                 o.checkpoint_path.c_str(), o.wall_seconds);
   }
-  return o.interrupted ? kExitInterrupted : kExitOk;
+  return o.interrupted ? InterruptedExitCode() : kExitOk;
 }
 
 }  // namespace smclab::cli

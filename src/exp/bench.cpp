@@ -330,18 +330,25 @@ BenchResult RunBench(const BenchSpec& spec, const std::vector<BenchTask>& tasks)
   if (spec.progress) spec.progress({"run", 0.0, total, where});
   std::atomic<long> done{0};  // this rank's: under MPI each rank counts what it ran
   std::vector<double> all;
-  cluster.MapAll(
+  const bool complete = cluster.MapAll(
       static_cast<int>(tasks.size()), kRecord, spec.threads,
       [&](int i, double* rec) {
         const BenchTask& t = tasks[static_cast<std::size_t>(i)];
         Pack(RunBenchTask(t), rec);
+        const long finished = ++done;
         if (spec.progress) {
           spec.progress(
-              {"run", static_cast<double>(++done), total,
+              {"run", static_cast<double>(finished), total,
                t.config + " " + t.switching + " " + t.profile + " seed " + std::to_string(t.seed)});
         }
       },
-      &all, nullptr);
+      &all, spec.stop);
+  if (!complete) {
+    throw core::Interrupted("stopped after " + std::to_string(done.load()) + " of " +
+                            std::to_string(tasks.size()) +
+                            " runs (on this rank); nothing written: a benchmark is the whole "
+                            "matrix");
+  }
   std::vector<BenchRun> runs;
   runs.reserve(tasks.size());
   for (std::size_t i = 0; i < tasks.size(); ++i) {

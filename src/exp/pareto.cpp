@@ -347,7 +347,12 @@ ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptio
         held_out.empty() ? std::string("no held-out scenarios")
                          : "held-out objectives over " + std::to_string(held_out.size()) +
                                " scenarios: " + describe(o.holdout[p]) +
-                               (o.holdout[p].violation > 0.0 ? " (some runs failed)" : ""),
+                               (o.holdout[p].violation > 0.0
+                                    ? " (infeasible there: violation " +
+                                          core::FormatNumber("%.3g", o.holdout[p].violation) +
+                                          "; a constraint's relative excess, >= 1 for a failed "
+                                          "run)"
+                                    : ""),
         "use: smclab simulate --controller " + spec.preset + " --config " + opt.out};
     const std::string ini = GainsIni(problem, o.result.population[i], comments);
     files.emplace_back(o.members_dir + "/member_" + std::to_string(p) + ".ini", ini);

@@ -502,12 +502,19 @@ tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerp
                              const CheckpointShape& shape) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw core::InputError("checkpoint '" + path + "': cannot be opened for reading");
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseCheckpoint(text.str(), path, fingerprint, shape);
+}
+
+tune::GaState ParseCheckpoint(const std::string& text, const std::string& path,
+                              const std::string& fingerprint, const CheckpointShape& shape) {
   auto bad = [&](const std::string& field, const std::string& why) {
     throw core::InputError("checkpoint '" + path + "': field '" + field + "' " + why);
   };
   tune::GaState s;
   try {
-    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
+    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
     if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
         j["format"].get<std::string>().rfind("smclab-tune-checkpoint-", 0) != 0) {
       throw core::InputError("checkpoint '" + path + "': not an smclab tuning checkpoint");

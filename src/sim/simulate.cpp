@@ -99,6 +99,11 @@ class Runner final : public OdeSystem {
         next_report_ = t + 0.01 * T;
       }
       if (t >= T - Tol(T)) break;
+      if (opt_.stop != nullptr && opt_.stop->load(std::memory_order_relaxed)) {
+        sum.status = RunStatus::kInterrupted;
+        sum.message = "interrupted" + At(t) + " (a stop signal)";
+        break;
+      }
       const double tb = NextBreak(T);
       const double tg = k <= N ? static_cast<double>(k) * opt_.dt_out : T;
       double tout = std::min(tg, tb);

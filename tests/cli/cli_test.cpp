@@ -411,6 +411,91 @@ namespace {
 
 // SIGINT during `smclab tune`: the evaluations in flight finish, the best so far is written and
 // marked, the exit code is 130, and --resume then ends where an uninterrupted run ends.
+/// Waits until process `pid` has a handler installed for `signo` (the SigCgt mask in
+/// /proc/PID/status), so that a test's signal cannot arrive before the command can catch it.
+bool WaitForHandler(pid_t pid, int signo) {
+  for (int i = 0; i < 1000; ++i) {
+    std::istringstream st(Slurp(fs::path("/proc") / std::to_string(pid) / "status"));
+    std::string line;
+    while (std::getline(st, line)) {
+      if (line.rfind("SigCgt:", 0) == 0) {
+        const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+        if (mask & (1ULL << (signo - 1))) return true;
+      }
+    }
+    ::usleep(5000);
+  }
+  return false;
+}
+
+bool HasTemporaries(const fs::path& dir) {
+  if (!fs::exists(dir)) return false;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) return true;
+  }
+  return false;
+}
+
+// A scheduler's SIGTERM, a closed terminal's SIGHUP: every long-running command stops at its
+// next safe point like Ctrl-C, writes what Ctrl-C writes, leaves no temporaries, and exits with
+// 128 + the signal.
+TEST(Cli, StopSignalsEndEveryLongCommandCleanly) {
+  {  // simulate: the run so far, marked incomplete
+    const fs::path out = FreshDir("sig_sim");
+    const pid_t pid = Spawn({"simulate", "--controller", "nnbsmc", "--set", "sim.T=5000", "--set",
+                             "sim.dt_out=0.5", "--quiet", "--out", out.string()});
+    ASSERT_TRUE(WaitForHandler(pid, SIGTERM));
+    ::usleep(100000);
+    ::kill(pid, SIGTERM);
+    EXPECT_EQ(Wait(pid), 143);
+    const std::string j = Slurp(out / "metrics.json");
+    EXPECT_NE(j.find("\"status\": \"interrupted\""), std::string::npos) << j.substr(0, 300);
+    EXPECT_NE(j.find("\"complete\": false"), std::string::npos);
+    EXPECT_GT(Lines(Slurp(out / "timeseries.csv")), 2);
+    EXPECT_FALSE(HasTemporaries(out));
+  }
+  {  // tune: the best so far, like SIGINT
+    const fs::path dir = FreshDir("sig_tune");
+    fs::create_directories(dir);
+    const pid_t pid = Spawn({"tune", "--controller", "nnbsmc", "--set", "sim.T=2", "--population",
+                             "8", "--generations", "400", "--refine", "none", "--holdout-seeds",
+                             "0", "--threads", "2", "--quiet", "--out", (dir / "g.ini").string()});
+    for (int i = 0; i < 600; ++i) {
+      if (Slurp(dir / "g.checkpoint.json").find("\"generation\": 1,") != std::string::npos) break;
+      ::usleep(20000);
+    }
+    ::kill(pid, SIGTERM);
+    EXPECT_EQ(Wait(pid), 143);
+    EXPECT_NE(Slurp(dir / "g.ini").find("INTERRUPTED: best so far"), std::string::npos);
+    EXPECT_FALSE(HasTemporaries(dir));
+  }
+  {  // bench: a benchmark is the whole matrix, so nothing
+    const fs::path out = FreshDir("sig_bench");
+    const pid_t pid = Spawn(
+        {"bench", "--seeds", "3", "--threads", "1", "--no-plots", "--quiet", "--out", out.string()},
+        /*quiet_stderr=*/false);
+    ASSERT_TRUE(WaitForHandler(pid, SIGHUP));
+    ::usleep(200000);
+    ::kill(pid, SIGHUP);
+    EXPECT_EQ(Wait(pid), 129);
+    EXPECT_FALSE(fs::exists(out / "bench.csv"));
+    EXPECT_FALSE(fs::exists(out / "bench_runs.csv"));
+    EXPECT_FALSE(HasTemporaries(out));
+  }
+  {  // reproduce: no table, report or figure of a study that did not finish
+    const fs::path out = FreshDir("sig_repro");
+    const pid_t pid =
+        Spawn({"reproduce", "--threads", "1", "--no-plots", "--quiet", "--out", out.string()});
+    ASSERT_TRUE(WaitForHandler(pid, SIGTERM));
+    ::usleep(200000);
+    ::kill(pid, SIGTERM);
+    EXPECT_EQ(Wait(pid), 143);
+    EXPECT_FALSE(fs::exists(out / "report.md"));
+    EXPECT_FALSE(fs::exists(out / "table3.csv"));
+    EXPECT_FALSE(HasTemporaries(out));
+  }
+}
+
 TEST(Cli, TuneSigintWritesBestSoFarAndResumeFinishes) {
   const fs::path dir = FreshDir("tune_sigint");
   fs::create_directories(dir);

@@ -26,4 +26,11 @@ class InputError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// A run stopped by a stop signal (SIGINT, SIGTERM, SIGHUP) between two of its steps; `what`
+/// says how far it got and what is on disk. Not a failure of the run, not bad input.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace smclab::core

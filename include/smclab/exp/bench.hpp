@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -38,6 +39,9 @@ struct BenchSpec {
   std::vector<std::string> sets;  ///< key=value for every run (e.g. sim.T=5).
   int threads{1};
   core::ProgressCallback progress;  ///< one event per finished run; empty = silent
+  /// Set (a stop signal) to end the matrix after the runs in flight: RunBench then throws
+  /// core::Interrupted and nothing is written. Null = never.
+  const std::atomic<bool>* stop{nullptr};
 };
 
 /// One run of the matrix.

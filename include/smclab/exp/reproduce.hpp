@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -36,6 +37,10 @@ struct ReproduceOptions {
   int threads{1};
   /// Events "retune" (one per tuning) and "run" (one per simulation); empty = silent.
   core::ProgressCallback progress;
+  /// Set (a stop signal) to end the study after the simulations in flight: Reproduce then
+  /// throws core::Interrupted before writing any table, report or figure (gains a --retune
+  /// finished stay under out/gains, and an interrupted tuning leaves its checkpoint).
+  const std::atomic<bool>* stop{nullptr};
 };
 
 /// A claim of the paper as data: checks of the form

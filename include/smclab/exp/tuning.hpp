@@ -200,6 +200,9 @@ struct CheckpointShape {
 std::string CheckpointJson(const tune::GaState& state, const std::string& fingerprint);
 tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerprint,
                              const CheckpointShape& shape);
+/// The same on text in memory; `path` names it in messages (the fuzz target's entry).
+tune::GaState ParseCheckpoint(const std::string& text, const std::string& path,
+                              const std::string& fingerprint, const CheckpointShape& shape);
 
 /// History JSON: one entry per generation, plus the refinement and the final scores.
 std::string HistoryJson(const tune::GaState& state, const std::string& extra_json);

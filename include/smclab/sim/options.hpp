@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <string>
 
 #include "smclab/core/config.hpp"
@@ -73,6 +74,9 @@ struct SimOptions {
   /// Called with stage "time" (done = t, total = T) about every 1 % of T; empty = never. Not a
   /// configuration key.
   core::ProgressCallback progress;
+  /// Set (by a signal handler) to end the run at the next output point with status
+  /// `interrupted`, the trajectory so far kept; null = never. Not a configuration key.
+  const std::atomic<bool>* stop{nullptr};
   bool IsValid(std::string* why) const;
 };
 

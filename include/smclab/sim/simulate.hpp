@@ -21,8 +21,9 @@ enum class RunStatus {
   kBlowUp,         ///< A state left ±sim.blowup.
   kZeno,           ///< Switchings accumulate (switch.zeno_events) or make no progress.
   kEventBudget,    ///< More than switch.max_events events.
+  kInterrupted,    ///< SimOptions::stop was set (SIGINT, SIGTERM): stopped at an output point.
 };
-inline constexpr core::NameTable<RunStatus, 8> kRunStatusNames{
+inline constexpr core::NameTable<RunStatus, 9> kRunStatusNames{
     {{RunStatus::kNotRun, "not-run"},
      {RunStatus::kOk, "ok"},
      {RunStatus::kCvodeFailure, "cvode-failure"},
@@ -30,7 +31,8 @@ inline constexpr core::NameTable<RunStatus, 8> kRunStatusNames{
      {RunStatus::kNonFinite, "non-finite"},
      {RunStatus::kBlowUp, "blow-up"},
      {RunStatus::kZeno, "zeno"},
-     {RunStatus::kEventBudget, "event-budget"}}};
+     {RunStatus::kEventBudget, "event-budget"},
+     {RunStatus::kInterrupted, "interrupted"}}};
 inline const char* ToString(RunStatus s) { return core::NameOf(kRunStatusNames, s); }
 
 /// How a run ended. A failed run is a result, not an exception: the tuner scores it.
