@@ -92,6 +92,8 @@ int BenchCommand(int argc, char** argv) {
     // Every bad input is reported here, before anything is written.
     const std::vector<exp::BenchTask> tasks = exp::PlanBench(spec);
     core::PrepareOutputDir(out);
+    core::OutputLock lock;  // one writer per output folder (rank 0 writes)
+    if (tune::Cluster::Get().root()) lock = core::OutputLock::Folder(out);
     spec.stop = InstallStopHandlers();
     const exp::BenchResult r = exp::RunBench(spec, tasks);
     if (tune::Cluster::Get().root()) exp::WriteBench(spec, r, out, vm.count("no-plots") == 0);

@@ -97,10 +97,12 @@ int Simulate(int argc, char** argv) {
   core::Config config(exp::AllParams());
   exp::RunSetup setup;
   bool created = false;
+  core::OutputLock lock;  // one writer per output folder
   try {
     config = exp::ResolveConfig(controller, configs, sets);
     setup = exp::BuildRun(config);
     created = core::PrepareOutputDir(out);
+    lock = core::OutputLock::Folder(out);
   } catch (const std::invalid_argument& e) {
     std::cerr << "smclab simulate: error: " << e.what() << "\n";
     return kExitBadInput;

@@ -1,6 +1,7 @@
 #include "smclab/core/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -178,6 +179,46 @@ bool PrepareOutputDir(const std::string& dir) {
   ::close(fd);
   ::unlink(probe.c_str());
   return created;
+}
+
+OutputLock OutputLock::Acquire(const std::string& lock_path, const std::string& output,
+                               bool folder) {
+  OutputLock lock;
+  lock.fd_ = folder ? ::open(lock_path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)
+                    : ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock.fd_ < 0) {
+    throw InputError("output '" + output + "': cannot open " + lock_path + " to lock it (" +
+                     std::strerror(errno) + ")");
+  }
+  if (::flock(lock.fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    if (err == EWOULDBLOCK) {
+      throw InputError("output '" + output +
+                       "': another smclab is writing it now; wait for it to finish or choose "
+                       "another output");
+    }
+    throw InputError("output '" + output + "': cannot lock it (" + std::strerror(err) + ")");
+  }
+  return lock;
+}
+
+OutputLock OutputLock::Folder(const std::string& dir) { return Acquire(dir, dir, true); }
+
+OutputLock OutputLock::File(const std::string& file) {
+  return Acquire(file + ".lock", file, false);
+}
+
+OutputLock& OutputLock::operator=(OutputLock&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = other.fd_;
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing the descriptor releases the flock
 }
 
 }  // namespace smclab::core

@@ -214,11 +214,13 @@ ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptio
   if (spec.objectives.empty()) throw std::invalid_argument("--objectives: name at least one");
   ParetoOutcome o;
   const fs::path out(opt.out);
-  o.csv_path = fs::path(out).replace_extension(".pareto.csv").string();
-  o.members_dir = fs::path(out).replace_extension(".pareto").string();
+  o.csv_path = SiblingPath(opt.out, ".pareto.csv");
+  o.members_dir = SiblingPath(opt.out, ".pareto");
   o.history_path = HistoryPathFor(opt.out);
   o.checkpoint_path = CheckpointPathFor(opt.out);
   const std::string fingerprint = Nsga2Fingerprint(problem, opt.nsga2);
+  core::OutputLock lock;  // one writer per gains file (rank 0 writes)
+  if (tune::Cluster::Get().root()) lock = core::OutputLock::File(opt.out);
   std::optional<tune::Nsga2Result> resume;
   if (opt.resume) resume = ReadCheckpoint(o.checkpoint_path, fingerprint, problem, opt.nsga2, &o);
   const int d = static_cast<int>(problem.genes().size());

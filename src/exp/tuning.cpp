@@ -609,12 +609,17 @@ std::string HistoryJson(const tune::GaState& s, const std::string& extra_json) {
 
 namespace smclab::exp {
 
+std::string SiblingPath(const std::string& gains, const std::string& suffix) {
+  const std::filesystem::path p(gains);
+  // gains.ini -> gains.history.json, but gains.v1 -> gains.v1.history.json: two gains files
+  // that differ only after their last dot must not share a history or a checkpoint.
+  if (p.extension() == ".ini") return std::filesystem::path(p).replace_extension(suffix).string();
+  return gains + suffix;
+}
 std::string CheckpointPathFor(const std::string& gains) {
-  return std::filesystem::path(gains).replace_extension(".checkpoint.json").string();
+  return SiblingPath(gains, ".checkpoint.json");
 }
-std::string HistoryPathFor(const std::string& gains) {
-  return std::filesystem::path(gains).replace_extension(".history.json").string();
-}
+std::string HistoryPathFor(const std::string& gains) { return SiblingPath(gains, ".history.json"); }
 
 namespace {
 std::string Profiles(const TuneSpec& spec) {
@@ -692,6 +697,8 @@ TuneOutcome RunTuning(const TuningProblem& problem, const TuneRunOptions& opt) {
   o.history_path = HistoryPathFor(opt.out);
   o.checkpoint_path = CheckpointPathFor(opt.out);
   const std::string fingerprint = problem.Fingerprint(opt.ga);
+  core::OutputLock lock;  // one writer per gains file (rank 0 writes)
+  if (tune::Cluster::Get().root()) lock = core::OutputLock::File(opt.out);
   std::optional<tune::GaState> resume;
   if (opt.resume) {
     resume = ReadCheckpoint(o.checkpoint_path, fingerprint,

@@ -52,6 +52,28 @@ void WriteStreamsAtomic(const std::vector<StreamedFile>& files);
 /// InputError naming the folder otherwise. Returns true when it created the folder.
 bool PrepareOutputDir(const std::string& dir);
 
+/// One writer per output: an exclusive advisory lock (flock) held for the object's lifetime —
+/// on an output folder itself, or on `<file>.lock` beside an output file (the lock file stays:
+/// removing it would let a third writer lock a fresh one while a second still holds the old).
+/// A second smclab writing the same output is refused at once, not queued: Acquire throws
+/// InputError naming the output. The kernel drops the lock when the process ends, however it
+/// ends, so a killed run leaves nothing to clean up.
+class OutputLock {
+ public:
+  OutputLock() = default;
+  static OutputLock Folder(const std::string& dir);
+  static OutputLock File(const std::string& file);
+  OutputLock(OutputLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+  OutputLock& operator=(OutputLock&& other) noexcept;
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+  ~OutputLock();
+
+ private:
+  static OutputLock Acquire(const std::string& lock_path, const std::string& output, bool folder);
+  int fd_{-1};
+};
+
 /// The whole of a regular text file, at most max_bytes. Throws InputError naming the file and
 /// `what` ("config file", "table") when it can't be opened, isn't a regular file (a folder, a
 /// device such as /dev/zero, a FIFO), is larger than max_bytes, or holds a NUL byte (binary).

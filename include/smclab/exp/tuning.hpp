@@ -236,6 +236,10 @@ struct TuneOutcome {
 };
 
 /// The checkpoint and history paths beside a gains file.
+/// A file beside a gains file: its ".ini" replaced by `suffix` (g.ini -> g.history.json), or
+/// `suffix` appended to any other name (g.v1 -> g.v1.history.json), so that two gains files
+/// never share a history, a checkpoint or a front.
+std::string SiblingPath(const std::string& gains, const std::string& suffix);
 std::string CheckpointPathFor(const std::string& gains);
 std::string HistoryPathFor(const std::string& gains);
 
