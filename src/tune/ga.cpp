@@ -15,7 +15,10 @@ namespace smclab::tune {
 
 void GaOptions::Validate() const {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
-  if (population < 4) bad("--population " + std::to_string(population) + ": must be >= 4");
+  if (population < 4 || population > kMaxPopulation) {
+    bad("--population " + std::to_string(population) + ": must be in [4, " +
+        std::to_string(kMaxPopulation) + "] (a population is held in memory whole)");
+  }
   if (generations < 1) bad("--generations " + std::to_string(generations) + ": must be >= 1");
   if (stall < 0) bad("--stall " + std::to_string(stall) + ": must be >= 0");
   if (tournament_size < 2 || tournament_size > population) {

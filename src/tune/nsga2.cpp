@@ -22,8 +22,9 @@ constexpr std::uint64_t kInit = 5, kSelect = 6, kCross = 7, kMutate = 8;
 
 void Nsga2Options::Validate() const {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
-  if (population < 4 || population % 2 != 0) {
-    bad("--population " + std::to_string(population) + ": must be even and >= 4 for nsga2");
+  if (population < 4 || population % 2 != 0 || population > kMaxPopulation) {
+    bad("--population " + std::to_string(population) + ": must be even and in [4, " +
+        std::to_string(kMaxPopulation) + "] for nsga2");
   }
   if (generations < 1) bad("--generations " + std::to_string(generations) + ": must be >= 1");
   if (!(crossover_prob >= 0.0 && crossover_prob <= 1.0)) bad("crossover probability in [0, 1]");

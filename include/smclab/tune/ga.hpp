@@ -14,6 +14,10 @@ namespace smclab::tune {
 /// Settings of the real-coded genetic algorithm (paper §3.3 and its Algorithm; the paper states
 /// none of them, erratum E5). Genes live in the unit cube [0, 1]^d; the caller maps them to
 /// parameters (linear or log scale).
+/// The largest --population the GA and NSGA-II take: a generation and its evaluations are held
+/// in memory whole, and a typo (1e8) would allocate tens of GB after minutes of work.
+inline constexpr int kMaxPopulation = 100000;
+
 struct GaOptions {
   enum class Selection { kThreshold, kTournament };
   enum class Crossover { kBlend, kSbx };
