@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "smclab/core/error.hpp"
+#include "smclab/core/json_text.hpp"
 #include "smclab/core/random.hpp"
 
 namespace smclab::exp {
@@ -13,7 +14,7 @@ namespace {
 /// Over the compact dump, which a parse and a dump reproduce exactly (shortest round-trip
 /// doubles, integers as integers, keys in file order).
 std::string Checksum(const nlohmann::ordered_json& body, const std::string& fingerprint) {
-  const std::string text = fingerprint + "\n" + body.dump();
+  const std::string text = fingerprint + "\n" + core::JsonText(body);
   std::uint64_t h = 0x9E3779B97F4A7C15ULL;
   for (unsigned char c : text) h = core::Mix64(h ^ c);
   char buf[20];
@@ -26,7 +27,7 @@ std::string Checksum(const nlohmann::ordered_json& body, const std::string& fing
 std::string SealedJson(nlohmann::ordered_json body, const std::string& fingerprint) {
   const std::string sum = Checksum(body, fingerprint);
   body["checksum"] = sum;
-  return body.dump(1) + "\n";
+  return core::JsonText(body, 1) + "\n";
 }
 
 void CheckSeal(const nlohmann::ordered_json& parsed, const std::string& fingerprint,

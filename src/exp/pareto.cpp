@@ -12,6 +12,7 @@
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
+#include "smclab/core/json_text.hpp"
 #include "smclab/exp/checkpoint_seal.hpp"
 #include "smclab/exp/plot_script.hpp"
 #include "smclab/tune/cluster.hpp"
@@ -374,7 +375,7 @@ ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptio
   h["evaluations"] = o.result.evaluations_count;
   h["knee"] = o.knee;
   h["complete"] = !o.interrupted;
-  files.emplace_back(o.history_path, h.dump(2) + "\n");
+  files.emplace_back(o.history_path, core::JsonText(h, 2) + "\n");
   core::WriteFilesAtomic(files);
   if (opt.plots) RunPlotScript("plot_pareto.py", o.csv_path);
   o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

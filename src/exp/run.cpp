@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "smclab/control/presets.hpp"
+#include "smclab/core/json_text.hpp"
 #include "smclab/core/switching.hpp"
 
 namespace smclab::exp {
@@ -99,7 +100,7 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
     cfg[k] = {{"value", v}, {"origin", config.Origin(k)}};
   }
   j["config"] = cfg;
-  return j.dump(2) + "\n";
+  return core::JsonText(j, 2) + "\n";
 }
 
 }  // namespace smclab::exp

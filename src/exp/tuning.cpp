@@ -14,6 +14,7 @@
 #include "smclab/control/presets.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
+#include "smclab/core/json_text.hpp"
 #include "smclab/core/random.hpp"
 #include "smclab/exp/checkpoint_seal.hpp"
 #include "smclab/exp/run.hpp"
@@ -439,7 +440,7 @@ std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
              ga.poly_eta,
              ga.elitism,
              ga.seed};
-  const std::string text = j.dump();
+  const std::string text = core::JsonText(j);
   std::uint64_t h = 0x243F6A8885A308D3ULL;
   for (unsigned char c : text) h = core::Mix64(h ^ c);
   char buf[20];
@@ -596,7 +597,7 @@ std::string HistoryJson(const tune::GaState& s, const std::string& extra_json) {
   nlohmann::ordered_json j;
   j["generations"] = GenerationsJson(s);
   j["result"] = nlohmann::ordered_json::parse(extra_json);
-  return j.dump(2) + "\n";
+  return core::JsonText(j, 2) + "\n";
 }
 
 }  // namespace smclab::exp
@@ -686,7 +687,7 @@ void WriteTuneOutputs(const TuningProblem& problem, const TuneRunOptions& opt, c
   }
   comments.push_back("use: smclab simulate --controller " + spec.preset + " --config " + opt.out);
   core::WriteFilesAtomic({{opt.out, GainsIni(problem, o.refine.x, comments)},
-                          {o.history_path, HistoryJson(o.state, res.dump())}});
+                          {o.history_path, HistoryJson(o.state, core::JsonText(res))}});
 }
 
 }  // namespace
