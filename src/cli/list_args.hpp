@@ -21,7 +21,19 @@ inline bool ParseOptions(const std::string& command, int argc, char** argv,
                          boost::program_options::variables_map* vm) {
   namespace po = boost::program_options;
   try {
-    po::store(po::command_line_parser(argc, argv).options(opts).run(), *vm);
+    // No positional arguments: a stray word (a typo, a value without its option) is bad input,
+    // not silently ignored. It is collected under a hidden name to be named in the message.
+    po::options_description all;
+    all.add(opts).add_options()("smclab-stray-argument", po::value<std::vector<std::string>>());
+    po::positional_options_description stray;
+    stray.add("smclab-stray-argument", -1);
+    po::store(po::command_line_parser(argc, argv).options(all).positional(stray).run(), *vm);
+    if (vm->count("smclab-stray-argument")) {
+      std::cerr << "smclab " << command << ": error: unexpected argument '"
+                << (*vm)["smclab-stray-argument"].as<std::vector<std::string>>().front()
+                << "' (options start with --; smclab " << command << " --help)\n";
+      return false;
+    }
     po::notify(*vm);
   } catch (const po::error& e) {
     std::cerr << "smclab " << command << ": error: " << e.what() << " (smclab " << command

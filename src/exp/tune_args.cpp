@@ -135,7 +135,18 @@ TuneArgs ParseTuneArgs(const std::vector<std::string>& argv) {
   Binding b;
   po::variables_map vm;
   try {
-    po::store(po::command_line_parser(argv).options(b.opts).run(), vm);
+    // A stray word is bad input, named in the message (collected under a hidden name).
+    po::options_description all;
+    all.add(b.opts).add_options()("smclab-stray-argument", po::value<std::vector<std::string>>());
+    po::positional_options_description stray;
+    stray.add("smclab-stray-argument", -1);
+    po::store(po::command_line_parser(argv).options(all).positional(stray).run(), vm);
+    if (vm.count("smclab-stray-argument")) {
+      throw std::invalid_argument(
+          "unexpected argument '" +
+          vm["smclab-stray-argument"].as<std::vector<std::string>>().front() +
+          "' (options start with --; smclab tune --help)");
+    }
     po::notify(vm);
   } catch (const po::error& e) {
     throw std::invalid_argument(std::string(e.what()) + " (smclab tune --help)");
