@@ -1,11 +1,15 @@
 #include "smclab/exp/reproduce.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "smclab/control/presets.hpp"
@@ -13,6 +17,7 @@
 #include "smclab/core/csv.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
+#include "smclab/exp/pareto.hpp"
 #include "smclab/exp/plot_script.hpp"
 #include "smclab/exp/run.hpp"
 #include "smclab/exp/tune_args.hpp"
@@ -67,8 +72,9 @@ struct RowResult {
   bool has_metrics{false};
   metrics::Metrics m;
   double reach{kNaN};  // max over links of the reach time
-  // Robustness over the seeds: per metric, mean and sample standard deviation.
+  // Robustness over the seeds: per metric, mean and sample standard deviation, and the largest.
   std::map<std::string, std::pair<double, double>> robust;
+  std::map<std::string, double> robust_max;
   int robust_failures{0};
 };
 
@@ -126,7 +132,9 @@ std::vector<std::pair<std::string, double>> RobustnessMetrics(const metrics::Met
           {"peak1", m.joint[0].peak_tau},
           {"peak2", m.joint[1].peak_tau},
           {"settle1", m.joint[0].settling_time},
-          {"settle2", m.joint[1].settling_time}};
+          {"settle2", m.joint[1].settling_time},
+          {"win1", m.joint[0].rms_window},
+          {"win2", m.joint[1].rms_window}};
 }
 
 std::string PlusMinus(const RowResult& r, const std::string& k, const char* fmt) {
@@ -199,16 +207,28 @@ std::vector<RowSpec> LoadRows(const std::string& rows_csv, const std::string& pa
 namespace {
 
 /// The study as planned: the rows, and where each row's gains come from (the committed file,
-/// or the retuned one under out/gains; empty for the preset's hand gains).
+/// or the retuned one under out/gains; empty for the preset's hand gains), and the scenario
+/// files every row takes after its gains (the practical part's data/scenarios/practical.ini).
 struct Plan {
   std::vector<RowSpec> rows;
   std::vector<std::string> gains_path;
+  std::vector<std::string> scenario_files;
 };
 
-Plan PlanRows(const ReproduceOptions& opt) {
+/// Where a retune writes a committed gains file: data/gains/X → out/gains/X.
+std::string RetunedPath(const ReproduceOptions& opt, const std::string& committed_relative) {
+  const std::string prefix = "data/gains/";
+  const std::string rel = committed_relative.rfind(prefix, 0) == 0
+                              ? committed_relative.substr(prefix.size())
+                              : fs::path(committed_relative).filename().string();
+  return opt.out + "/gains/" + rel;
+}
+
+Plan PlanRows(const ReproduceOptions& opt, const std::string& rows_csv = "data/reproduce_rows.csv",
+              const std::string& paper_csv = "data/paper_table3.csv") {
   Plan plan;
-  plan.rows = LoadRows(plant::ResolveDataPath("data/reproduce_rows.csv"),
-                       plant::ResolveDataPath("data/paper_table3.csv"));
+  plan.rows = LoadRows(plant::ResolveDataPath(rows_csv),
+                       paper_csv.empty() ? "" : plant::ResolveDataPath(paper_csv));
   plan.gains_path.resize(plan.rows.size());
   for (std::size_t i = 0; i < plan.rows.size(); ++i) {
     const RowSpec& row = plan.rows[i];
@@ -218,17 +238,18 @@ Plan PlanRows(const ReproduceOptions& opt) {
       throw core::InputError("gains file '" + row.gains + "' for row " + row.name +
                              " is missing (run smclab reproduce --retune, or smclab tune)");
     }
-    plan.gains_path[i] =
-        opt.retune ? opt.out + "/gains/" + fs::path(row.gains).filename().string() : committed;
+    plan.gains_path[i] = opt.retune ? RetunedPath(opt, row.gains) : committed;
   }
   return plan;
 }
 
-/// Row i's configuration: its preset, its gains file, its settings, the command line's, `extra`.
+/// Row i's configuration: its preset, its gains file, the plan's scenario files, its settings,
+/// the command line's, `extra`.
 core::Config RowConfig(const Plan& plan, std::size_t i, const ReproduceOptions& opt,
                        const std::vector<std::string>& extra, bool with_gains = true) {
   std::vector<std::string> files;
   if (with_gains && !plan.gains_path[i].empty()) files.push_back(plan.gains_path[i]);
+  files.insert(files.end(), plan.scenario_files.begin(), plan.scenario_files.end());
   std::vector<std::string> sets = plan.rows[i].sets;
   sets.insert(sets.end(), opt.sets.begin(), opt.sets.end());
   sets.insert(sets.end(), extra.begin(), extra.end());
@@ -238,12 +259,15 @@ core::Config RowConfig(const Plan& plan, std::size_t i, const ReproduceOptions& 
 /// Reruns, in-process, the tuning each gains file records ("command: smclab tune ..."), with
 /// its output moved to the plan's path and this run's threads (the result does not depend on
 /// them). Returns the wall time.
-double RetuneRows(const Plan& plan, const ReproduceOptions& opt) {
+double RetuneRows(const Plan& plan, const ReproduceOptions& opt,
+                  std::vector<std::string>* retuned) {
   const auto t0 = std::chrono::steady_clock::now();
-  // One tuning per gains file: rows that share one (NNBTSMCWGA and its Filippov twin) share it.
+  // One tuning per gains file: rows that share one (NNBTSMCWGA and its Filippov twin, the
+  // practical part's paper-gains rows) share it.
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < plan.rows.size(); ++i) {
-    bool seen = plan.rows[i].gains.empty();
+    bool seen = plan.rows[i].gains.empty() ||
+                std::find(retuned->begin(), retuned->end(), plan.gains_path[i]) != retuned->end();
     for (std::size_t k : todo) seen = seen || plan.gains_path[k] == plan.gains_path[i];
     if (!seen) todo.push_back(i);
   }
@@ -268,6 +292,7 @@ double RetuneRows(const Plan& plan, const ReproduceOptions& opt) {
     TuneArgs parsed = ParseTuneArgs(args);
     parsed.run.out = plan.gains_path[i];
     parsed.run.ga.threads = opt.threads;
+    parsed.run.stop = opt.stop;
     parsed.run.command_line = "smclab tune";
     for (std::size_t k = 0; k < args.size(); ++k) {
       const bool out_value = k > 0 && (args[k - 1] == "--out" || args[k - 1] == "-o");
@@ -278,9 +303,29 @@ double RetuneRows(const Plan& plan, const ReproduceOptions& opt) {
                     row.name + ": " + parsed.run.command_line});
     }
     const TuningProblem problem(parsed.spec);
-    const TuneOutcome o = RunTuning(problem, parsed.run);
-    if (o.interrupted)
-      throw std::runtime_error("retuning for row " + row.name + " was interrupted");
+    core::PrepareOutputDir(fs::path(plan.gains_path[i]).parent_path().string());
+    bool interrupted = false;
+    if (parsed.algorithm == TuneAlgorithm::kNsga2) {
+      ParetoRunOptions po;
+      po.nsga2 = parsed.nsga2;
+      po.nsga2.threads = opt.threads;
+      po.out = plan.gains_path[i];
+      po.plots = opt.plots && parsed.plots;
+      po.command_line = parsed.run.command_line;
+      po.stop = opt.stop;
+      const ParetoOutcome o = RunParetoTuning(problem, po);
+      interrupted = o.interrupted;
+      if (o.result.front.empty()) {
+        throw std::runtime_error("retuning for row " + row.name + " found no feasible gains");
+      }
+    } else {
+      interrupted = RunTuning(problem, parsed.run).interrupted;
+    }
+    if (interrupted) {
+      throw core::Interrupted("stopped while retuning row " + row.name + " (its checkpoint is " +
+                              "beside " + plan.gains_path[i] + "); no table or report written");
+    }
+    retuned->push_back(plan.gains_path[i]);
     ++done;
   }
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -295,31 +340,45 @@ std::vector<RowResult> RunRows(const Plan& plan, const ReproduceOptions& opt) {
   const double total = static_cast<double>(n) * (1 + S);
   std::atomic<long> done{0};
   auto tick = [&](const std::string& what) {
-    if (opt.progress) opt.progress({"run", static_cast<double>(++done), total, what});
+    const long finished = ++done;
+    if (opt.progress) opt.progress({"run", static_cast<double>(finished), total, what});
   };
-  tune::ParallelFor(static_cast<int>(n), opt.threads, [&](int i) {
-    const RunResult r = Execute(BuildRun(RowConfig(plan, i, opt, {})));
-    res[i].traj = r.sim.trajectory;
-    res[i].summary = r.sim.summary;
-    res[i].has_metrics = r.has_metrics;
-    res[i].m = r.metrics;
-    res[i].reach = ReachTime(r.sim.trajectory);
-    tick(plan.rows[i].name);
-  });
+  auto check_stop = [&](bool complete) {
+    if (!complete) {
+      throw core::Interrupted("stopped after " + std::to_string(done.load()) + " of " +
+                              core::FormatNumber("%.0f", total) +
+                              " simulations; no table, report or figure written");
+    }
+  };
+  check_stop(tune::ParallelFor(
+      static_cast<int>(n), opt.threads,
+      [&](int i) {
+        const RunResult r = Execute(BuildRun(RowConfig(plan, i, opt, {})));
+        res[i].traj = r.sim.trajectory;
+        res[i].summary = r.sim.summary;
+        res[i].has_metrics = r.has_metrics;
+        res[i].m = r.metrics;
+        res[i].reach = ReachTime(r.sim.trajectory);
+        tick(plan.rows[i].name);
+      },
+      opt.stop));
   std::vector<std::vector<std::pair<std::string, double>>> flat(n * S);
   std::vector<char> failed(n * S, 0);
-  tune::ParallelFor(static_cast<int>(n) * S, opt.threads, [&](int k) {
-    const std::size_t i = k / S;
-    const std::uint64_t seed = opt.first_seed + static_cast<std::uint64_t>(k % S);
-    const RunResult r =
-        Execute(BuildRun(RowConfig(plan, i, opt, {"noise.seed=" + std::to_string(seed)})));
-    tick(plan.rows[i].name + " seed " + std::to_string(seed));
-    if (!r.sim.summary.ok || !r.has_metrics) {
-      failed[k] = 1;
-      return;
-    }
-    flat[k] = RobustnessMetrics(r.metrics);
-  });
+  check_stop(tune::ParallelFor(
+      static_cast<int>(n) * S, opt.threads,
+      [&](int k) {
+        const std::size_t i = k / S;
+        const std::uint64_t seed = opt.first_seed + static_cast<std::uint64_t>(k % S);
+        const RunResult r =
+            Execute(BuildRun(RowConfig(plan, i, opt, {"noise.seed=" + std::to_string(seed)})));
+        tick(plan.rows[i].name + " seed " + std::to_string(seed));
+        if (!r.sim.summary.ok || !r.has_metrics) {
+          failed[k] = 1;
+          return;
+        }
+        flat[k] = RobustnessMetrics(r.metrics);
+      },
+      opt.stop));
   for (std::size_t i = 0; i < n; ++i) {
     std::map<std::string, std::vector<double>> vals;
     for (int s = 0; s < S; ++s) {
@@ -335,6 +394,7 @@ std::vector<RowResult> RunRows(const Plan& plan, const ReproduceOptions& opt) {
       mean /= v.size();
       for (double x : v) var += (x - mean) * (x - mean);
       res[i].robust[name] = {mean, v.size() > 1 ? std::sqrt(var / (v.size() - 1)) : 0.0};
+      res[i].robust_max[name] = *std::max_element(v.begin(), v.end());
     }
   }
   return res;
@@ -572,10 +632,13 @@ std::string ReportRun(const Plan& plan, const Results& r, const ReproduceOptions
       {"fig9_nnbtsmcwga_torques", "Fig. 9 — NNBTSMCWGA's torques (exact sign)"},
       {"fig10_rms_vs_chattering",
        "Fig. 10 (not in the paper) — RMS against chattering, every row"}};
-  for (const auto& [f, cap] : figs) {
-    rep += "![" + cap + "](" + f + ".png)\n\n*" + cap + "* (" + f + ".pdf)\n\n";
+  if (opt.plots) {
+    for (const auto& [f, cap] : figs) {
+      rep += "![" + cap + "](" + f + ".png)\n\n*" + cap + "* (" + f + ".pdf)\n\n";
+    }
+  } else {
+    rep += "(figures not drawn: --no-plots)\n\n";
   }
-  if (!opt.plots) rep += "(figures not drawn: --no-plots)\n\n";
 
   return rep;
 }
@@ -809,6 +872,364 @@ std::string ReportDifferences(const Results& r, int S, double T) {
   return rep;
 }
 
+// ---- The practical part: the paper's rows on a digital controller driving limited motors ----
+
+constexpr const char* kPracticalScenario = "data/scenarios/practical.ini";
+/// The weighted-sum (RMS-only) GA's results the fronts are compared with: one tuning per preset
+/// over the same scenarios, its last population in <preset>.checkpoint.json.
+constexpr const char* kPracticalGaDir = "data/pareto/practical/ga";
+/// "Tracks in the practical scenario": RMS over the window (t >= 2 s) at most this per link...
+constexpr double kPracticalWindowRms = 0.01;
+/// ...and the whole-run RMS₁ + RMS₂ within this factor of the same gains' continuous-time value.
+constexpr double kPracticalRatio = 1.25;
+
+struct Practical {
+  Plan plan;        ///< The rows with the practical scenario file.
+  Plan continuous;  ///< The same rows and gains without it.
+  std::vector<RowResult> res, cont;
+};
+
+Practical PlanPractical(const ReproduceOptions& opt) {
+  Practical p;
+  p.plan = PlanRows(opt, "data/reproduce_practical_rows.csv", "");
+  p.continuous = p.plan;
+  p.plan.scenario_files = {plant::ResolveDataPath(kPracticalScenario)};
+  return p;
+}
+
+/// Whole-run RMS₁+RMS₂ in the practical scenario over the continuous-time one.
+double PracticalRatio(const Practical& p, std::size_t i) {
+  const auto& a = p.res[i].m;
+  const auto& b = p.cont[i].m;
+  return (a.joint[0].rms + a.joint[1].rms) / (b.joint[0].rms + b.joint[1].rms);
+}
+
+bool PracticalTracks(const Practical& p, std::size_t i) {
+  const RowResult& r = p.res[i];
+  return r.has_metrics && p.cont[i].has_metrics && r.summary.ok &&
+         r.m.joint[0].rms_window <= kPracticalWindowRms &&
+         r.m.joint[1].rms_window <= kPracticalWindowRms && PracticalRatio(p, i) <= kPracticalRatio;
+}
+
+std::string PracticalCsv(const Practical& p, int S) {
+  auto num10 = [](double x) {
+    return std::isnan(x) ? std::string() : core::FormatOrDash("%.10g", x);
+  };
+  std::string csv =
+      "row,gains,rms1,rms2,rms_window1,rms_window2,continuous_rms1,continuous_rms2,ratio,tv1,tv2,"
+      "peak_tau1,peak_tau2,reach,status,tracks,seeds,seed_failures,worst_rms_window1,"
+      "worst_rms_window2\n";
+  for (std::size_t i = 0; i < p.plan.rows.size(); ++i) {
+    const RowSpec& row = p.plan.rows[i];
+    const RowResult& r = p.res[i];
+    const auto& m = r.m;
+    auto worst = [&](const char* k) {
+      const auto it = r.robust_max.find(k);
+      return it == r.robust_max.end() ? kNaN : it->second;
+    };
+    csv += row.name + "," + (row.gains.empty() ? "hand" : row.gains) + "," + num10(m.joint[0].rms) +
+           "," + num10(m.joint[1].rms) + "," + num10(m.joint[0].rms_window) + "," +
+           num10(m.joint[1].rms_window) + "," + num10(p.cont[i].m.joint[0].rms) + "," +
+           num10(p.cont[i].m.joint[1].rms) + "," + num10(PracticalRatio(p, i)) + "," +
+           num10(m.joint[0].tv_per_s) + "," + num10(m.joint[1].tv_per_s) + "," +
+           num10(m.joint[0].peak_tau) + "," + num10(m.joint[1].peak_tau) + "," + num10(r.reach) +
+           "," + sim::ToString(r.summary.status) + "," + (PracticalTracks(p, i) ? "1" : "0") + "," +
+           std::to_string(S) + "," + std::to_string(r.robust_failures) + "," +
+           num10(worst("win1")) + "," + num10(worst("win2")) + "\n";
+  }
+  return csv;
+}
+
+/// One front (or the GA's results) of one surface in the objectives of its tuning.
+struct FrontPoint {
+  std::string row, source;  ///< source: "nsga2" (a front member) or "ga" (mapped GA result).
+  int member{-1};
+  double rms{kNaN}, chatter{kNaN};
+  bool knee{false}, feasible{true};
+};
+struct FrontComparison {
+  std::string row, preset, gains;
+  int members{0};
+  double hv_front{kNaN}, hv_ga{kNaN};
+  int ga_points{0}, ga_feasible{0}, ga_dominated{0};
+  /// The lowest rms of each set and the chatter that comes with it (every GA point, feasible
+  /// or not: what the RMS-only GA buys its tracking with).
+  double front_rms{kNaN}, front_chatter{kNaN}, ga_rms{kNaN}, ga_chatter{kNaN};
+  std::string skipped;  ///< Why the GA comparison was not made (empty when it was).
+};
+
+/// The recorded `smclab tune` command of a gains file, parsed.
+std::optional<TuneArgs> RecordedTuneArgs(const std::string& gains_path) {
+  for (const auto& c : Comments(gains_path)) {
+    if (c.rfind("command: smclab tune ", 0) != 0) continue;
+    std::vector<std::string> args;
+    for (const std::string& a : SplitOn(c.substr(std::string("command: smclab tune ").size()), ' '))
+      if (!a.empty()) args.push_back(a);
+    return ParseTuneArgs(args);
+  }
+  return std::nullopt;
+}
+
+/// The fronts of the practical rows whose gains are an NSGA-II knee, and, for each, the
+/// weighted-sum GA's last population (plus its refined best) mapped into the front's objectives
+/// on the front's training scenarios, compared by hypervolume against the front's reference
+/// point. GA points that fail a run or a constraint of the front count for nothing, as
+/// infeasible members do in the front's own hypervolume.
+std::vector<FrontComparison> CompareFronts(const Practical& p, const ReproduceOptions& opt,
+                                           std::vector<FrontPoint>* points) {
+  std::vector<FrontComparison> out;
+  for (std::size_t i = 0; i < p.plan.rows.size(); ++i) {
+    const RowSpec& row = p.plan.rows[i];
+    const std::string& gains = p.plan.gains_path[i];
+    if (gains.empty()) continue;
+    const fs::path stem = fs::path(gains).replace_extension();
+    const std::string csv_path = stem.string() + ".pareto.csv";
+    const std::string hist_path = stem.string() + ".history.json";
+    if (!fs::exists(csv_path) || !fs::exists(hist_path)) continue;  // not a front's knee
+    FrontComparison fc;
+    fc.row = row.name;
+    fc.preset = row.preset;
+    fc.gains = row.gains;
+    // The front as written: objectives by name, the knee flag.
+    std::string header;
+    {
+      std::ifstream in(csv_path);
+      std::getline(in, header);
+    }
+    const core::NumericTable t = core::ReadNumericCsv(csv_path, SplitOn(header, ','));
+    auto col = [&](const std::string& name) {
+      const auto it = std::find(t.header.begin(), t.header.end(), name);
+      if (it == t.header.end()) {
+        throw core::InputError("front '" + csv_path + "': no column '" + name + "'");
+      }
+      return static_cast<std::size_t>(it - t.header.begin());
+    };
+    const std::size_t c_rms = col("rms"), c_ch = col("chatter"), c_knee = col("knee");
+    const nlohmann::json h = nlohmann::json::parse(ReadWholeFile(hist_path));
+    const std::vector<std::string> names = h.at("objectives").get<std::vector<std::string>>();
+    const std::vector<double> reference = h.at("reference").get<std::vector<double>>();
+    if (names != std::vector<std::string>{"rms", "chatter"}) {
+      throw core::InputError("front '" + csv_path +
+                             "': the practical part compares fronts of "
+                             "objectives rms,chatter");
+    }
+    std::vector<std::vector<double>> front;
+    std::vector<tune::MultiEvaluation> front_e;
+    for (std::size_t k = 0; k < t.rows.size(); ++k) {
+      const auto& r = t.rows[k];
+      front.push_back({r[c_rms], r[c_ch]});
+      front_e.push_back({{r[c_rms], r[c_ch]}, 0.0});
+      points->push_back(
+          {row.name, "nsga2", static_cast<int>(k), r[c_rms], r[c_ch], r[c_knee] == 1.0, true});
+    }
+    fc.members = static_cast<int>(front.size());
+    for (const auto& q : front) {
+      if (!(q[0] >= fc.front_rms)) {
+        fc.front_rms = q[0];
+        fc.front_chatter = q[1];
+      }
+    }
+    fc.hv_front = tune::Hypervolume(front, reference);
+    // The GA's results, scored like the front's candidates.
+    const std::string ga_ini =
+        plant::ResolveDataPath(std::string(kPracticalGaDir) + "/" + row.preset + ".ini");
+    const std::string ga_ckpt = fs::path(ga_ini).replace_extension(".checkpoint.json").string();
+    const std::optional<TuneArgs> front_args = RecordedTuneArgs(gains);
+    if (!opt.sets.empty()) {
+      fc.skipped = "--set changes the scenarios the front was scored on";
+    } else if (!fs::exists(ga_ini) || !fs::exists(ga_ckpt)) {
+      fc.skipped = "no GA tuning in " + std::string(kPracticalGaDir);
+    } else if (!front_args) {
+      fc.skipped = "the front's gains file records no command";
+    }
+    if (!fc.skipped.empty()) {
+      out.push_back(fc);
+      continue;
+    }
+    const TuningProblem problem(front_args->spec);
+    const std::vector<control::Gene>& genes = problem.genes();
+    std::vector<std::vector<double>> us;
+    const nlohmann::json cp = nlohmann::json::parse(ReadWholeFile(ga_ckpt));
+    for (const auto& x : cp.at("population")) us.push_back(x.get<std::vector<double>>());
+    {  // the refined best, from the GA's gains file
+      const control::ControllerSpec spec =
+          control::ControllerSpecFromConfig(ResolveConfig(row.preset, {ga_ini}, {}));
+      std::vector<double> u;
+      for (const control::Gene& g : genes) u.push_back(g.Encode(g.Read(spec)));
+      us.push_back(u);
+    }
+    for (const auto& u : us) {
+      bool inside = u.size() == genes.size();
+      for (double x : u) inside = inside && x >= 0.0 && x <= 1.0;
+      if (!inside) {
+        throw core::InputError("GA checkpoint '" + ga_ckpt + "': a member is not " +
+                               std::to_string(genes.size()) + " genes in [0, 1]");
+      }
+    }
+    std::vector<tune::MultiEvaluation> ge(us.size());
+    if (!tune::ParallelFor(
+            static_cast<int>(us.size()), opt.threads,
+            [&](int k) { ge[k] = problem.EvaluateObjectives(us[k]); }, opt.stop)) {
+      throw core::Interrupted("stopped while scoring the GA against the front of " + row.name +
+                              "; no table, report or figure written");
+    }
+    std::vector<std::vector<double>> feasible;
+    for (std::size_t k = 0; k < ge.size(); ++k) {
+      const bool ok = ge[k].violation <= 0.0;
+      points->push_back({row.name, "ga", static_cast<int>(k), ge[k].objectives[0],
+                         ge[k].objectives[1], k + 1 == ge.size(), ok});
+      if (ok) feasible.push_back(ge[k].objectives);
+      if (!(ge[k].objectives[0] >= fc.ga_rms)) {
+        fc.ga_rms = ge[k].objectives[0];
+        fc.ga_chatter = ge[k].objectives[1];
+      }
+      // Of the feasible GA points, those a front member Pareto-dominates (an infeasible one is
+      // dominated by every feasible point by definition: not counted, it says nothing).
+      bool dominated = false;
+      for (const auto& f : front_e) dominated = dominated || (ok && tune::Dominates(f, ge[k]));
+      fc.ga_dominated += dominated ? 1 : 0;
+    }
+    fc.ga_points = static_cast<int>(ge.size());
+    fc.ga_feasible = static_cast<int>(feasible.size());
+    fc.hv_ga = tune::Hypervolume(feasible, reference);
+    out.push_back(fc);
+  }
+  return out;
+}
+
+std::string FrontsCsv(const std::vector<FrontPoint>& points) {
+  std::string csv = "row,source,member,rms,chatter,knee,feasible\n";
+  for (const FrontPoint& q : points) {
+    csv += q.row + "," + q.source + "," + std::to_string(q.member) + "," +
+           core::FormatOrDash("%.10g", q.rms) + "," + core::FormatOrDash("%.10g", q.chatter) + "," +
+           (q.knee ? "1" : "0") + "," + (q.feasible ? "1" : "0") + "\n";
+  }
+  return csv;
+}
+
+std::string ComparisonCsv(const std::vector<FrontComparison>& fronts) {
+  std::string csv =
+      "row,gains,members,hv_front,front_rms,front_chatter,ga_points,ga_feasible,ga_dominated,"
+      "hv_ga,ga_rms,ga_chatter,skipped\n";
+  auto num = [](double x) {
+    return std::isnan(x) ? std::string() : core::FormatOrDash("%.10g", x);
+  };
+  for (const FrontComparison& f : fronts) {
+    csv += f.row + "," + f.gains + "," + std::to_string(f.members) + "," + num(f.hv_front) + "," +
+           num(f.front_rms) + "," + num(f.front_chatter) + "," + std::to_string(f.ga_points) + "," +
+           std::to_string(f.ga_feasible) + "," + std::to_string(f.ga_dominated) + "," +
+           num(f.hv_ga) + "," + num(f.ga_rms) + "," + num(f.ga_chatter) + "," + f.skipped + "\n";
+  }
+  return csv;
+}
+
+/// The report's practical section: the table, the fronts against the GA, the claims again.
+std::string ReportPractical(const Practical& p, const std::vector<FrontComparison>& fronts,
+                            const ReproduceOptions& opt) {
+  const int S = opt.seeds;
+  const Results r{p.plan.rows, p.res};
+  const double w0 = p.res[0].has_metrics ? p.res[0].m.window_start : 0.0;
+  std::string rep =
+      "## Practical part: the rows on a digital controller driving limited motors\n\n";
+  rep += "The same rows in the practical scenario (`" + std::string(kPracticalScenario) +
+         "`: a 1 kHz sampled controller with zero-order hold, actuator limits of 150 and 65 N·m — "
+         "twice each joint's largest static gravity load — and the RBF weights frozen while a "
+         "joint saturates), noise seed 1; *continuous* is the same gains in the paper scenario. "
+         "The paper has no such experiment. The *WGA rows' gains were tuned for these conditions "
+         "(`data/gains/practical/`, each file records its command): NSGA-II — a genetic algorithm, "
+         "not the paper's weighted one — over the paper and the practical scenario, two noise "
+         "seeds each, worst case, RMS against chattering, constrained to RMS₁+RMS₂ <= 0.15, window "
+         "RMS <= 0.009 per link and a spread <= 1.2 between scenarios; the gains are the front's "
+         "knee. The *-paper-gains rows are the paper-scenario GA gains of data/gains/ moved here. "
+         "**Tracks** = RMS over t >= " +
+         core::FormatOrDash("%g", w0) + " s <= " + core::FormatOrDash("%g", kPracticalWindowRms) +
+         " rad on each link and whole-run RMS₁+RMS₂ within " +
+         core::FormatOrDash("%g", kPracticalRatio) + "× the continuous value.\n\n";
+  rep += "| row | RMS 1 | RMS 2 | RMS 1, t >= " + core::FormatOrDash("%g", w0) +
+         " s | RMS 2, t >= " + core::FormatOrDash("%g", w0) +
+         " s | continuous RMS 1+2 | ratio | TV(τ1)/s | TV(τ2)/s | peak τ1 | peak τ2 | worst of " +
+         std::to_string(S) + " seeds, t >= " + core::FormatOrDash("%g", w0) + " s | tracks |\n";
+  rep += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < p.plan.rows.size(); ++i) {
+    const auto& m = p.res[i].m;
+    const auto& c = p.cont[i].m;
+    const RowResult& res = p.res[i];
+    double worst = kNaN;
+    if (res.robust_max.count("win1") && res.robust_max.count("win2")) {
+      worst = std::max(res.robust_max.at("win1"), res.robust_max.at("win2"));
+    }
+    const bool failed = !res.summary.ok || !res.has_metrics;
+    rep += "| " + p.plan.rows[i].name + " | " + core::FormatOrDash("%.4g", m.joint[0].rms) + " | " +
+           core::FormatOrDash("%.4g", m.joint[1].rms) + " | " +
+           core::FormatOrDash("%.3g", m.joint[0].rms_window) + " | " +
+           core::FormatOrDash("%.3g", m.joint[1].rms_window) + " | " +
+           core::FormatOrDash("%.4g", c.joint[0].rms + c.joint[1].rms) + " | " +
+           core::FormatOrDash("%.2f", PracticalRatio(p, i)) + " | " +
+           core::FormatOrDash("%.3g", m.joint[0].tv_per_s) + " | " +
+           core::FormatOrDash("%.3g", m.joint[1].tv_per_s) + " | " +
+           core::FormatOrDash("%.3g", m.joint[0].peak_tau) + " | " +
+           core::FormatOrDash("%.3g", m.joint[1].peak_tau) + " | " +
+           core::FormatOrDash("%.3g", worst) +
+           (res.robust_failures ? " (" + std::to_string(res.robust_failures) + " failed)" : "") +
+           " | " +
+           (failed ? std::string("no (") + sim::ToString(res.summary.status) + ")"
+                   : (PracticalTracks(p, i) ? "yes" : "no")) +
+           " |\n";
+  }
+  rep += "\nAll rows in practical.csv; RMS in rad, TV in N·m/s, torques in N·m.\n\n";
+
+  rep += "### Fronts of the three surfaces, and the weighted-sum GA\n\n";
+  if (opt.plots) {
+    rep +=
+        "![Fig. 11 — RMS against chattering: the NSGA-II fronts of the three surfaces and the "
+        "GA's results in the same objectives](fig11_practical_fronts.png)\n\n";
+  }
+  rep +=
+      "Each surface's front (training objectives: worst over the four tuning scenarios) against "
+      "the RMS-only GA tuned over the same scenarios (`" +
+      std::string(kPracticalGaDir) +
+      "/`): its last population and its refined best, scored in the front's objectives and "
+      "constraints. Hypervolume against the front's reference point (1.1 × the worst feasible "
+      "value of each objective in the front's first generation that had a feasible member); GA "
+      "points that fail a constraint add nothing, as infeasible candidates do in the front's. "
+      "*Lowest RMS* is each set's smallest worst-case RMS₁+RMS₂ with the chattering (TV/s) it "
+      "comes with, feasible or not.\n\n";
+  rep +=
+      "| row | front members | front hypervolume | front: lowest RMS (TV/s) | GA points | "
+      "feasible | feasible and dominated by the front | GA hypervolume | GA: lowest RMS (TV/s) "
+      "|\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
+  auto lowest = [](double rms, double tv) {
+    return core::FormatOrDash("%.4g", rms) + " (" + core::FormatOrDash("%.3g", tv) + ")";
+  };
+  for (const FrontComparison& f : fronts) {
+    rep += "| " + f.row + " | " + std::to_string(f.members) + " | " +
+           core::FormatOrDash("%.4g", f.hv_front) + " | " + lowest(f.front_rms, f.front_chatter) +
+           " | " +
+           (f.skipped.empty()
+                ? std::to_string(f.ga_points) + " | " + std::to_string(f.ga_feasible) + " | " +
+                      std::to_string(f.ga_dominated) + " | " + core::FormatOrDash("%.4g", f.hv_ga) +
+                      " | " + lowest(f.ga_rms, f.ga_chatter)
+                : "– | – | – | – | not compared: " + f.skipped) +
+           " |\n";
+  }
+  rep += "\n";
+
+  rep += "### The paper's claims, under these conditions\n\n";
+  const MetricLookup value = [&](const std::string& row, const std::string& metric) {
+    return r.Metric(row, metric);
+  };
+  const std::vector<Claim>& claims = PaperClaims();
+  for (std::size_t i = 0; i < claims.size(); ++i) {
+    const ClaimVerdict v = CheckClaim(claims[i], value);
+    rep += std::to_string(i + 1) + ". \"" + claims[i].quote + "\": **" +
+           core::NameOf(kClaimOutcomeNames, v.outcome) +
+           "** in the practical scenario. Checked: " + ChecksText(claims[i], v) + ".\n";
+  }
+  rep += "\n";
+  return rep;
+}
+
 }  // namespace
 
 std::string Reproduce(const ReproduceOptions& opt) {
@@ -816,19 +1237,32 @@ std::string Reproduce(const ReproduceOptions& opt) {
     throw std::invalid_argument("--seeds " + std::to_string(opt.seeds) + ": must be >= 1");
   }
   const Plan plan = PlanRows(opt);
+  Practical practical = PlanPractical(opt);
   // Validate every row's configuration before anything is written (without the gains files
   // a retune is about to write).
-  for (std::size_t i = 0; i < plan.rows.size(); ++i) {
-    BuildRun(RowConfig(plan, i, opt, {}, /*with_gains=*/!opt.retune));
+  for (const Plan* pl : {&plan, static_cast<const Plan*>(&practical.plan),
+                         static_cast<const Plan*>(&practical.continuous)}) {
+    for (std::size_t i = 0; i < pl->rows.size(); ++i) {
+      BuildRun(RowConfig(*pl, i, opt, {}, /*with_gains=*/!opt.retune));
+    }
   }
   core::PrepareOutputDir(opt.out);
+  const core::OutputLock lock = core::OutputLock::Folder(opt.out);  // one writer per folder
   core::PrepareOutputDir(opt.out + "/series");
   double retune_seconds = 0.0;
   if (opt.retune) {
     core::PrepareOutputDir(opt.out + "/gains");
-    retune_seconds = RetuneRows(plan, opt);
+    std::vector<std::string> retuned;
+    retune_seconds = RetuneRows(plan, opt, &retuned);
+    retune_seconds += RetuneRows(practical.plan, opt, &retuned);
   }
   const std::vector<RowResult> res = RunRows(plan, opt);
+  practical.res = RunRows(practical.plan, opt);
+  ReproduceOptions once = opt;  // the continuous-time counterparts: the main run only
+  once.seeds = 0;
+  practical.cont = RunRows(practical.continuous, once);
+  std::vector<FrontPoint> front_points;
+  const std::vector<FrontComparison> fronts = CompareFronts(practical, opt, &front_points);
   for (std::size_t i = 0; i < plan.rows.size(); ++i) {
     const sim::Trajectory& traj = res[i].traj;
     core::WriteStreamsAtomic({{opt.out + "/series/" + plan.rows[i].name + ".csv",
@@ -842,8 +1276,27 @@ std::string Reproduce(const ReproduceOptions& opt) {
   core::WriteFileAtomic(opt.out + "/report.md",
                         ReportRun(plan, results, opt, retune_seconds, md) +
                             ReportClaims(results, RowConfig(plan, 0, opt, {})) +
-                            ReportDifferences(results, opt.seeds, T));
-  if (opt.plots) RunPlotScript("plot_paper.py", opt.out);
+                            ReportDifferences(results, opt.seeds, T) +
+                            ReportPractical(practical, fronts, opt));
+  core::WriteFilesAtomic({{opt.out + "/practical.csv", PracticalCsv(practical, opt.seeds)},
+                          {opt.out + "/practical_fronts.csv", FrontsCsv(front_points)},
+                          {opt.out + "/practical_comparison.csv", ComparisonCsv(fronts)}});
+  if (opt.plots) {
+    RunPlotScript("plot_paper.py", opt.out);
+    RunPlotScript("plot_practical.py", opt.out);
+  } else {
+    // Figures of an earlier run in this folder would sit beside tables they were not drawn
+    // from: remove ours (by name; nothing else in the folder is touched).
+    for (const auto& e : fs::directory_iterator(opt.out)) {
+      const std::string name = e.path().filename().string();
+      const std::string ext = e.path().extension().string();
+      if (name.rfind("fig", 0) == 0 && (ext == ".png" || ext == ".pdf") &&
+          std::isdigit(static_cast<unsigned char>(name.size() > 3 ? name[3] : 'x'))) {
+        std::error_code ec;
+        fs::remove(e.path(), ec);
+      }
+    }
+  }
   return md;
 }
 

@@ -87,6 +87,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadCase{"--controller nnsmc", "'--controller' = 'nnsmc'"},
         BadCase{"--controller nnbsmc --bogus", "unrecognised option '--bogus'"},
+        BadCase{"--controller nnbsmc stray", "unexpected argument 'stray'"},
         BadCase{"--controller nnbsmc --set controller.nope=1", "'controller.nope'"},
         BadCase{"--controller nnbsmc --set solver.rtol=1e-6x", "'solver.rtol' = '1e-6x'"},
         BadCase{"--controller nnbtsmc --set controller.phi=1.5", "for the terminal surface"},
@@ -173,8 +174,9 @@ INSTANTIATE_TEST_SUITE_P(
     AllCases, TuneBadInput,
     ::testing::Values(
         BadCase{"--controller nnbtsmc --bound Kv=5:1", "lo must be below hi"},
+        BadCase{"--controller nnbtsmc 40", "unexpected argument '40'"},
         BadCase{"--controller nnbtsmc --bound phi=0:1.5", "must be a number in (0, 1)"},
-        BadCase{"--controller nnbtsmc --population 3", "--population 3: must be >= 4"},
+        BadCase{"--controller nnbtsmc --population 3", "--population 3: must be in [4, 100000]"},
         BadCase{"--controller nnbtsmc --generations 0", "--generations 0: must be >= 1"},
         BadCase{"--controller nnbtsmc --bound gain=1:2", "unknown gene 'gain'"},
         BadCase{"--controller nnbtsmc --refine lbfgs", "'--refine' = 'lbfgs'"},
@@ -190,6 +192,9 @@ INSTANTIATE_TEST_SUITE_P(
                 "must be NAME<=VALUE"},
         BadCase{"--controller nnbtsmc --algorithm nsga2 --objectives rms --constraint 'jerk<=1'",
                 "'--constraint' = 'jerk'"},
+        BadCase{"--controller nnbtsmc --population 100000000", "must be in [4, 100000]"},
+        BadCase{"--controller nnbtsmc --algorithm nsga2 --objectives rms --population 100002",
+                "must be in [4, 100000]"},
         BadCase{"--controller nnbtsmc --algorithm nsga2 --objectives rms --population 9",
                 "must be even"},
         BadCase{"--controller nnbtsmc --algorithm nsga2 --objectives rms --resume", "checkpoint"},
@@ -240,6 +245,92 @@ TEST(Cli, TuneResumeRefusesACheckpointEditedByHand) {
   EXPECT_NE(r.err.find("checksum does not match"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_EQ(Slurp(dir / "g.ini"), gains);
+}
+
+/// Waits until process `pid` has a handler installed for `signo` (the SigCgt mask in
+/// /proc/PID/status), so that a test's signal cannot arrive before the command can catch it.
+bool WaitForHandler(pid_t pid, int signo) {
+  for (int i = 0; i < 1000; ++i) {
+    std::istringstream st(Slurp(fs::path("/proc") / std::to_string(pid) / "status"));
+    std::string line;
+    while (std::getline(st, line)) {
+      if (line.rfind("SigCgt:", 0) == 0) {
+        const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+        if (mask & (1ULL << (signo - 1))) return true;
+      }
+    }
+    ::usleep(5000);
+  }
+  return false;
+}
+
+bool HasTemporaries(const fs::path& dir) {
+  if (!fs::exists(dir)) return false;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) return true;
+  }
+  return false;
+}
+
+// One writer per output: a second simulate into a folder another one is writing is refused at
+// once with one line (exit 2) — it used to be able to leave one run's timeseries.csv beside the
+// other's metrics.json; a tuning may not overwrite its own input; gains files that differ
+// after their last dot keep separate histories.
+TEST(Cli, OneWriterPerOutputAndNoOutputOverAnInput) {
+  const fs::path out = FreshDir("one_writer");
+  const pid_t first = Spawn({"simulate", "--controller", "nnbsmc", "--set", "sim.T=5000", "--set",
+                             "sim.dt_out=0.5", "--quiet", "--out", out.string()});
+  ASSERT_TRUE(WaitForHandler(first, SIGTERM));  // installed after the lock is taken
+  const Outcome second =
+      RunSmclab("simulate --controller nnbsmc --set sim.T=1 --out " + out.string());
+  ::kill(first, SIGTERM);
+  EXPECT_EQ(Wait(first), 143);
+  EXPECT_EQ(second.code, 2) << second.err;
+  EXPECT_NE(second.err.find("another smclab is writing it now"), std::string::npos) << second.err;
+  EXPECT_EQ(Lines(second.err), 1);
+  // Once the first is gone the folder is free again.
+  EXPECT_EQ(
+      RunSmclab("simulate --controller nnbsmc --set sim.T=1 --quiet --out " + out.string()).code,
+      0);
+
+  const fs::path dir = FreshDir("own_input");
+  fs::create_directories(dir);
+  { std::ofstream(dir / "g.ini") << "[controller]\nKv = 50,50\n"; }
+  const Outcome r = RunSmclab("tune --controller nnbsmc --config " + (dir / "g.ini").string() +
+                              " --set sim.T=1 --population 4 --generations 1 --quiet --out " +
+                              (dir / "g.ini").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("would overwrite"), std::string::npos) << r.err;
+  EXPECT_EQ(Slurp(dir / "g.ini"), "[controller]\nKv = 50,50\n");
+
+  const std::string t =
+      "tune --controller nnbsmc --set sim.T=1 --population 4 --generations 1 --refine none "
+      "--holdout-seeds 0 --quiet --out ";
+  ASSERT_EQ(RunSmclab(t + (dir / "gains.v1").string()).code, 0);
+  ASSERT_EQ(RunSmclab(t + (dir / "gains.v2").string() + " --seed 2").code, 0);
+  EXPECT_TRUE(fs::exists(dir / "gains.v1.history.json"));
+  EXPECT_TRUE(fs::exists(dir / "gains.v2.history.json"));
+  EXPECT_TRUE(fs::exists(dir / "gains.v2.checkpoint.json"));
+  EXPECT_FALSE(fs::exists(dir / "gains.history.json"));
+}
+
+// A path that is not UTF-8 (Linux paths are bytes) is recorded with U+FFFD in the JSON files
+// instead of failing the run after it finished (exit 1, "invalid UTF-8 byte", before).
+TEST(Cli, PathsThatAreNotUtf8AreRecordedNotFatal) {
+  const fs::path dir = FreshDir("utf8");
+  fs::create_directories(dir);
+  const std::string ini = (dir /
+                           "b\xff"
+                           "d.ini")
+                              .string();
+  { std::ofstream(ini) << "[controller]\nKv = 5,5\n"; }
+  const Outcome r = RunSmclab("simulate --controller nnbsmc --set sim.T=0.5 --quiet --config '" +
+                              ini + "' --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(Slurp(dir / "out" / "metrics.json")
+                .find("b\xEF\xBF\xBD"
+                      "d.ini"),
+            std::string::npos);
 }
 
 // A front with no feasible member is a failed tuning, said in one line: no gains file, no front
@@ -341,9 +432,15 @@ TEST(Cli, ReproduceShortHorizonWritesEverythingAndRerunsIdentically) {
   for (const char* f : {"table3.md", "table3.csv", "report.md", "series/NNBTSMCWGA.csv"}) {
     EXPECT_TRUE(fs::exists(a / f)) << f;
   }
-  const std::vector<std::string> figs = {
-      "fig3_masses", "fig4_tracking", "fig5_transient",          "fig6_velocity",
-      "fig7_errors", "fig8_torques",  "fig9_nnbtsmcwga_torques", "fig10_rms_vs_chattering"};
+  const std::vector<std::string> figs = {"fig3_masses",
+                                         "fig4_tracking",
+                                         "fig5_transient",
+                                         "fig6_velocity",
+                                         "fig7_errors",
+                                         "fig8_torques",
+                                         "fig9_nnbtsmcwga_torques",
+                                         "fig10_rms_vs_chattering",
+                                         "fig11_practical_fronts"};
   for (const auto& f : figs) {
     const auto [w, h] = PngSize(Slurp(a / (f + ".png")));
     EXPECT_GE(w, 600) << f;
@@ -366,13 +463,36 @@ TEST(Cli, ReproduceShortHorizonWritesEverythingAndRerunsIdentically) {
   EXPECT_NE(csv.substr(0, csv.find('\n')).find("paper_rms1,paper_rms2,rms1,rms2,ratio1,ratio2"),
             std::string::npos);
   EXPECT_NE(Slurp(a / "report.md").find("The paper's claims, checked"), std::string::npos);
+  // The practical part: its rows, the three fronts and the GA's points (not compared under
+  // --set: the fronts were scored at the tuning's horizon), the claims again.
+  const std::string practical = Slurp(a / "practical.csv");
+  for (const char* row : {"\nNNBSMC,", "\nNNBSMCWGA,", "\nNNBTSMCWGA,", "\nNNBBTSMCWGA,",
+                          "\nNNBSMCWGA-paper-gains,"}) {
+    EXPECT_NE(practical.find(row), std::string::npos) << row;
+  }
+  const std::string fronts = Slurp(a / "practical_fronts.csv");
+  for (const char* row : {"\nNNBSMCWGA,nsga2,", "\nNNBTSMCWGA,nsga2,", "\nNNBBTSMCWGA,nsga2,"}) {
+    EXPECT_NE(fronts.find(row), std::string::npos) << row;
+  }
+  const std::string report = Slurp(a / "report.md");
+  EXPECT_NE(report.find("## Practical part"), std::string::npos);
+  EXPECT_NE(report.find("not compared: --set changes the scenarios"), std::string::npos);
+  EXPECT_NE(report.find("under these conditions"), std::string::npos);
   // Same options, same bytes.
   r = RunSmclab(args + b.string() + " --threads 1");
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const auto& f : {"table3.csv", "table3.md", "report.md", "series/NNBSMCWGA.csv",
-                        "fig4_tracking.png", "fig9_nnbtsmcwga_torques.pdf"}) {
+  for (const auto& f :
+       {"table3.csv", "table3.md", "report.md", "series/NNBSMCWGA.csv", "fig4_tracking.png",
+        "fig9_nnbtsmcwga_torques.pdf", "practical.csv", "practical_fronts.csv"}) {
     EXPECT_EQ(Slurp(a / f), Slurp(b / f)) << f;
   }
+  // Rerun without figures into the same folder: the report links none, and the earlier run's
+  // figures are not left beside tables they were not drawn from.
+  r = RunSmclab(args + b.string() + " --no-plots");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(Slurp(b / "report.md").find(".png)"), std::string::npos);
+  for (const auto& f : figs) EXPECT_FALSE(fs::exists(b / (f + ".png"))) << f;
+  EXPECT_TRUE(fs::exists(b / "table3.csv"));
 }
 
 TEST(Cli, ReproduceBadInput) {
@@ -411,31 +531,6 @@ namespace {
 
 // SIGINT during `smclab tune`: the evaluations in flight finish, the best so far is written and
 // marked, the exit code is 130, and --resume then ends where an uninterrupted run ends.
-/// Waits until process `pid` has a handler installed for `signo` (the SigCgt mask in
-/// /proc/PID/status), so that a test's signal cannot arrive before the command can catch it.
-bool WaitForHandler(pid_t pid, int signo) {
-  for (int i = 0; i < 1000; ++i) {
-    std::istringstream st(Slurp(fs::path("/proc") / std::to_string(pid) / "status"));
-    std::string line;
-    while (std::getline(st, line)) {
-      if (line.rfind("SigCgt:", 0) == 0) {
-        const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
-        if (mask & (1ULL << (signo - 1))) return true;
-      }
-    }
-    ::usleep(5000);
-  }
-  return false;
-}
-
-bool HasTemporaries(const fs::path& dir) {
-  if (!fs::exists(dir)) return false;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.path().filename().string().find(".tmp.") != std::string::npos) return true;
-  }
-  return false;
-}
-
 // A scheduler's SIGTERM, a closed terminal's SIGHUP: every long-running command stops at its
 // next safe point like Ctrl-C, writes what Ctrl-C writes, leaves no temporaries, and exits with
 // 128 + the signal.
@@ -617,6 +712,7 @@ TEST_P(BenchBadInput, OneLineExitTwoNoOutput) {
 INSTANTIATE_TEST_SUITE_P(
     AllCases, BenchBadInput,
     ::testing::Values(BadCase{"bench --profiles constant,heavyy", "'--profiles' = 'heavyy'"},
+                      BadCase{"bench results", "unexpected argument 'results'"},
                       BadCase{"bench --switching exact,,smooth", "'--switching' = 'exact,,smooth'"},
                       BadCase{"bench --switching bang", "'--switching' = 'bang'"},
                       BadCase{"bench --configs NOPE", "'--configs' = 'NOPE'"},

@@ -169,6 +169,36 @@ TEST(Reproduction, CommittedNumbersAreWhatTheCommandProduces) {
   Reproduce(o);
   EXPECT_EQ(Slurp(out / "table3.csv"), Slurp(kCommitted / "table3.csv"));
   EXPECT_EQ(Slurp(out / "table3.md"), Slurp(kCommitted / "table3.md"));
+  for (const char* f : {"practical.csv", "practical_fronts.csv", "practical_comparison.csv"}) {
+    EXPECT_EQ(Slurp(out / f), Slurp(kCommitted / f)) << f;
+  }
+}
+
+// The practical part's committed numbers: every row whose gains were tuned for the practical
+// scenario tracks there (RMS over t >= 2 s <= 0.01 per link, whole run within 1.25× of its
+// continuous-time value), the paper-scenario GA gains do not, and each surface's front holds at
+// least ten members and a larger hypervolume than the weighted-sum GA's results in the same
+// objectives.
+TEST(CommittedPractical, TunedRowsTrackAndFrontsBeatTheGa) {
+  const auto rows = ReadTable(Slurp(kCommitted / "practical.csv"));
+  for (const char* row : {"NNBSMCWGA", "NNBTSMCWGA", "NNBBTSMCWGA"}) {
+    ASSERT_TRUE(rows.count(row)) << row;
+    EXPECT_EQ(rows.at(row).at("tracks"), "1") << row;
+    EXPECT_LE(std::stod(rows.at(row).at("rms_window1")), 0.01) << row;
+    EXPECT_LE(std::stod(rows.at(row).at("rms_window2")), 0.01) << row;
+    EXPECT_LE(std::stod(rows.at(row).at("ratio")), 1.25) << row;
+  }
+  for (const char* row :
+       {"NNBSMCWGA-paper-gains", "NNBTSMCWGA-paper-gains", "NNBBTSMCWGA-paper-gains"}) {
+    EXPECT_EQ(rows.at(row).at("tracks"), "0") << row;
+  }
+  const auto fronts = ReadTable(Slurp(kCommitted / "practical_comparison.csv"));
+  EXPECT_EQ(fronts.size(), 3u);
+  for (const auto& [row, f] : fronts) {
+    EXPECT_GE(std::stoi(f.at("members")), 10) << row;
+    EXPECT_EQ(f.at("skipped"), "") << row;
+    EXPECT_GT(std::stod(f.at("hv_front")), std::stod(f.at("hv_ga"))) << row;
+  }
 }
 
 }  // namespace

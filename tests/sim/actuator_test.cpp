@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "sim_test_util.hpp"
 #include "smclab/sim/simulate.hpp"
@@ -88,24 +89,29 @@ TEST(Actuator, PracticalScenarioTakesTheGainsFiles) {
   EXPECT_LT(std::sqrt(sq2 / n), 0.01);
 }
 
-// The first gains tuned for the practical scenario (data/gains/practical/nnbsmc.ini, the worst
-// case over data/scenarios/tuning_practical.csv) track in it after the reaching phase, and lose
-// less than a third of their continuous-time RMS to the limits and the sampling (1.28× here; the
-// issue's 1.25× is not met, README).
+// Every gains file in data/gains/practical/ (the knees of the constrained practical fronts,
+// one per surface) tracks in the practical scenario as the issue asks: RMS over t >= 2 s at
+// most 0.01 rad per link, and a whole-run RMS₁+RMS₂ within 1.25× of the same gains in
+// continuous time (the paper scenario, each preset's own switching).
 TEST(Actuator, PracticalGainsTrackInThePracticalScenario) {
   const std::string dir = std::string(SMCLAB_SOURCE_DIR) + "/data/";
-  const std::string gains = dir + "gains/practical/nnbsmc.ini";
-  const exp::RunSetup practical =
-      exp::BuildRun(exp::ResolveConfig("nnbsmc", {gains, dir + "scenarios/practical.ini"}, {}));
-  const exp::RunResult p = exp::Execute(practical);
-  const exp::RunResult c = exp::Execute(exp::BuildRun(exp::ResolveConfig("nnbsmc", {gains}, {})));
-  ASSERT_TRUE(p.sim.summary.ok && c.sim.summary.ok);
-  EXPECT_LT(p.metrics.joint[0].rms_window, 0.01);
-  EXPECT_LT(p.metrics.joint[1].rms_window, 0.01);
-  const double rp = p.metrics.joint[0].rms + p.metrics.joint[1].rms;
-  const double rc = c.metrics.joint[0].rms + c.metrics.joint[1].rms;
-  EXPECT_LT(rp, 1.3 * rc);
-  EXPECT_LT(std::max(c.metrics.joint[0].peak_tau, c.metrics.joint[1].peak_tau), 500.0);
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir + "gains/practical")) {
+    if (e.path().extension() != ".ini") continue;
+    ++files;
+    const std::string gains = e.path().string();
+    const std::string preset = e.path().stem().string();
+    const exp::RunResult p = exp::Execute(
+        exp::BuildRun(exp::ResolveConfig(preset, {gains, dir + "scenarios/practical.ini"}, {})));
+    const exp::RunResult c = exp::Execute(exp::BuildRun(exp::ResolveConfig(preset, {gains}, {})));
+    ASSERT_TRUE(p.sim.summary.ok && c.sim.summary.ok) << gains;
+    EXPECT_LE(p.metrics.joint[0].rms_window, 0.01) << gains;
+    EXPECT_LE(p.metrics.joint[1].rms_window, 0.01) << gains;
+    const double rp = p.metrics.joint[0].rms + p.metrics.joint[1].rms;
+    const double rc = c.metrics.joint[0].rms + c.metrics.joint[1].rms;
+    EXPECT_LE(rp, 1.25 * rc) << gains;
+  }
+  EXPECT_EQ(files, 3);  // nnbsmc, nnbtsmc, nnbbtsmc
 }
 
 }  // namespace
