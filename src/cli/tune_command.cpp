@@ -121,7 +121,8 @@ int TuneCommand(int argc, char** argv) {
               << exp::TuneArgsHelp()
               << "\ncost = mean over training scenarios of RMS1 + RMS2 + w_chatter*(TV1+TV2) + "
                  "w_effort*effort;\na failed run costs penalty*(1 + unfinished share of T). "
-                 "Exit: 0 ok, 2 bad input, 130 interrupted\n(best so far written).\n";
+                 "Exit: 0 ok, 2 bad input, 3 nsga2 found no feasible candidate, 128 + signal when\n"
+                 "stopped by SIGINT/SIGHUP/SIGTERM (130/129/143; best so far written).\n";
     return kExitOk;
   }
   const exp::TuneSpec& spec = args.spec;
