@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "list_args.hpp"
 #include "progress_printer.hpp"
+#include "signals.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
@@ -58,6 +59,7 @@ int WorkPrecCommand(int argc, char** argv) {
     }
     ProgressPrinter printer;
     if (!quiet) spec.progress = printer.Callback();
+    spec.stop = InstallStopHandlers();
     exp::ValidateWorkPrecision(spec);  // every bad input is reported before anything is written
     core::PrepareOutputDir(out);
     const exp::WorkPrecResult r = exp::RunWorkPrecision(spec);
@@ -69,6 +71,9 @@ int WorkPrecCommand(int argc, char** argv) {
                 << "/workprec.csv, workprec.md" << (vm.count("no-plots") ? "" : ", workprec.png")
                 << "\n";
     }
+  } catch (const core::Interrupted& e) {
+    std::cerr << "smclab workprec: " << StopSignalName() << ": " << e.what() << "\n";
+    return InterruptedExitCode();
   } catch (const std::invalid_argument& e) {  // ConfigError, InputError: bad input
     std::cerr << "smclab workprec: error: " << e.what() << "\n";
     return kExitBadInput;

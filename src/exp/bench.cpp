@@ -94,6 +94,7 @@ double Sd(const std::vector<double>& v) {
 }  // namespace
 
 std::vector<BenchTask> PlanBench(const BenchSpec& spec) {
+  RefuseRowDefiningSets(spec.sets, "bench", "the suite (--suite, data/bench_suite.csv)");
   if (spec.seeds < 1)
     throw core::ConfigError("--seeds", std::to_string(spec.seeds), "must be >= 1");
   if (spec.profiles.empty()) throw core::ConfigError("--profiles", "", "must name a profile");

@@ -1236,6 +1236,7 @@ std::string Reproduce(const ReproduceOptions& opt) {
   if (opt.seeds < 1) {
     throw std::invalid_argument("--seeds " + std::to_string(opt.seeds) + ": must be >= 1");
   }
+  RefuseRowDefiningSets(opt.sets, "reproduce", "data/reproduce_rows.csv");
   const Plan plan = PlanRows(opt);
   Practical practical = PlanPractical(opt);
   // Validate every row's configuration before anything is written (without the gains files

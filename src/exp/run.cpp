@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "smclab/control/presets.hpp"
+#include "smclab/core/error.hpp"
+#include "smclab/core/format.hpp"
 #include "smclab/core/json_text.hpp"
 #include "smclab/core/switching.hpp"
 
@@ -33,6 +35,21 @@ core::Config ResolveConfig(const std::string& preset, const std::vector<std::str
 RunSetup BuildRun(const core::Config& config) {
   RunSetup setup{plant::ScenarioFromConfig(config), nullptr, sim::SimOptionsFromConfig(config),
                  metrics::MetricsOptionsFromConfig(config)};
+  // Keys that are valid alone but meaningless together: refused, echoing what was typed.
+  // (The default cut-off is not held against a coarse grid the user chose for another reason:
+  // only a cut-off they set is refused.)
+  const double nyquist = 0.5 / setup.sim.dt_out;
+  if (setup.metrics.hf_cutoff >= nyquist && config.Origin("metrics.hf_cutoff") != "default") {
+    throw core::ConfigError("metrics.hf_cutoff", config.GetString("metrics.hf_cutoff"),
+                            "must be below the output grid's Nyquist frequency, 1/(2 sim.dt_out) "
+                            "= " +
+                                core::FormatNumber("%g", nyquist) + " Hz");
+  }
+  if (setup.sim.guard.dwell >= setup.sim.t_final) {
+    throw core::ConfigError("switch.dwell", config.GetString("switch.dwell"),
+                            "must be shorter than the run, sim.T = " + config.GetString("sim.T") +
+                                " s (a dwell that long would freeze the sign for the whole run)");
+  }
   setup.controller = control::ControllerFromConfig(config, setup.scenario);
   return setup;
 }
@@ -101,6 +118,19 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
   }
   j["config"] = cfg;
   return core::JsonText(j, 2) + "\n";
+}
+
+void RefuseRowDefiningSets(const std::vector<std::string>& sets, const std::string& command,
+                           const std::string& rows_file) {
+  for (const std::string& a : sets) {
+    const std::string key = a.substr(0, a.find('='));
+    if (key == "controller.kind" || key == "controller.surface" || key == "controller.switching") {
+      throw core::InputError("--set '" + a + "': " + command +
+                             " names its rows by controller, and this would make those names "
+                             "untrue; add a row to " +
+                             rows_file + " instead");
+    }
+  }
 }
 
 }  // namespace smclab::exp

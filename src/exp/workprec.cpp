@@ -139,6 +139,9 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
           {"run", done, total,
            c + ": reference runs (bdf and dopri5 at rtol " + Setting(spec.ref_rtol) + ")"});
     }
+    if (spec.stop != nullptr && spec.stop->load()) {
+      throw core::Interrupted("stopped before case " + c + "; nothing written");
+    }
     const RunSetup ref_setup = setup_for({"solver.method=bdf", rt, at});
     const Timed ref = RunTimed(ref_setup, 1);
     if (!ref.result.summary.ok) {
@@ -162,6 +165,10 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
         } else {
           extra.push_back("solver.rtol=" + Setting(tol));
           extra.push_back("solver.atol=" + Setting(tol * spec.atol_ratio));
+        }
+        if (spec.stop != nullptr && spec.stop->load()) {
+          throw core::Interrupted("stopped after " + core::FormatNumber("%.0f", done) + " of " +
+                                  core::FormatNumber("%.0f", total) + " runs; nothing written");
         }
         const RunSetup setup = setup_for(extra);
         const Timed run = RunTimed(setup, spec.repeats);

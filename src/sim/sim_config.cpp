@@ -117,7 +117,8 @@ void RegisterSimParams(core::ParamRegistry* r) {
           "switch.mode=hysteresis: band delta of the exact robust sign"});
   r->Add({"switch.dwell", "0", "s",
           "switch.mode=hysteresis: minimum time between two flips of the exact robust sign"});
-  r->Add({"switch.max_events", "200000", "-", "event budget; past it the run fails (Zeno guard)"});
+  r->Add({"switch.max_events", "200000", "-",
+          "event budget; past it the run fails (Zeno guard); 0 = no budget"});
   r->Add({"switch.zeno_events", "1000", "-",
           "switch.mode=filippov: the run fails (zeno) when more events than this fall within "
           "switch.zeno_window, an accumulation point (0 = off)"});

@@ -88,6 +88,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"--controller nnsmc", "'--controller' = 'nnsmc'"},
         BadCase{"--controller nnbsmc --bogus", "unrecognised option '--bogus'"},
         BadCase{"--controller nnbsmc stray", "unexpected argument 'stray'"},
+        BadCase{"--controller nnbsmc --set metrics.hf_cutoff=6e2",
+                "'metrics.hf_cutoff' = '6e2': must be below the output grid's Nyquist frequency"},
+        BadCase{"--controller nnbtsmc --set switch.dwell=30", "'switch.dwell' = '30'"},
         BadCase{"--controller nnbsmc --set controller.nope=1", "'controller.nope'"},
         BadCase{"--controller nnbsmc --set solver.rtol=1e-6x", "'solver.rtol' = '1e-6x'"},
         BadCase{"--controller nnbtsmc --set controller.phi=1.5", "for the terminal surface"},
@@ -279,7 +282,7 @@ bool HasTemporaries(const fs::path& dir) {
 TEST(Cli, OneWriterPerOutputAndNoOutputOverAnInput) {
   const fs::path out = FreshDir("one_writer");
   const pid_t first = Spawn({"simulate", "--controller", "nnbsmc", "--set", "sim.T=5000", "--set",
-                             "sim.dt_out=0.5", "--quiet", "--out", out.string()});
+                             "sim.dt_out=0.05", "--quiet", "--out", out.string()});
   ASSERT_TRUE(WaitForHandler(first, SIGTERM));  // installed after the lock is taken
   const Outcome second =
       RunSmclab("simulate --controller nnbsmc --set sim.T=1 --out " + out.string());
@@ -509,6 +512,11 @@ TEST(Cli, ReproduceBadInput) {
   r = RunSmclab("reproduce --set controller.phi=2 --out /tmp/smclab_never");
   EXPECT_EQ(r.code, 2);
   EXPECT_FALSE(fs::exists("/tmp/smclab_never"));
+  // An override that makes the rows' names untrue.
+  r = RunSmclab("reproduce --set controller.kind=pd-gravity --out /tmp/smclab_never");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("would make those names untrue"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists("/tmp/smclab_never"));
 }
 
 TEST(Cli, ReproduceMissingGainsFile) {
@@ -538,7 +546,7 @@ TEST(Cli, StopSignalsEndEveryLongCommandCleanly) {
   {  // simulate: the run so far, marked incomplete
     const fs::path out = FreshDir("sig_sim");
     const pid_t pid = Spawn({"simulate", "--controller", "nnbsmc", "--set", "sim.T=5000", "--set",
-                             "sim.dt_out=0.5", "--quiet", "--out", out.string()});
+                             "sim.dt_out=0.05", "--quiet", "--out", out.string()});
     ASSERT_TRUE(WaitForHandler(pid, SIGTERM));
     ::usleep(100000);
     ::kill(pid, SIGTERM);
@@ -575,6 +583,16 @@ TEST(Cli, StopSignalsEndEveryLongCommandCleanly) {
     EXPECT_EQ(Wait(pid), 129);
     EXPECT_FALSE(fs::exists(out / "bench.csv"));
     EXPECT_FALSE(fs::exists(out / "bench_runs.csv"));
+    EXPECT_FALSE(HasTemporaries(out));
+  }
+  {  // workprec: nothing of a study that did not finish
+    const fs::path out = FreshDir("sig_workprec");
+    const pid_t pid = Spawn({"workprec", "--no-plots", "--quiet", "--out", out.string()});
+    ASSERT_TRUE(WaitForHandler(pid, SIGTERM));
+    ::usleep(200000);
+    ::kill(pid, SIGTERM);
+    EXPECT_EQ(Wait(pid), 143);
+    EXPECT_FALSE(fs::exists(out / "workprec.csv"));
     EXPECT_FALSE(HasTemporaries(out));
   }
   {  // reproduce: no table, report or figure of a study that did not finish
@@ -713,6 +731,7 @@ INSTANTIATE_TEST_SUITE_P(
     AllCases, BenchBadInput,
     ::testing::Values(BadCase{"bench --profiles constant,heavyy", "'--profiles' = 'heavyy'"},
                       BadCase{"bench results", "unexpected argument 'results'"},
+                      BadCase{"bench --set controller.switching=sat", "names untrue"},
                       BadCase{"bench --switching exact,,smooth", "'--switching' = 'exact,,smooth'"},
                       BadCase{"bench --switching bang", "'--switching' = 'bang'"},
                       BadCase{"bench --configs NOPE", "'--configs' = 'NOPE'"},

@@ -46,4 +46,11 @@ RunResult Execute(const RunSetup& setup);
 /// times, keys sorted.
 std::string MetricsJson(const core::Config& config, const RunSetup& setup, const RunResult& result);
 
+/// reproduce and bench name their rows by controller (NNBTSMCWGA is the terminal surface with
+/// the exact sign): a --set of controller.kind, controller.surface or controller.switching would
+/// make every name untrue. Throws core::InputError naming the assignment and where rows are
+/// defined instead.
+void RefuseRowDefiningSets(const std::vector<std::string>& sets, const std::string& command,
+                           const std::string& rows_file);
+
 }  // namespace smclab::exp

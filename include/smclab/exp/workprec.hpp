@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -34,6 +35,9 @@ struct WorkPrecSpec {
   double ref_rtol{1e-11};
   int repeats{3};                   ///< Timed runs per point; the median is reported.
   core::ProgressCallback progress;  ///< one event per finished run; empty = silent
+  /// Set (a stop signal) to end the study after the run in flight: RunWorkPrecision then throws
+  /// core::Interrupted and nothing is written. Null = never.
+  const std::atomic<bool>* stop{nullptr};
 };
 
 struct WorkPrecRow {
