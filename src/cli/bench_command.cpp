@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "exit_for.hpp"
 #include "list_args.hpp"
 #include "progress_printer.hpp"
 #include "signals.hpp"
@@ -104,18 +105,8 @@ int BenchCommand(int argc, char** argv) {
                 << "/bench_runs.csv, bench.csv, bench.md"
                 << (vm.count("no-plots") ? "" : ", pareto.png") << "\n";
     }
-  } catch (const std::invalid_argument& e) {  // ConfigError, InputError: bad input
-    std::cerr << "smclab bench: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const core::Interrupted& e) {
-    std::cerr << "smclab bench: " << StopSignalName() << ": " << e.what() << "\n";
-    return InterruptedExitCode();
-  } catch (const core::WriteError& e) {
-    std::cerr << "smclab bench: error: " << e.what() << "\n";
-    return kExitWriteFailed;
-  } catch (const std::exception& e) {
-    std::cerr << "smclab bench: error: " << e.what() << "\n";
-    return kExitInternal;
+  } catch (...) {
+    return ExitForCurrentException("bench");
   }
   return kExitOk;
 }

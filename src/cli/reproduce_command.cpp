@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "exit_for.hpp"
 #include "list_args.hpp"
 #include "progress_printer.hpp"
 #include "signals.hpp"
@@ -56,19 +57,9 @@ int ReproduceCommand(int argc, char** argv) {
   o.stop = InstallStopHandlers();
   try {
     table = exp::Reproduce(o);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "smclab reproduce: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const core::Interrupted& e) {
-    printer.Finish();
-    std::cerr << "smclab reproduce: " << StopSignalName() << ": " << e.what() << "\n";
-    return InterruptedExitCode();
-  } catch (const core::WriteError& e) {
-    std::cerr << "smclab reproduce: error: " << e.what() << "\n";
-    return kExitWriteFailed;
-  } catch (const std::exception& e) {
-    std::cerr << "smclab reproduce: error: " << e.what() << "\n";
-    return kExitInternal;
+  } catch (...) {
+    printer.Finish();  // end an open progress line before the message
+    return ExitForCurrentException("reproduce");
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   printer.Finish();

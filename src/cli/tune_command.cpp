@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "exit_for.hpp"
 #include "list_args.hpp"
 #include "progress_printer.hpp"
 #include "signals.hpp"
@@ -59,15 +60,8 @@ int ParetoCommand(const exp::TuneArgs& args, const exp::TuningProblem& problem, 
   exp::ParetoOutcome o;
   try {
     o = exp::RunParetoTuning(problem, opt);
-  } catch (const std::invalid_argument& e) {  // a foreign or corrupt checkpoint: before any work
-    std::cerr << "smclab tune: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const core::WriteError& e) {
-    std::cerr << "smclab tune: error: " << e.what() << "\n";
-    return kExitWriteFailed;
-  } catch (const std::exception& e) {
-    std::cerr << "smclab tune: error: " << e.what() << "\n";
-    return kExitInternal;
+  } catch (...) {  // e.g. a foreign or corrupt checkpoint: bad input, before any work
+    return ExitForCurrentException("tune");
   }
   printer.Finish();
   if (!root) {
@@ -206,14 +200,8 @@ int TuneCommand(int argc, char** argv) {
     if (tune::Cluster::Get().distributed()) {
       std::signal(SIGTERM, SIG_DFL);  // the files are written: nothing left to explain
     }
-  } catch (const std::invalid_argument& e) {
-    return fail(e.what());
-  } catch (const core::WriteError& e) {
-    std::cerr << "smclab tune: error: " << e.what() << "\n";
-    return kExitWriteFailed;
-  } catch (const std::exception& e) {
-    std::cerr << "smclab tune: error: " << e.what() << "\n";
-    return kExitInternal;
+  } catch (...) {
+    return ExitForCurrentException("tune");
   }
   if (o.state.generation < 0) {
     std::fprintf(stderr,

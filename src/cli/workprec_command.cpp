@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "exit_for.hpp"
 #include "list_args.hpp"
 #include "progress_printer.hpp"
 #include "signals.hpp"
@@ -71,18 +72,8 @@ int WorkPrecCommand(int argc, char** argv) {
                 << "/workprec.csv, workprec.md" << (vm.count("no-plots") ? "" : ", workprec.png")
                 << "\n";
     }
-  } catch (const core::Interrupted& e) {
-    std::cerr << "smclab workprec: " << StopSignalName() << ": " << e.what() << "\n";
-    return InterruptedExitCode();
-  } catch (const std::invalid_argument& e) {  // ConfigError, InputError: bad input
-    std::cerr << "smclab workprec: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const core::WriteError& e) {
-    std::cerr << "smclab workprec: error: " << e.what() << "\n";
-    return kExitWriteFailed;
-  } catch (const std::exception& e) {
-    std::cerr << "smclab workprec: error: " << e.what() << "\n";
-    return kExitInternal;
+  } catch (...) {
+    return ExitForCurrentException("workprec");
   }
   return kExitOk;
 }

@@ -9,7 +9,6 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <sstream>
 
 #include "smclab/control/presets.hpp"
@@ -256,6 +255,21 @@ core::Config RowConfig(const Plan& plan, std::size_t i, const ReproduceOptions& 
   return ResolveConfig(plan.rows[i].preset, files, sets);
 }
 
+/// The arguments after "smclab tune" of the command a gains file records ("# command: smclab
+/// tune ..."); empty when it records none.
+std::vector<std::string> RecordedTuneCommand(const std::string& gains_path) {
+  const std::string prefix = "command: smclab tune ";
+  std::vector<std::string> args;
+  for (const auto& c : Comments(gains_path)) {
+    if (c.rfind(prefix, 0) != 0) continue;
+    for (const std::string& a : SplitOn(c.substr(prefix.size()), ' ')) {
+      if (!a.empty()) args.push_back(a);
+    }
+    break;
+  }
+  return args;
+}
+
 /// Reruns, in-process, the tuning each gains file records ("command: smclab tune ..."), with
 /// its output moved to the plan's path and this run's threads (the result does not depend on
 /// them). Returns the wall time.
@@ -276,19 +290,11 @@ double RetuneRows(const Plan& plan, const ReproduceOptions& opt,
   for (std::size_t i : todo) {
     const RowSpec& row = plan.rows[i];
     const std::string committed = plant::ResolveDataPath(row.gains);
-    std::string cmd;
-    for (const auto& c : Comments(committed)) {
-      if (c.rfind("command: smclab tune ", 0) == 0) cmd = c.substr(std::string("command: ").size());
-    }
-    if (cmd.empty()) {
+    const std::vector<std::string> args = RecordedTuneCommand(committed);
+    if (args.empty()) {
       throw core::InputError("gains file '" + committed +
                              "' records no 'command: smclab tune' line");
     }
-    std::vector<std::string> args;
-    for (const std::string& a : SplitOn(cmd, ' ')) {
-      if (!a.empty()) args.push_back(a);
-    }
-    args.erase(args.begin(), args.begin() + 2);  // "smclab tune"
     TuneArgs parsed = ParseTuneArgs(args);
     parsed.run.out = plan.gains_path[i];
     parsed.run.ga.threads = opt.threads;
@@ -958,18 +964,6 @@ struct FrontComparison {
   std::string skipped;  ///< Why the GA comparison was not made (empty when it was).
 };
 
-/// The recorded `smclab tune` command of a gains file, parsed.
-std::optional<TuneArgs> RecordedTuneArgs(const std::string& gains_path) {
-  for (const auto& c : Comments(gains_path)) {
-    if (c.rfind("command: smclab tune ", 0) != 0) continue;
-    std::vector<std::string> args;
-    for (const std::string& a : SplitOn(c.substr(std::string("command: smclab tune ").size()), ' '))
-      if (!a.empty()) args.push_back(a);
-    return ParseTuneArgs(args);
-  }
-  return std::nullopt;
-}
-
 /// The fronts of the practical rows whose gains are an NSGA-II knee, and, for each, the
 /// weighted-sum GA's last population (plus its refined best) mapped into the front's objectives
 /// on the front's training scenarios, compared by hypervolume against the front's reference
@@ -982,9 +976,8 @@ std::vector<FrontComparison> CompareFronts(const Practical& p, const ReproduceOp
     const RowSpec& row = p.plan.rows[i];
     const std::string& gains = p.plan.gains_path[i];
     if (gains.empty()) continue;
-    const fs::path stem = fs::path(gains).replace_extension();
-    const std::string csv_path = stem.string() + ".pareto.csv";
-    const std::string hist_path = stem.string() + ".history.json";
+    const std::string csv_path = SiblingPath(gains, ".pareto.csv");
+    const std::string hist_path = HistoryPathFor(gains);
     if (!fs::exists(csv_path) || !fs::exists(hist_path)) continue;  // not a front's knee
     FrontComparison fc;
     fc.row = row.name;
@@ -1033,20 +1026,20 @@ std::vector<FrontComparison> CompareFronts(const Practical& p, const ReproduceOp
     // The GA's results, scored like the front's candidates.
     const std::string ga_ini =
         plant::ResolveDataPath(std::string(kPracticalGaDir) + "/" + row.preset + ".ini");
-    const std::string ga_ckpt = fs::path(ga_ini).replace_extension(".checkpoint.json").string();
-    const std::optional<TuneArgs> front_args = RecordedTuneArgs(gains);
+    const std::string ga_ckpt = CheckpointPathFor(ga_ini);
+    const std::vector<std::string> front_command = RecordedTuneCommand(gains);
     if (!opt.sets.empty()) {
       fc.skipped = "--set changes the scenarios the front was scored on";
     } else if (!fs::exists(ga_ini) || !fs::exists(ga_ckpt)) {
       fc.skipped = "no GA tuning in " + std::string(kPracticalGaDir);
-    } else if (!front_args) {
+    } else if (front_command.empty()) {
       fc.skipped = "the front's gains file records no command";
     }
     if (!fc.skipped.empty()) {
       out.push_back(fc);
       continue;
     }
-    const TuningProblem problem(front_args->spec);
+    const TuningProblem problem(ParseTuneArgs(front_command).spec);
     const std::vector<control::Gene>& genes = problem.genes();
     std::vector<std::vector<double>> us;
     const nlohmann::json cp = nlohmann::json::parse(ReadWholeFile(ga_ckpt));
