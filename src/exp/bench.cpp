@@ -94,6 +94,10 @@ double Sd(const std::vector<double>& v) {
 }  // namespace
 
 std::vector<BenchTask> PlanBench(const BenchSpec& spec) {
+  return PlanBench(spec, LoadRows(plant::ResolveDataPath(spec.suite), ""));
+}
+
+std::vector<BenchTask> PlanBench(const BenchSpec& spec, const std::vector<RowSpec>& rows) {
   RefuseRowDefiningSets(spec.sets, "bench", "the suite (--suite, data/bench_suite.csv)");
   if (spec.seeds < 1)
     throw core::ConfigError("--seeds", std::to_string(spec.seeds), "must be >= 1");
@@ -101,7 +105,6 @@ std::vector<BenchTask> PlanBench(const BenchSpec& spec) {
   if (spec.switching.empty()) throw core::ConfigError("--switching", "", "must name an option");
   for (const std::string& p : spec.profiles) (void)ProfileSets(p);
   for (const std::string& s : spec.switching) (void)SwitchingSets(s, "sign");
-  const std::vector<RowSpec> rows = LoadRows(plant::ResolveDataPath(spec.suite), "");
   std::string names;
   for (const RowSpec& r : rows) names += (names.empty() ? "" : ", ") + r.name;
   for (const std::string& n : spec.only) {

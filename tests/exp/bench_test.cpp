@@ -148,5 +148,56 @@ TEST(Bench, BadInputIsRefusedNamingTheOption) {
   EXPECT_EQ(key_of(s).substr(0, 6), "input:");
 }
 
+// The suite file is user input (fuzz/fuzz_bench_suite.cpp explores it): every malformed line is
+// refused naming the table, the line and what is wrong — before, a duplicated name silently
+// merged two configurations in the summary, a CRLF file put a CR in every "what" cell, a '|'
+// broke bench.md's table, and an unknown preset surfaced later as another message.
+TEST(Bench, SuiteFileIsCheckedLineByLine) {
+  const std::string head = "name,preset,gains,sets,what\n";
+  auto refusal = [&](const std::string& body) {
+    try {
+      (void)ParseRows(head + body, "suite.csv");
+    } catch (const core::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refusal("A,nnbsmc,-,-,x\nA,nnbtsmc,-,-,y\n"),
+            "table 'suite.csv' line 3: name 'A' appears twice");
+  EXPECT_EQ(refusal("A B,nnbsmc,-,-,x\n"),
+            "table 'suite.csv' line 2: name 'A B' must be letters, digits and - _ . + only");
+  EXPECT_EQ(refusal(",nnbsmc,-,-,x\n"),
+            "table 'suite.csv' line 2: name '' must be letters, digits and - _ . + only");
+  EXPECT_EQ(refusal("A,nnbsmcc,-,-,x\n").substr(0, 56),
+            "table 'suite.csv' line 2: preset 'nnbsmcc' must be one o");
+  EXPECT_EQ(refusal("A,nnbsmc,,-,x\n"), "table 'suite.csv' line 2: gains must be a file or '-'");
+  EXPECT_EQ(refusal("A,nnbsmc,-,sim.T,x\n"),
+            "table 'suite.csv' line 2: setting 'sim.T' must be key=value");
+  EXPECT_EQ(refusal("A,nnbsmc,-,-,a | b\n"),
+            "table 'suite.csv' line 2: what must not contain '|' (Markdown)");
+  EXPECT_EQ(refusal(std::string("A,nnbsmc,-,-,x\0y\n", 18)),
+            "table 'suite.csv' line 2: control character in the line");
+  EXPECT_EQ(refusal("A,nnbsmc,-,-\n"),
+            "table 'suite.csv' line 2: expected 5 fields name,preset,gains,sets,what");
+  try {
+    (void)ParseRows("name,preset,gains,what\n", "suite.csv");
+    ADD_FAILURE() << "a wrong header was accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("header must be"), std::string::npos);
+  }
+  // A CRLF file reads as its LF twin.
+  const auto rows = ParseRows("# c\r\n" + std::string("name,preset,gains,sets,what\r\n") +
+                                  "A,nnbsmc,-,sim.T=2 noise.seed=4,linear\r\n",
+                              "suite.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].what, "linear");
+  EXPECT_EQ(rows[0].sets, (std::vector<std::string>{"sim.T=2", "noise.seed=4"}));
+  // The committed tables pass.
+  for (const char* t :
+       {"data/bench_suite.csv", "data/reproduce_rows.csv", "data/reproduce_practical_rows.csv"}) {
+    EXPECT_NO_THROW((void)LoadRows(std::string(SMCLAB_SOURCE_DIR) + "/" + t, "")) << t;
+  }
+}
+
 }  // namespace
 }  // namespace smclab::exp

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "smclab/core/progress.hpp"
+#include "smclab/exp/reproduce.hpp"
 
 namespace smclab::exp {
 
@@ -81,6 +82,8 @@ struct BenchTask {
 };
 /// Throws ConfigError/InputError (bad suite, name, profile, option or key) before any run.
 std::vector<BenchTask> PlanBench(const BenchSpec& spec);
+/// The same on rows already read (spec.suite names them in messages).
+std::vector<BenchTask> PlanBench(const BenchSpec& spec, const std::vector<RowSpec>& rows);
 BenchRun RunBenchTask(const BenchTask& task);
 BenchResult Summarize(const std::vector<BenchTask>& tasks, std::vector<BenchRun> runs);
 

@@ -26,6 +26,10 @@ struct RowSpec {
 /// Reads the rows (name,preset,gains,sets,what) and, unless paper_csv is empty, the paper's
 /// Table 3 values. Throws core::InputError naming file and line.
 std::vector<RowSpec> LoadRows(const std::string& rows_csv, const std::string& paper_csv);
+/// The rows of a table's text (`name` for messages): header name,preset,gains,sets,what; names
+/// unique, of letters, digits and - _ . +; presets known; settings key=value. Throws
+/// core::InputError naming the table, the line and what is wrong. (The bench suite's parser.)
+std::vector<RowSpec> ParseRows(const std::string& text, const std::string& name);
 
 struct ReproduceOptions {
   std::string out{"results/paper"};
