@@ -3,10 +3,11 @@ include(GoogleTest)
 
 # One test binary for the library, one file per unit.
 add_executable(smclab_tests
-  core/config_test.cpp core/switching_test.cpp core/csv_test.cpp
+  core/config_test.cpp core/switching_test.cpp core/csv_test.cpp core/gene_test.cpp
   plant/two_link_arm_test.cpp plant/mass_profile_test.cpp plant/disturbance_test.cpp
   plant/reference_test.cpp
   control/rbf_network_test.cpp control/surface_test.cpp control/controller_contract_test.cpp
+  control/unused_keys_test.cpp
   sim/simulate_test.cpp sim/discontinuity_test.cpp sim/integrator_test.cpp
   sim/filippov_test.cpp sim/actuator_test.cpp
   metrics/metrics_test.cpp

@@ -107,6 +107,8 @@ int Simulate(int argc, char** argv) {
     std::cerr << "smclab simulate: error: " << e.what() << "\n";
     return kExitBadInput;
   }
+  for (const std::string& w : setup.warnings)
+    std::cerr << "smclab simulate: warning: " << w << "\n";
   // A long run (beyond a second of wall time) shows how far it got.
   smclab::cli::ProgressPrinter printer(/*quiet_for=*/1.0);
   if (!vm.count("quiet")) setup.sim.progress = printer.Callback();

@@ -18,6 +18,7 @@
 #include "list_args.hpp"
 #include "progress_printer.hpp"
 #include "signals.hpp"
+#include "smclab/control/controller_spec.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/exp/tune_args.hpp"
@@ -159,6 +160,12 @@ int TuneCommand(int argc, char** argv) {
                         "', an input of this tuning; write the gains elsewhere");
           }
         }
+      }
+    }
+    if (tune::Cluster::Get().root()) {
+      for (const std::string& w : control::UnusedControllerKeys(
+               problem->base(), control::ControllerSpecFromConfig(problem->base()))) {
+        std::fprintf(stderr, "smclab tune: warning: %s\n", w.c_str());
       }
     }
     fingerprint = problem->Fingerprint(run.ga);

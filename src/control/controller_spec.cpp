@@ -64,6 +64,49 @@ ControllerSpec ControllerSpecFromConfig(const core::Config& c) {
   return spec;
 }
 
+std::vector<std::string> UnusedControllerKeys(const core::Config& c, const ControllerSpec& spec) {
+  // Which controller.* keys the law reads, mirroring ControllerSpecFromConfig and the
+  // controllers: a key outside this set is read (and range-checked) but changes nothing.
+  const auto used = [&](const std::string& key) -> std::string {
+    if (key == "controller.preset" || key == "controller.kind") return "";
+    const std::string kind =
+        std::string("controller.kind = ") + NameOf(kControllerKindNames, spec.kind);
+    if (spec.kind != ControllerKind::kNnSmc) {
+      return key == "controller.Kp" || key == "controller.Kd" ? "" : kind;
+    }
+    if (key == "controller.Kp" || key == "controller.Kd") return kind;
+    const SurfaceKind surface = spec.nn.surface.kind;
+    const std::string surf = std::string("controller.surface = ") + ToString(surface);
+    const bool backstepping =
+        surface == SurfaceKind::kBacksteppingLiteral || surface == SurfaceKind::kBacksteppingOdd;
+    if (key == "controller.phi" && surface == SurfaceKind::kLinear) return surf;
+    if (key == "controller.lambda" && !backstepping) return surf;
+    const core::SwitchKind sw = spec.nn.robust;
+    const std::string swt = std::string("controller.switching = ") + core::ToString(sw);
+    const bool smooth = sw == core::SwitchKind::kSat || sw == core::SwitchKind::kTanh ||
+                        sw == core::SwitchKind::kSigmoid;
+    if (key == "controller.eps" && !smooth) return swt + " (no smoothing width)";
+    if (key == "controller.b" && sw == core::SwitchKind::kNone) return swt + " (no robust term)";
+    if ((key == "controller.neurons" || key == "controller.spread") && !spec.rbf.levels.empty()) {
+      return "controller.centres (explicit centres)";
+    }
+    if (key == "controller.width" && !spec.rbf.widths.empty()) {
+      return "controller.widths (one width per neuron)";
+    }
+    return "";
+  };
+  std::vector<std::string> out;
+  for (const auto& [key, value] : c.values()) {
+    if (key.rfind("controller.", 0) != 0) continue;
+    const std::string& origin = c.Origin(key);
+    if (origin == "default" || origin.rfind("preset ", 0) == 0) continue;  // not the user's
+    const std::string why = used(key);
+    if (why.empty()) continue;
+    out.push_back(key + " = '" + value + "' (" + origin + ") is not used with " + why);
+  }
+  return out;
+}
+
 std::unique_ptr<Controller> MakeController(const ControllerSpec& spec,
                                            const plant::Scenario& scenario) {
   switch (spec.kind) {

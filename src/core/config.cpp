@@ -241,7 +241,9 @@ std::vector<double> Config::GetList(const std::string& key, const Range& range) 
         v.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     const auto x = ParseDouble(item);
     if (!x || !range.Contains(*x)) {
-      throw ConfigError(key, v, "must be a comma-separated list of " + range.Describe() + "s");
+      throw ConfigError(key, v,
+                        "must be a comma-separated list, each " + range.Describe() + " ('" +
+                            Trim(item) + "' is not)");
     }
     out.push_back(*x);
     if (comma == std::string::npos) break;

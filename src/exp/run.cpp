@@ -3,6 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "smclab/control/controller_spec.hpp"
 #include "smclab/control/presets.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
@@ -50,7 +51,9 @@ RunSetup BuildRun(const core::Config& config) {
                             "must be shorter than the run, sim.T = " + config.GetString("sim.T") +
                                 " s (a dwell that long would freeze the sign for the whole run)");
   }
-  setup.controller = control::ControllerFromConfig(config, setup.scenario);
+  const control::ControllerSpec spec = control::ControllerSpecFromConfig(config);
+  setup.controller = control::MakeController(spec, setup.scenario);
+  setup.warnings = control::UnusedControllerKeys(config, spec);
   return setup;
 }
 
@@ -116,6 +119,7 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
   for (const auto& [k, v] : config.values()) {
     cfg[k] = {{"value", v}, {"origin", config.Origin(k)}};
   }
+  if (!setup.warnings.empty()) j["warnings"] = setup.warnings;
   j["config"] = cfg;
   return core::JsonText(j, 2) + "\n";
 }

@@ -336,6 +336,31 @@ TEST(Cli, PathsThatAreNotUtf8AreRecordedNotFatal) {
             std::string::npos);
 }
 
+// A gain the controller does not use is a warning, not an error (the run is what it would be
+// without it): on stderr of simulate and tune, and in metrics.json. --quiet does not hide it.
+TEST(Cli, GainsTheControllerDoesNotUseAreWarnedAbout) {
+  const fs::path dir = FreshDir("unused_gains");
+  fs::create_directories(dir);
+  const Outcome r = RunSmclab(
+      "simulate --controller pd-gravity --set sim.T=0.2 --quiet --set controller.Kv=9 --out " +
+      (dir / "out").string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err,
+            "smclab simulate: warning: controller.Kv = '9' (--set) is not used with "
+            "controller.kind = pd-gravity\n");
+  EXPECT_NE(Slurp(dir / "out" / "metrics.json").find("controller.Kv = '9' (--set) is not used"),
+            std::string::npos);
+  const Outcome t = RunSmclab(
+      "tune --controller nnbsmc --set sim.T=0.2 --set controller.phi=0.3 --population 4 "
+      "--generations 1 --holdout-seeds 0 --refine none --no-plots --quiet --out " +
+      (dir / "g.ini").string());
+  EXPECT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.err.find("smclab tune: warning: controller.phi = '0.3' (--set) is not used with "
+                       "controller.surface = linear"),
+            std::string::npos)
+      << t.err;
+}
+
 // A front with no feasible member is a failed tuning, said in one line: no gains file, no front
 // files (it did claim a knee "member -1" before).
 TEST(Cli, NsgaTwoWithNothingFeasibleExitsThreeAndWritesNoGains) {

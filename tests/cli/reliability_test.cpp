@@ -115,6 +115,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{std::string(kSim) + "--set sim.dt_out=1e-300", "'sim.dt_out'"},
         BadCase{std::string(kSim) + "--set =1", "'--set' = '=1'"},
         BadCase{std::string(kSim) + "--set " + std::string(5000, 'k') + "=1", "unknown key"},
+        // a mass that becomes <= 0 somewhere in its profile (the sinusoid's trough, a step)
+        BadCase{std::string(kSim) +
+                    "--set mass.profile=sinusoid --set mass.m1=0.5 --set mass.sin_amp=5e-1,0.1",
+                "'mass.sin_amp' = '5e-1,0.1': must be smaller than mass.m1"},
+        BadCase{std::string(kSim) + "--set mass.profile=steps --set mass.step_times=1,2 "
+                                    "--set mass.step_m1=1,0 --set mass.step_m2=1,1",
+                "'mass.step_m1' = '1,0': must be a comma-separated list, each a number > 0 "
+                "('0' is not)"},
         // mass tables
         BadCase{std::string(kSim) + "--set mass.table=@one_row.csv", "needs at least 2 rows"},
         BadCase{std::string(kSim) + "--set mass.table=@unsorted.csv", "strictly increasing"},

@@ -51,6 +51,12 @@ struct ControllerSpec {
 
 /// Text → typed: reads and range-checks every controller.* key. Throws ConfigError naming it.
 ControllerSpec ControllerSpecFromConfig(const core::Config& config);
+/// The controller.* keys the user set (a --set, an INI file; not a default or the preset) that
+/// the law `spec` does not use — a gain of a PD for an NN-SMC, controller.eps with the exact sign,
+/// controller.phi on the linear surface — one line each: "controller.eps = '0.02' (--set) is
+/// not used with controller.switching = sign (no smoothing width)". For a warning.
+std::vector<std::string> UnusedControllerKeys(const core::Config& config,
+                                              const ControllerSpec& spec);
 /// Typed → object: validates (ConfigError naming the key) and builds the controller.
 std::unique_ptr<Controller> MakeController(const ControllerSpec& spec,
                                            const plant::Scenario& scenario);

@@ -27,6 +27,9 @@ struct RunSetup {
   std::unique_ptr<control::Controller> controller;
   sim::SimOptions sim;
   metrics::MetricsOptions metrics;
+  /// What the user set that changes nothing (control::UnusedControllerKeys), for a warning on
+  /// stderr and metrics.json's "warnings" (absent when empty).
+  std::vector<std::string> warnings;
 };
 
 /// Throws ConfigError/InputError naming the key, the value and what is allowed.
