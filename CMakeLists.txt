@@ -78,7 +78,7 @@ include(cmake/SmclabModule.cmake)
 # tests/layering_test.cmake refuses an include that points backwards.
 smclab_module(core
   SOURCES src/core/config.cpp src/core/error.cpp src/core/switching.cpp src/core/csv.cpp
-          src/core/atomic_file.cpp src/core/gene.cpp
+          src/core/atomic_file.cpp src/core/gene.cpp src/core/limits.cpp
   DEPS Eigen3::Eigen Boost::program_options)
 smclab_module(plant
   SOURCES src/plant/arm_params.cpp src/plant/two_link_arm.cpp src/plant/mass_profile.cpp

@@ -44,6 +44,8 @@ int BenchCommand(int argc, char** argv) {
       "sample-time axis of the sampled option: comma list [s] (default 1e-3)")(
       "set", po::value(&spec.sets)->composing(), "key=value for every run (e.g. sim.T=5)")(
       "threads", po::value(&threads)->default_value(0), "threads (0 = all cores)")(
+      "max-runs", po::value(&spec.max_runs)->default_value(spec.max_runs),
+      "largest number of runs planned before the first (README Reliability)")(
       "no-plots", "skip pareto.png (no matplotlib needed)")("quiet,q", "print nothing on success");
   po::variables_map vm;
   if (!ParseOptions("bench", argc, argv, opts, &vm)) return kExitBadInput;
@@ -57,6 +59,10 @@ int BenchCommand(int argc, char** argv) {
   }
   if (threads < 0) {
     std::cerr << "smclab bench: error: --threads " << threads << ": must be >= 0\n";
+    return kExitBadInput;
+  }
+  if (spec.max_runs < 1) {
+    std::cerr << "smclab bench: error: --max-runs " << spec.max_runs << ": must be >= 1\n";
     return kExitBadInput;
   }
   spec.first_seed = first_seed.value;

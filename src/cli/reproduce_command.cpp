@@ -30,6 +30,8 @@ int ReproduceCommand(int argc, char** argv) {
       "set", po::value(&o.sets)->composing(),
       "key=value applied to every row (e.g. sim.T=5 for a quick look)")(
       "threads", po::value(&threads)->default_value(0), "threads (0 = all cores)")(
+      "max-runs", po::value(&o.max_runs)->default_value(o.max_runs),
+      "largest number of runs planned before the first (README Reliability)")(
       "quiet,q", "print nothing on success");
   po::variables_map vm;
   if (!ParseOptions("reproduce", argc, argv, opts, &vm)) return kExitBadInput;
@@ -43,6 +45,10 @@ int ReproduceCommand(int argc, char** argv) {
   }
   if (threads < 0) {
     std::cerr << "smclab reproduce: error: --threads " << threads << ": must be >= 0\n";
+    return kExitBadInput;
+  }
+  if (o.max_runs < 1) {
+    std::cerr << "smclab reproduce: error: --max-runs " << o.max_runs << ": must be >= 1\n";
     return kExitBadInput;
   }
   o.threads =

@@ -112,6 +112,18 @@ std::vector<BenchTask> PlanBench(const BenchSpec& spec, const std::vector<RowSpe
       throw core::ConfigError("--configs", n, "must be one of " + names);
     }
   }
+  {  // Limits before work: the matrix is planned whole (an upper bound: options collapse).
+    const double kept = spec.only.empty() ? static_cast<double>(rows.size())
+                                          : static_cast<double>(spec.only.size());
+    const bool sampled =
+        std::find(spec.switching.begin(), spec.switching.end(), "sampled") != spec.switching.end();
+    const double options = static_cast<double>(spec.switching.size()) +
+                           (sampled ? static_cast<double>(spec.ts.size()) - 1.0 : 0.0);
+    core::CheckPlannedRuns(kept * options * static_cast<double>(spec.tau_max.size()) *
+                               static_cast<double>(spec.profiles.size()) * spec.seeds,
+                           spec.max_runs, "--seeds", std::to_string(spec.seeds),
+                           "configurations × switching options × limits × profiles × seeds");
+  }
   std::vector<BenchTask> tasks;
   for (const RowSpec& row : rows) {
     if (!spec.only.empty() &&

@@ -1278,6 +1278,11 @@ std::string Reproduce(const ReproduceOptions& opt) {
   RefuseRowDefiningSets(opt.sets, "reproduce", "data/reproduce_rows.csv");
   const Plan plan = PlanRows(opt);
   Practical practical = PlanPractical(opt);
+  core::CheckPlannedRuns(static_cast<double>(plan.rows.size() + practical.plan.rows.size() +
+                                             practical.continuous.rows.size()) *
+                             (1.0 + opt.seeds),
+                         opt.max_runs, "--seeds", std::to_string(opt.seeds),
+                         "rows × (1 + seeds), paper and practical parts");
   // Validate every row's configuration before anything is written (without the gains files
   // a retune is about to write).
   for (const Plan* pl : {&plan, static_cast<const Plan*>(&practical.plan),

@@ -46,6 +46,15 @@ RunSetup BuildRun(const core::Config& config) {
                             "= " +
                                 core::FormatNumber("%g", nyquist) + " Hz");
   }
+  if (setup.scenario.disturbance.has_breakpoints() &&
+      setup.sim.t_final * setup.scenario.disturbance.params().rate > setup.sim.max_restarts) {
+    throw core::ConfigError(
+        "noise.rate", config.GetString("noise.rate"),
+        "gives " +
+            core::FormatNumber("%g", setup.sim.t_final * setup.scenario.disturbance.params().rate) +
+            " disturbance samples over sim.T (each a solver restart), past sim.max_restarts = " +
+            config.GetString("sim.max_restarts") + "; lower noise.rate or raise sim.max_restarts");
+  }
   if (setup.sim.guard.dwell >= setup.sim.t_final) {
     throw core::ConfigError("switch.dwell", config.GetString("switch.dwell"),
                             "must be shorter than the run, sim.T = " + config.GetString("sim.T") +

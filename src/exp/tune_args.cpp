@@ -6,6 +6,7 @@
 #include <sstream>
 #include <thread>
 
+#include "smclab/core/limits.hpp"
 #include "smclab/core/program_options.hpp"
 
 namespace smclab::exp {
@@ -46,6 +47,7 @@ struct Binding {
       objectives;
   std::vector<std::string> constraints;
   int threads = 0, train = 1, holdout = 10;
+  long max_runs = core::kDefaultMaxRuns;
   core::U64 seed, train_first{1}, holdout_first{1001};
   po::options_description opts{"smclab tune options"};
 
@@ -124,6 +126,8 @@ struct Binding {
         "penalty", po::value(&spec.penalty)->default_value(spec_defaults.penalty),
         "cost of a failed run (times 1 + unfinished share)")(
         "resume", "continue from the checkpoint next to --out")(
+        "max-runs", po::value(&max_runs)->default_value(max_runs),
+        "largest number of training or of held-out scenarios planned (README Reliability)")(
         "list-genes", "print the controller's genes and default bounds, then exit")(
         "quiet,q", "no progress lines");
   }
@@ -163,6 +167,15 @@ TuneArgs ParseTuneArgs(const std::vector<std::string>& argv) {
   if (a.run.refine_evals < 0) bad("--refine-evals: must be >= 0");
   if (b.train < 1) bad("--train-seeds " + std::to_string(b.train) + ": must be >= 1");
   if (b.holdout < 0) bad("--holdout-seeds: must be >= 0");
+  if (b.max_runs < 1) bad("--max-runs " + std::to_string(b.max_runs) + ": must be >= 1");
+  {  // Limits before work: the scenario lists are built (and compared pairwise) before a run.
+    const double profiles =
+        b.profiles.empty() ? 1.0 : static_cast<double>(SplitCommas(b.profiles).size());
+    core::CheckPlannedRuns(b.train * profiles, b.max_runs, "--train-seeds", std::to_string(b.train),
+                           "training scenarios: seeds × profiles");
+    core::CheckPlannedRuns(b.holdout * profiles, b.max_runs, "--holdout-seeds",
+                           std::to_string(b.holdout), "held-out scenarios: seeds × profiles");
+  }
   tune::GaOptions& ga = a.run.ga;
   ga.seed = b.seed.value;
   ga.threads = b.threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))

@@ -351,7 +351,8 @@ struct Dopri5Policy {
   static constexpr const char* kName = "dopri5";
   static constexpr double kFirstStep = 1e-5;
   explicit Dopri5Policy(const SolverOptions& o)
-      : s(odeint::make_dense_output(o.atol, o.rtol, odeint::runge_kutta_dopri5<State>())) {}
+      : s(odeint::make_dense_output(o.atol, o.rtol, o.max_step,  // 0 = no limit, as in odeint
+                                    odeint::runge_kutta_dopri5<State>())) {}
   template <class F>
   void Init(const State& x, double t0, double dt0, F f) {
     (void)f;
@@ -385,7 +386,7 @@ struct Rosenbrock4Policy {
   static constexpr const char* kName = "rosenbrock4";
   static constexpr double kFirstStep = 1e-5;
   explicit Rosenbrock4Policy(const SolverOptions& o)
-      : s(odeint::rosenbrock4_controller<Method>(o.atol, o.rtol)) {}
+      : s(odeint::rosenbrock4_controller<Method>(o.atol, o.rtol, o.max_step)) {}
   template <class F>
   void Init(const State& x, double t0, double dt0, F) {
     s.initialize(x, t0, dt0);

@@ -56,15 +56,20 @@ bool SimOptions::IsValid(std::string* why) const {
   if (!(dt_out > 0.0) || !(dt_out <= t_final)) {
     return Fail(why, "sim.dt_out", Str(dt_out), "must be in (0, sim.T]");
   }
-  if (t_final / dt_out > 2e7) {
+  if (t_final / dt_out > max_rows) {
     return Fail(why, "sim.dt_out", Str(dt_out),
-                "gives more than 2e7 output rows; use a coarser grid");
+                "gives " + Str(t_final / dt_out) + " output rows (about " +
+                    Str(t_final / dt_out * 152.0 / 1e9) + " GB in memory), past sim.max_rows = " +
+                    Str(max_rows) + "; use a coarser grid or raise sim.max_rows");
   }
   if (mode == Mode::kSampled && (!(Ts > 0.0) || !(Ts <= t_final))) {
     return Fail(why, "sim.Ts", Str(Ts), "must be in (0, sim.T]");
   }
-  if (mode == Mode::kSampled && t_final / Ts > 2e7) {
-    return Fail(why, "sim.Ts", Str(Ts), "gives more than 2e7 samples; use a longer sample time");
+  if (mode == Mode::kSampled && t_final / Ts > max_restarts) {
+    return Fail(why, "sim.Ts", Str(Ts),
+                "gives " + Str(t_final / Ts) +
+                    " controller samples (each a solver restart), past sim.max_restarts = " +
+                    Str(max_restarts) + "; use a longer sample time or raise sim.max_restarts");
   }
   if (!(blowup > 0.0) || !std::isfinite(blowup)) {
     return Fail(why, "sim.blowup", Str(blowup), "must be a finite number > 0");
@@ -95,6 +100,10 @@ void RegisterSimParams(core::ParamRegistry* r) {
           "hold, discrete adaptation)"});
   r->Add({"sim.Ts", "1e-3", "s", "controller sample time for sim.mode=sampled"});
   r->Add({"sim.blowup", "1e6", "-", "a state entry beyond +-blowup ends the run as failed"});
+  r->Add({"sim.max_rows", "2e7", "-",
+          "largest sim.T/sim.dt_out (a row is 152 B in memory: about 3 GB); refused before work"});
+  r->Add({"sim.max_restarts", "2e7", "-",
+          "largest number of scheduled solver restarts, sim.T/sim.Ts and sim.T*noise.rate"});
   r->Add({"solver.method", "auto", "-",
           "auto (ARKODE explicit Dormand-Prince 5(4), CVODE BDF while stiff, switched within a "
           "run) | CVODE: bdf (stiff: Newton, dense LU) | adams (non-stiff) | ARKODE: erk "
@@ -132,6 +141,8 @@ SimOptions SimOptionsFromConfig(const core::Config& c) {
   o.mode = core::ParseName(kSimModeNames, "sim.mode", c.GetString("sim.mode"));
   o.Ts = c.GetDouble("sim.Ts", Range::Positive());
   o.blowup = c.GetDouble("sim.blowup", Range::Positive());
+  o.max_rows = c.GetDouble("sim.max_rows", Range{1.0, 1e12, false, false});
+  o.max_restarts = c.GetDouble("sim.max_restarts", Range{1.0, 1e12, false, false});
   o.solver.method = core::ParseName(kMethodNames, "solver.method", c.GetString("solver.method"));
   o.solver.fixed_step = c.GetDouble("solver.h", Range::Positive());
   o.solver.erk_table =
@@ -148,7 +159,20 @@ SimOptions SimOptionsFromConfig(const core::Config& c) {
   o.guard.zeno_events = c.GetInt("switch.zeno_events", 0, 10000000);
   o.guard.zeno_window = c.GetDouble("switch.zeno_window", Range{0.0, 1e6, true, false});
   std::string why;
-  if (!o.IsValid(&why)) throw core::InputError(why);  // why names the key, value and range
+  if (!o.IsValid(&why)) {
+    // why is "key 'K' = 'V': allowed", V as the parsed number prints; the message echoes what
+    // was typed instead (1e-6, not 1e-06).
+    const std::string head = "key '";
+    const auto end = why.find("' = '");
+    const auto colon = why.find("': ", end == std::string::npos ? 0 : end);
+    if (why.rfind(head, 0) == 0 && end != std::string::npos && colon != std::string::npos) {
+      const std::string key = why.substr(head.size(), end - head.size());
+      if (c.values().count(key)) {
+        throw core::ConfigError(key, c.GetString(key), why.substr(colon + 3));
+      }
+    }
+    throw core::InputError(why);  // why names the key, value and range
+  }
   return o;
 }
 

@@ -147,6 +147,22 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"reproduce --threads -2", "--threads -2"},
         BadCase{"workprec --set mass.table=@binary.csv", "binary data"},
         BadCase{"workprec --steps 1e-3,0", "'--steps' = '0'"},
+        // limits before work (each allocated gigabytes, or ran for hours, before)
+        BadCase{"bench --seeds 100000000", "plans 1.6e+10 runs"},
+        BadCase{"bench --seeds 2 --max-runs 10", "past --max-runs = 10"},
+        BadCase{"bench --max-runs 0", "--max-runs 0: must be >= 1"},
+        BadCase{"reproduce --seeds 100000000", "'--seeds' = '100000000': plans"},
+        BadCase{std::string(kTune) + "--holdout-seeds 100000000",
+                "'--holdout-seeds' = '100000000'"},
+        BadCase{std::string(kTune) + "--train-seeds 3 --train-profiles table,constant --max-runs 5",
+                "plans 6 runs (training scenarios: seeds × profiles)"},
+        BadCase{std::string(kSim) + "--set sim.T=100 --set sim.dt_out=1e-6",
+                "'sim.dt_out' = '1e-6': gives 1e+08 output rows (about 15.2 GB"},
+        BadCase{std::string(kSim) + "--set sim.T=1000 --set noise.rate=1e6",
+                "'noise.rate' = '1e6': gives 1e+09 disturbance samples"},
+        BadCase{std::string(kSim) + "--set sim.mode=sampled --set sim.Ts=1e-9 --set sim.T=100",
+                "'sim.Ts' = '1e-9': gives 1e+11 controller samples"},
+        BadCase{std::string(kSim) + "--set sim.max_rows=0", "'sim.max_rows' = '0'"},
         BadCase{"list --bogus", "unexpected argument '--bogus'"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       return "case" + std::to_string(info.index);
@@ -163,6 +179,37 @@ TEST(Reliability, IncludesMergeInOrderAndABomIsAccepted) {
   r = RunSmclab("simulate --controller nnbsmc --quiet --config " + F("bom.ini") + " --out " +
                 out.string());
   EXPECT_EQ(r.code, 0) << r.err;
+}
+
+// The caps are documented defaults, not walls: a user who means a larger plan raises them.
+TEST(Reliability, LimitsBeforeWorkAreConfigurable) {
+  const fs::path out = FreshDir("limits");
+  const std::string sim =
+      "simulate --controller nnbsmc --quiet --set sim.T=0.2 --set noise.rate=1e3 --out " +
+      (out / "sim").string();
+  Outcome r = RunSmclab(sim + " --set sim.max_restarts=100");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("gives 200 disturbance samples"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "sim"));
+  r = RunSmclab(sim + " --set sim.max_restarts=200");
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = RunSmclab(
+      "simulate --controller nnbsmc --quiet --set sim.T=0.2 --set sim.dt_out=1e-4 "
+      "--set sim.max_rows=1000 --out " +
+      (out / "rows").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("gives 2000 output rows"), std::string::npos) << r.err;
+  const std::string bench =
+      "bench --configs pd-gravity --seeds 2 --profiles constant --switching smooth --set "
+      "sim.T=0.2 --no-plots --quiet --out " +
+      (out / "bench").string();
+  r = RunSmclab(bench + " --max-runs 1");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("plans 2 runs"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "bench"));
+  r = RunSmclab(bench + " --max-runs 2");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "bench" / "bench.csv"));
 }
 
 TEST(Reliability, OutputPathsThatAreFilesOrUnwritable) {
@@ -314,6 +361,16 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"--set switch.mode=hysteresis --set switch.hysteresis=0", "zeno"},
         // tolerances the solver cannot meet
         FaultCase{"--set solver.rtol=1e-16 --set solver.atol=1e-300", "solver-failure"},
+        FaultCase{"--set solver.method=erk --set solver.rtol=1e-300 --set solver.atol=1e-300",
+                  "solver-failure"},
+        FaultCase{"--set solver.method=dopri5 --set solver.rtol=1e-300 --set solver.atol=1e-300",
+                  "solver-failure"},
+        FaultCase{"--set solver.method=rosenbrock4 --set solver.rtol=1e-300 "
+                  "--set solver.atol=1e-300",
+                  "solver-failure"},
+        // a step limit no solver can take a step within
+        FaultCase{"--set solver.method=dopri5 --set solver.max_step=1e-300", "solver-failure"},
+        FaultCase{"--set solver.method=rk4 --set solver.h=1e-300", "solver-failure"},
         // a mass so small that M is numerically singular: M^-1 overflows
         FaultCase{"--set mass.profile=constant --set mass.m1=1e-300 --set mass.m2=1e-300",
                   "solver-failure"},
@@ -326,6 +383,28 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<FaultCase>& info) {
       return "case" + std::to_string(info.index);
     });
+
+// Breakpoints closer together than any solver can step (a mass table with rows one ulp apart,
+// steps one ulp apart, disturbance samples on top) are not a failure: every integrator stops at
+// each and restarts, and the run completes.
+TEST(Reliability, BreakpointsOneUlpApartAreStepped) {
+  const fs::path dir = FreshDir("close_breaks");
+  fs::create_directories(dir);
+  std::ofstream(dir / "close.csv") << "t,m1,m2\n0,1,1\n1,1,1\n1.0000000000000002,2,2\n2,2,2\n";
+  for (const char* m : {"auto", "bdf", "adams", "erk", "dopri5", "rosenbrock4", "rk4"}) {
+    const Outcome r = RunSmclab(
+        std::string("simulate --controller nnbtsmc --quiet --set sim.T=1.5 --set noise.rate=3 ") +
+        "--set solver.method=" + m + " --set mass.table=" + (dir / "close.csv").string() +
+        " --out " + (dir / m).string());
+    EXPECT_EQ(r.code, 0) << m << ": " << r.out << r.err;
+    const Outcome s =
+        RunSmclab(std::string("simulate --controller nnbsmc --quiet --set sim.T=1.5 ") +
+                  "--set mass.profile=steps --set mass.step_times=1,1.0000000000000002 "
+                  "--set mass.step_m1=1,2 --set mass.step_m2=1,2 --set solver.method=" +
+                  m + " --out " + (dir / (std::string(m) + "_steps")).string());
+    EXPECT_EQ(s.code, 0) << m << ": " << s.out << s.err;
+  }
+}
 
 TEST(Reliability, TuningPenalisesFailedCandidatesAndCountsThem) {
   const fs::path dir = FreshDir("tune_faults");

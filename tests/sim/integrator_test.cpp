@@ -143,6 +143,26 @@ TEST_P(EveryMethod, StepBudgetIsAFailureWithAReason) {
   EXPECT_LT(t, 100.0);
 }
 
+// solver.max_step bounds every adaptive method's step (dopri5 and rosenbrock4 ignored it: a
+// limit the user set did nothing). rk4 steps solver.h and is not asked.
+TEST_P(EveryMethod, MaxStepBoundsTheStep) {
+  if (GetParam() == Method::kRk4) GTEST_SKIP() << "fixed step solver.h";
+  Oscillator sys;
+  const double z0[2] = {1.0, 0.0};
+  SolverOptions o = Options(GetParam());
+  o.rtol = 1e-4;
+  o.atol = 1e-6;
+  o.max_step = 1e-2;
+  auto integ = MakeIntegrator(o, &sys, 2, 0, 0.0, z0);
+  integ->SetStopTime(2.0);
+  double z[2];
+  double t = 0.0;
+  ASSERT_NE(integ->Advance(2.0, z, &t), AdvanceResult::kFailure);
+  SolverStats st;
+  integ->Collect(&st);
+  EXPECT_GE(st.steps, 200) << ToString(GetParam());  // 2 s in steps of at most 10 ms
+}
+
 INSTANTIATE_TEST_SUITE_P(AllMethods, EveryMethod,
                          ::testing::Values(Method::kAuto, Method::kBdf, Method::kAdams,
                                            Method::kErk, Method::kDopri5, Method::kRosenbrock4,

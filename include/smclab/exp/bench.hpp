@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "smclab/core/limits.hpp"
 #include "smclab/core/progress.hpp"
 #include "smclab/exp/reproduce.hpp"
 
@@ -39,7 +40,8 @@ struct BenchSpec {
   std::vector<double> ts{1e-3};
   std::vector<std::string> sets;  ///< key=value for every run (e.g. sim.T=5).
   int threads{1};
-  core::ProgressCallback progress;  ///< one event per finished run; empty = silent
+  long max_runs{core::kDefaultMaxRuns};  ///< Refuse a larger matrix before any run (--max-runs).
+  core::ProgressCallback progress;       ///< one event per finished run; empty = silent
   /// Set (a stop signal) to end the matrix after the runs in flight: RunBench then throws
   /// core::Interrupted and nothing is written. Null = never.
   const std::atomic<bool>* stop{nullptr};

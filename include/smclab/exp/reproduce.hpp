@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "smclab/core/limits.hpp"
 #include "smclab/core/names.hpp"
 #include "smclab/core/progress.hpp"
 
@@ -39,6 +40,7 @@ struct ReproduceOptions {
   bool plots{true};
   std::vector<std::string> sets;  ///< Applied to every row (e.g. sim.T=3 for a quick look).
   int threads{1};
+  long max_runs{core::kDefaultMaxRuns};  ///< Refuse rows × seeds past it before any run.
   /// Events "retune" (one per tuning) and "run" (one per simulation); empty = silent.
   core::ProgressCallback progress;
   /// Set (a stop signal) to end the study after the simulations in flight: Reproduce then

@@ -65,6 +65,11 @@ struct SimOptions {
   Mode mode{Mode::kContinuous};
   double Ts{1e-3};     ///< Controller sample time for Mode::kSampled [s].
   double blowup{1e6};  ///< A state entry beyond ±blowup ends the run as failed.
+  /// Limits before work (README "Reliability"): output rows sim.T / sim.dt_out (each holds 19
+  /// doubles, 152 B, in memory: the default is about 3 GB) and scheduled restarts — controller
+  /// samples sim.T / sim.Ts and disturbance samples sim.T · noise.rate, each a solver restart.
+  double max_rows{2e7};
+  double max_restarts{2e7};
   SolverOptions solver;
   SwitchGuard guard;
   /// False for a score-only run (tuning): nothing is recorded but the tracking sums on the same
