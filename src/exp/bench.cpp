@@ -441,6 +441,7 @@ void WriteBench(const BenchSpec& spec, const BenchResult& r, const std::string& 
   core::WriteFilesAtomic({{out + "/bench_runs.csv", runs.str()},
                           {out + "/bench.csv", sum.str()},
                           {out + "/bench.md", BenchMarkdown(spec, r)}});
+  RemoveStaleFigure(out + "/pareto.png");  // not drawn from the tables just written
   if (plots) RunPlotScript("plot_bench.py", out);
 }
 

@@ -377,6 +377,7 @@ ParetoOutcome RunParetoTuning(const TuningProblem& problem, const ParetoRunOptio
   h["complete"] = !o.interrupted;
   files.emplace_back(o.history_path, core::JsonText(h, 2) + "\n");
   core::WriteFilesAtomic(files);
+  RemoveStaleFigure(SiblingPath(opt.out, ".pareto.png"));  // not drawn from the front just written
   if (opt.plots) RunPlotScript("plot_pareto.py", o.csv_path);
   o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return o;

@@ -4,6 +4,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <filesystem>
 #include <stdexcept>
 #include <vector>
 
@@ -32,6 +33,11 @@ void RunPlotScript(const std::string& script, const std::string& out_dir) {
     throw std::runtime_error("plotting failed: " + shown +
                              " (needs python3-matplotlib; --no-plots skips the figures)");
   }
+}
+
+void RemoveStaleFigure(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::remove(path, ec);
 }
 
 }  // namespace smclab::exp

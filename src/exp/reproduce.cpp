@@ -1308,39 +1308,46 @@ std::string Reproduce(const ReproduceOptions& opt) {
   practical.cont = RunRows(practical.continuous, once);
   std::vector<FrontPoint> front_points;
   const std::vector<FrontComparison> fronts = CompareFronts(practical, opt, &front_points);
-  for (std::size_t i = 0; i < plan.rows.size(); ++i) {
-    const sim::Trajectory& traj = res[i].traj;
-    core::WriteStreamsAtomic({{opt.out + "/series/" + plan.rows[i].name + ".csv",
-                               [&traj](core::OutputSink& o) { traj.WriteCsv(o); }}});
-  }
-  core::WriteFileAtomic(opt.out + "/table3.csv", Table3Csv(plan.rows, res, opt.seeds));
+  // Every file of the result lands together or none does (a full disk half way must not leave
+  // new series beside an old table): the series stream in, the tables are strings.
   const std::string md = Table3Markdown(plan.rows, res, opt.seeds, opt.first_seed);
-  core::WriteFileAtomic(opt.out + "/table3.md", md);
   const Results results{plan.rows, res};
   const double T = res[0].has_metrics ? res[0].m.duration : 0.0;
-  core::WriteFileAtomic(opt.out + "/report.md",
-                        ReportRun(plan, results, opt, retune_seconds, md) +
-                            ReportClaims(results, RowConfig(plan, 0, opt, {})) +
-                            ReportDifferences(results, opt.seeds, T) +
-                            ReportPractical(practical, fronts, opt));
-  core::WriteFilesAtomic({{opt.out + "/practical.csv", PracticalCsv(practical, opt.seeds)},
-                          {opt.out + "/practical_fronts.csv", FrontsCsv(front_points)},
-                          {opt.out + "/practical_comparison.csv", ComparisonCsv(fronts)}});
+  std::vector<std::pair<std::string, std::string>> tables = {
+      {opt.out + "/table3.csv", Table3Csv(plan.rows, res, opt.seeds)},
+      {opt.out + "/table3.md", md},
+      {opt.out + "/report.md", ReportRun(plan, results, opt, retune_seconds, md) +
+                                   ReportClaims(results, RowConfig(plan, 0, opt, {})) +
+                                   ReportDifferences(results, opt.seeds, T) +
+                                   ReportPractical(practical, fronts, opt)},
+      {opt.out + "/practical.csv", PracticalCsv(practical, opt.seeds)},
+      {opt.out + "/practical_fronts.csv", FrontsCsv(front_points)},
+      {opt.out + "/practical_comparison.csv", ComparisonCsv(fronts)}};
+  std::vector<core::StreamedFile> files;
+  for (std::size_t i = 0; i < plan.rows.size(); ++i) {
+    const sim::Trajectory& traj = res[i].traj;
+    files.push_back({opt.out + "/series/" + plan.rows[i].name + ".csv",
+                     [&traj](core::OutputSink& o) { traj.WriteCsv(o); }});
+  }
+  for (const auto& [path, text] : tables) {
+    files.push_back({path, [&text](core::OutputSink& o) { o.Write(text); }});
+  }
+  core::WriteStreamsAtomic(files);
+  // Figures of an earlier run in this folder would sit beside tables they were not drawn from
+  // (with --no-plots, or when plotting fails half way): ours are removed first, by name; nothing
+  // else in the folder is touched.
+  for (const auto& e : fs::directory_iterator(opt.out)) {
+    const std::string name = e.path().filename().string();
+    const std::string ext = e.path().extension().string();
+    if (name.rfind("fig", 0) == 0 && (ext == ".png" || ext == ".pdf") &&
+        std::isdigit(static_cast<unsigned char>(name.size() > 3 ? name[3] : 'x'))) {
+      std::error_code ec;
+      fs::remove(e.path(), ec);
+    }
+  }
   if (opt.plots) {
     RunPlotScript("plot_paper.py", opt.out);
     RunPlotScript("plot_practical.py", opt.out);
-  } else {
-    // Figures of an earlier run in this folder would sit beside tables they were not drawn
-    // from: remove ours (by name; nothing else in the folder is touched).
-    for (const auto& e : fs::directory_iterator(opt.out)) {
-      const std::string name = e.path().filename().string();
-      const std::string ext = e.path().extension().string();
-      if (name.rfind("fig", 0) == 0 && (ext == ".png" || ext == ".pdf") &&
-          std::isdigit(static_cast<unsigned char>(name.size() > 3 ? name[3] : 'x'))) {
-        std::error_code ec;
-        fs::remove(e.path(), ec);
-      }
-    }
   }
   return md;
 }

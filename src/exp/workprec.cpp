@@ -278,6 +278,7 @@ void WriteWorkPrecision(const WorkPrecSpec& spec, const WorkPrecResult& r, const
   }
   core::WriteFilesAtomic(
       {{out + "/workprec.csv", csv.str()}, {out + "/workprec.md", WorkPrecisionMarkdown(spec, r)}});
+  RemoveStaleFigure(out + "/workprec.png");  // not drawn from the tables just written
   if (plots) RunPlotScript("plot_workprec.py", out);
 }
 

@@ -306,6 +306,48 @@ TEST(Reliability, FullDiskDuringBenchKeepsTheEarlierTables) {
   EXPECT_EQ(Slurp(out / "bench.csv"), before);
 }
 
+// reproduce's result is a dozen files (series per row, tables, report, practical tables): they
+// land together or not at all. Before, each was renamed in on its own, so a disk that filled
+// half way left the first rows' new series beside no table (or an earlier run's).
+TEST(Reliability, FullDiskDuringReproduceLeavesNoFileOfTheNewResult) {
+  SmallDisk disk;
+  if (!disk.mounted) GTEST_SKIP() << "needs a tmpfs (root): a file-size limit cannot fill a disk";
+  const fs::path out = disk.dir / "paper";
+  const Outcome r =
+      RunSmclab("reproduce --set sim.T=0.1 --seeds 1 --no-plots --quiet --out " + out.string());
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  std::vector<std::string> left;
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
+    if (e.is_regular_file()) left.push_back(e.path().filename().string());
+  }
+  EXPECT_TRUE(left.empty()) << "left behind: " << left.front();
+}
+
+// The figure of an earlier run does not outlive the tables it was drawn from.
+TEST(Reliability, AFigureOfAnEarlierRunIsRemovedWithNewTables) {
+  const fs::path out = FreshDir("stale_figure");
+  fs::create_directories(out);
+  std::ofstream(out / "pareto.png") << "an earlier run's figure";
+  const Outcome r = RunSmclab(
+      "bench --configs pd-gravity --seeds 1 --profiles constant --switching smooth --set "
+      "sim.T=0.1 --no-plots --quiet --out " +
+      out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "bench.csv"));
+  EXPECT_FALSE(fs::exists(out / "pareto.png"));
+  const fs::path g = FreshDir("stale_front");
+  fs::create_directories(g);
+  std::ofstream(g / "g.pareto.png") << "an earlier front";
+  const Outcome t = RunSmclab(
+      "tune --controller nnbsmc --set sim.T=0.2 --algorithm nsga2 --objectives rms,chatter "
+      "--population 4 --generations 1 --holdout-seeds 0 --no-plots --quiet --out " +
+      (g / "g.ini").string());
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_TRUE(fs::exists(g / "g.pareto.csv"));
+  EXPECT_FALSE(fs::exists(g / "g.pareto.png"));
+}
+
 TEST(Reliability, FullDiskDuringTuneKeepsTheEarlierGains) {
   SmallDisk disk;
   if (!disk.mounted) GTEST_SKIP() << "needs a tmpfs (root): a file-size limit cannot fill a disk";
