@@ -137,10 +137,33 @@ add_executable(smclab_cli src/cli/main.cpp src/cli/tune_command.cpp src/cli/repr
 set_target_properties(smclab_cli PROPERTIES OUTPUT_NAME smclab)
 target_link_libraries(smclab_cli PRIVATE smclab)
 
+install(TARGETS smclab_cli RUNTIME DESTINATION bin)
+
 if(SMCLAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Python bindings (README "Python"): on when pybind11 and Python's headers are found (Debian
+# pybind11-dev, python3-dev; NumPy from python3-numpy at run time).
+option(SMCLAB_PYTHON "Build the smclab Python package (pybind11)" ON)
+if(SMCLAB_PYTHON AND NOT SMCLAB_FUZZ)
+  # Debian's interpreter, whose NumPy and pytest come from python3-numpy/python3-pytest (a
+  # pyenv or venv python3 earlier on PATH would have neither); -DPython3_EXECUTABLE overrides.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    message(STATUS "smclab: Python package with pybind11 ${pybind11_VERSION} (build/python)")
+    add_subdirectory(python)
+  else()
+    message(STATUS "smclab: no Python package (needs pybind11-dev and python3-dev)")
+  endif()
+endif()
+
+
 if(SMCLAB_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -134,34 +134,7 @@ int TuneCommand(int argc, char** argv) {
       }
       return kExitOk;
     }
-    if (out.empty()) return fail("--out is required (the gains INI to write)");
-    if (std::filesystem::is_directory(out)) {
-      return fail("--out '" + out + "': is a folder; give the gains file to write, e.g. " + out +
-                  "/gains.ini");
-    }
-    {  // An output must not overwrite one of the run's own inputs.
-      namespace fs = std::filesystem;
-      std::vector<std::string> inputs = spec.config_files;
-      if (!spec.scenarios_file.empty()) inputs.push_back(spec.scenarios_file);
-      for (const auto& sc : spec.train_scenarios)
-        inputs.insert(inputs.end(), sc.files.begin(), sc.files.end());
-      for (const auto& sc : spec.holdout_scenarios)
-        inputs.insert(inputs.end(), sc.files.begin(), sc.files.end());
-      std::vector<std::string> outputs = {out, exp::HistoryPathFor(out),
-                                          exp::CheckpointPathFor(out)};
-      if (args.algorithm == exp::TuneAlgorithm::kNsga2) {
-        outputs.push_back(exp::SiblingPath(out, ".pareto.csv"));
-      }
-      std::error_code ec;
-      for (const std::string& o : outputs) {
-        for (const std::string& in : inputs) {
-          if (fs::weakly_canonical(o, ec) == fs::weakly_canonical(in, ec)) {
-            return fail("--out '" + out + "': would overwrite '" + in +
-                        "', an input of this tuning; write the gains elsewhere");
-          }
-        }
-      }
-    }
+    exp::CheckTuneOutput(args);
     if (tune::Cluster::Get().root()) {
       for (const std::string& w : control::UnusedControllerKeys(
                problem->base(), control::ControllerSpecFromConfig(problem->base()))) {

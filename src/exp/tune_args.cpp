@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <thread>
 
@@ -243,6 +244,36 @@ TuneArgs ParseTuneArgs(const std::vector<std::string>& argv) {
     a.spec.profiles.push_back(p);
   }
   return a;
+}
+
+void CheckTuneOutput(const TuneArgs& args) {
+  namespace fs = std::filesystem;
+  const std::string& out = args.run.out;
+  const TuneSpec& spec = args.spec;
+  auto bad = [](const std::string& msg) { throw std::invalid_argument(msg); };
+  if (out.empty()) bad("--out is required (the gains INI to write)");
+  if (fs::is_directory(out)) {
+    bad("--out '" + out + "': is a folder; give the gains file to write, e.g. " + out +
+        "/gains.ini");
+  }
+  // An output must not overwrite one of the run's own inputs.
+  std::vector<std::string> inputs = spec.config_files;
+  if (!spec.scenarios_file.empty()) inputs.push_back(spec.scenarios_file);
+  for (const auto& sc : spec.train_scenarios)
+    inputs.insert(inputs.end(), sc.files.begin(), sc.files.end());
+  for (const auto& sc : spec.holdout_scenarios)
+    inputs.insert(inputs.end(), sc.files.begin(), sc.files.end());
+  std::vector<std::string> outputs = {out, HistoryPathFor(out), CheckpointPathFor(out)};
+  if (args.algorithm == TuneAlgorithm::kNsga2) outputs.push_back(SiblingPath(out, ".pareto.csv"));
+  std::error_code ec;
+  for (const std::string& o : outputs) {
+    for (const std::string& in : inputs) {
+      if (fs::weakly_canonical(o, ec) == fs::weakly_canonical(in, ec)) {
+        bad("--out '" + out + "': would overwrite '" + in +
+            "', an input of this tuning; write the gains elsewhere");
+      }
+    }
+  }
 }
 
 std::string TuneArgsHelp() {

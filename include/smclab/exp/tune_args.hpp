@@ -31,6 +31,12 @@ struct TuneArgs {
 /// std::invalid_argument with one line naming the option and what it allows.
 TuneArgs ParseTuneArgs(const std::vector<std::string>& args);
 
+/// The output checks of a tuning, before any work: --out given, not a folder, and none of the
+/// files the tuning writes (gains, history, checkpoint, front) one of its inputs (config,
+/// scenario files). Throws std::invalid_argument naming --out. (The command and the Python
+/// module both call it.)
+void CheckTuneOutput(const TuneArgs& args);
+
 /// The option table --help prints.
 std::string TuneArgsHelp();
 

@@ -1,0 +1,23 @@
+# The Python package (README "Python"): smclab/ (the documented API, pure Python) and _core (the
+# C++ library through pybind11), laid out in the build tree as build/python/smclab/ so that
+# PYTHONPATH=build/python finds it, and installed by cmake --install into Python's site folder.
+pybind11_add_module(smclab_python core.cpp)
+set_target_properties(smclab_python PROPERTIES OUTPUT_NAME _core
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/smclab)
+target_link_libraries(smclab_python PRIVATE smclab)
+configure_file(smclab/__init__.py ${PROJECT_BINARY_DIR}/python/smclab/__init__.py COPYONLY)
+
+# Debian's layout for a package installed under a prefix: <prefix>/lib/python3/dist-packages.
+set(SMCLAB_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+    "Where cmake --install puts the smclab package, relative to the prefix")
+install(TARGETS smclab_python LIBRARY DESTINATION ${SMCLAB_PYTHON_INSTALL_DIR}/smclab)
+install(FILES smclab/__init__.py DESTINATION ${SMCLAB_PYTHON_INSTALL_DIR}/smclab)
+
+if(SMCLAB_BUILD_TESTS)
+  add_test(NAME Python.Tests
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(Python.Tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SMCLAB_BINARY=$<TARGET_FILE:smclab_cli>;SMCLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    TIMEOUT 600)
+endif()

@@ -1,0 +1,196 @@
+"""The Python package against the command line: the same configuration gives the same bytes
+(metrics.json, timeseries.csv, gains, history, bench and reproduction tables), bad input raises
+ValueError naming the key, and a Ctrl-C stops a long call the way SIGINT stops the command.
+Run by ctest (Python.Tests) with PYTHONPATH=build/python and SMCLAB_BINARY set."""
+
+import os
+import shutil
+import signal
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import smclab
+
+BINARY = os.environ["SMCLAB_BINARY"]
+SOURCE = os.environ["SMCLAB_SOURCE_DIR"]
+
+
+def cli(*args, cwd=None):
+    r = subprocess.run([BINARY, *args], cwd=cwd, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return r
+
+
+def read(path, mode="rb"):
+    with open(path, mode) as f:
+        return f.read()
+
+
+def test_presets_and_keys_are_the_commands():
+    names = [p["name"] for p in smclab.presets()]
+    assert names[:3] == ["nnbsmc", "nnbtsmc", "nnbbtsmc"]
+    assert {"pd-gravity", "computed-torque"} <= set(names)
+    keys = {k["key"]: k for k in smclab.keys()}
+    assert keys["sim.T"]["default"] == "20" and keys["sim.T"]["unit"] == "s"
+    assert "paper" in keys["sim.T"]["meaning"]
+    # every key simulate --help documents
+    help_text = cli("simulate", "--help").stdout
+    for k in keys:
+        assert "  %s = " % k in help_text, k
+
+
+def test_simulate_gives_the_bytes_of_the_command_line(tmp_path):
+    cli("simulate", "--controller", "nnbtsmc", "--set", "sim.T=1", "--set", "controller.Kv=40,60",
+        "--config", SOURCE + "/data/scenarios/practical.ini", "--quiet",
+        "--out", str(tmp_path / "cli"))
+    r = smclab.simulate("nnbtsmc", [SOURCE + "/data/scenarios/practical.ini",
+                                    {"sim.T": 1, "controller.Kv": [40, 60]}])
+    assert r.ok and r.status == "ok"
+    assert r.metrics_json == read(tmp_path / "cli" / "metrics.json", "r")
+    csv = np.loadtxt(tmp_path / "cli" / "timeseries.csv", delimiter=",", skiprows=1)
+    header = read(tmp_path / "cli" / "timeseries.csv", "r").splitlines()[0].split(",")
+    assert tuple(header) == smclab.COLUMNS
+    assert len(r) == csv.shape[0]
+    for j, name in enumerate(header):  # shortest round-trip text: the doubles themselves
+        assert np.array_equal(getattr(r, name), csv[:, j]), name
+    assert r.metrics["joint1"]["rms"] > 0 and r.solver["rhs_evals"] > 0
+    # out= writes the command's files, byte for byte
+    smclab.simulate("nnbtsmc", [SOURCE + "/data/scenarios/practical.ini",
+                                {"sim.T": 1, "controller.Kv": [40, 60]}], out=tmp_path / "py")
+    for f in ("metrics.json", "timeseries.csv"):
+        assert read(tmp_path / "py" / f) == read(tmp_path / "cli" / f), f
+
+
+def test_columns_are_read_only_views_without_a_copy():
+    r = smclab.simulate("nnbsmc", sim_T=0.5)
+    q1 = r.q1
+    assert q1.strides == (16,) and not q1.flags.writeable and not q1.flags.owndata
+    assert q1.base is not None
+    with pytest.raises(ValueError):
+        q1[0] = 1.0
+    del r  # the view keeps the run alive
+    assert np.isfinite(q1).all()
+    r = smclab.simulate("nnbsmc", sim_T=0.5)
+    assert np.array_equal(r.e1, r.qd1 - r.q1)
+    with pytest.raises(AttributeError, match="columns: t, q1"):
+        r.nope
+
+
+def test_bad_input_raises_value_error_naming_the_key():
+    with pytest.raises(ValueError, match=r"key 'sim.T' = '-1'"):
+        smclab.simulate("nnbsmc", {"sim.T": -1})
+    with pytest.raises(ValueError, match=r"key 'sim.TT' = '1': unknown key"):
+        smclab.simulate("nnbsmc", sim_TT=1)
+    with pytest.raises(ValueError, match=r"nnbsmcc"):
+        smclab.simulate("nnbsmcc")
+    with pytest.raises(ValueError, match=r"cannot be opened"):
+        smclab.simulate("nnbsmc", "/nonexistent.ini")
+    with pytest.raises(TypeError, match="controller.Kv"):
+        smclab.simulate("nnbsmc", {"controller.Kv": object()})
+    with pytest.raises(ValueError, match=r"'sim.dt_out' .*configuration 1"):
+        smclab.simulate_many([{"controller": "nnbsmc"},
+                              {"controller": "nnbsmc", "sim.dt_out": 0}])
+
+
+def test_a_failed_run_is_a_result_not_an_exception():
+    r = smclab.simulate("nnbtsmc", {"sim.blowup": 0.5, "sim.T": 1})
+    assert not r.ok and r.status == "blow-up" and " at t = " in r.message
+
+
+def test_warnings_name_gains_the_controller_does_not_use():
+    r = smclab.simulate("pd-gravity", {"sim.T": 0.2, "controller.Kv": 9})
+    assert r.warnings == ["controller.Kv = '9' (--set) is not used with "
+                          "controller.kind = pd-gravity"]
+
+
+def test_simulate_many_is_simulate_in_parallel_and_deterministic():
+    configs = [{"controller": "nnbsmc", "sim.T": 0.5, "controller.Kv": kv, "noise.seed": s}
+               for kv in (20, 50, 120) for s in (1, 2)]
+    one = smclab.simulate_many(configs, threads=1)
+    two = smclab.simulate_many(configs, threads=2)
+    for c, a, b in zip(configs, one, two):
+        c = dict(c)
+        single = smclab.simulate(c.pop("controller"), c)
+        assert a.metrics_json == b.metrics_json == single.metrics_json
+        assert np.array_equal(a.tau1, single.tau1)
+    assert len({r.metrics_json for r in one}) == len(configs)
+
+
+def test_genes_are_tunes():
+    names = [g["name"] for g in smclab.genes("nnbtsmc")]
+    listed = cli("tune", "--controller", "nnbtsmc", "--list-genes").stdout.split()
+    assert names == [w for w in listed if w in names]
+    assert "phi1" in names and "Kp1" not in names
+
+
+def test_tune_gives_the_files_of_the_command_line(tmp_path):
+    opts = ["--set", "sim.T=0.3", "--population", "4", "--generations", "2", "--seed", "5",
+            "--refine", "sbplx", "--refine-evals", "4", "--holdout-seeds", "1", "--threads", "2"]
+    out = tmp_path / "g.ini"
+    cli("tune", "--controller", "nnbsmc", *opts, "--quiet", "--out", str(out))
+    expected = {f: read(tmp_path / f) for f in ("g.ini", "g.history.json", "g.checkpoint.json")}
+    for f in expected:
+        os.remove(tmp_path / f)
+    events = []
+    # the same options, in the same order, as keywords (the gains file records the command)
+    res = smclab.tune("nnbsmc", out=out, progress=events.append, set="sim.T=0.3", population=4,
+                      generations=2, seed=5, refine="sbplx", refine_evals=4, holdout_seeds=1,
+                      threads=2)
+    got = {f: read(tmp_path / f) for f in expected}
+
+    def body(b):  # the gains header records the command line and its wall time
+        return [l for l in b.decode().splitlines() if not l.startswith("#")]
+
+    assert body(got["g.ini"]) == body(expected["g.ini"])
+    assert got["g.checkpoint.json"] == expected["g.checkpoint.json"]
+    assert got["g.history.json"] == expected["g.history.json"]
+    assert res["written"] and res["algorithm"] == "ga" and res["generations"] == 2
+    assert set(res["gains"]) >= {"controller.Kv", "controller.Lambda"}
+    assert [e["stage"] for e in events].count("generation") == 2
+    # without out=: the gains come back, no file is left
+    res = smclab.tune("nnbsmc", population=4, generations=1, sets={"sim.T": 0.2},
+                      holdout_seeds=0, refine="none")
+    assert "controller.Kv" in res["gains"] and "gains_path" not in res
+
+
+def test_tune_bad_options_raise_value_error():
+    with pytest.raises(ValueError, match="population"):
+        smclab.tune("nnbsmc", population=2, generations=1)
+    with pytest.raises(ValueError, match="unrecognised option '--populaton'"):
+        smclab.tune("nnbsmc", populaton=4)
+
+
+def test_ctrl_c_stops_a_tuning_like_sigint(tmp_path):
+    out = tmp_path / "g.ini"
+    timer = threading.Timer(2.0, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt, match="best so far is in"):
+        smclab.tune("nnbsmc", out=out, population=8, generations=400, sets={"sim.T": 1},
+                    holdout_seeds=0, refine="none", threads=2)
+    timer.cancel()
+    text = read(out, "r")
+    assert "(INTERRUPTED: best so far)" in text  # marked as the command marks it
+    assert not [p for p in os.listdir(tmp_path) if ".tmp." in p]
+
+
+def test_bench_and_reproduce_are_the_commands(tmp_path):
+    args = ["--configs", "pd-gravity,NNBSMC", "--seeds", "1", "--profiles", "constant",
+            "--switching", "smooth,exact", "--set", "sim.T=0.2", "--threads", "2", "--no-plots"]
+    cli("bench", *args, "--quiet", "--out", str(tmp_path / "cli"))
+    md = smclab.bench(out=tmp_path / "py", configs=["pd-gravity", "NNBSMC"], seeds=1,
+                      profiles=["constant"], switching=["smooth", "exact"], sets={"sim.T": 0.2},
+                      threads=2)
+    for f in ("bench.csv", "bench_runs.csv", "bench.md"):
+        assert read(tmp_path / "py" / f) == read(tmp_path / "cli" / f), f
+    assert md == read(tmp_path / "py" / "bench.md", "r")
+    with pytest.raises(ValueError, match="--switching"):
+        smclab.bench(switching=["bang"])
+    cli("reproduce", "--seeds", "1", "--set", "sim.T=0.2", "--no-plots", "--quiet",
+        "--out", str(tmp_path / "rcli"), cwd=SOURCE)
+    table = smclab.reproduce(out=tmp_path / "rpy", seeds=1, sets={"sim.T": 0.2}, plots=False)
+    for f in ("table3.csv", "table3.md", "practical.csv"):
+        assert read(tmp_path / "rpy" / f) == read(tmp_path / "rcli" / f), f
+    assert table == read(tmp_path / "rpy" / "table3.md", "r")
