@@ -20,4 +20,21 @@ if(SMCLAB_BUILD_TESTS)
   set_tests_properties(Python.Tests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SMCLAB_BINARY=$<TARGET_FILE:smclab_cli>;SMCLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     TIMEOUT 600)
+  # The example notebook, executed so that it cannot rot (Debian python3-nbconvert and
+  # python3-ipykernel; skipped when they are missing).
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import nbconvert, ipykernel"
+                  RESULT_VARIABLE smclab_nbconvert_missing OUTPUT_QUIET ERROR_QUIET)
+  if(smclab_nbconvert_missing EQUAL 0)
+    add_test(NAME Python.Notebook
+             COMMAND ${Python3_EXECUTABLE} -m nbconvert --to notebook --execute
+                     --ExecutePreprocessor.timeout=600 --output-dir ${PROJECT_BINARY_DIR}/examples
+                     ${PROJECT_SOURCE_DIR}/examples/quickstart.ipynb
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(Python.Notebook PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYDEVD_DISABLE_FILE_VALIDATION=1"
+      TIMEOUT 600)
+  else()
+    message(STATUS "smclab: examples/quickstart.ipynb not tested (needs python3-nbconvert, "
+                   "python3-ipykernel)")
+  endif()
 endif()
