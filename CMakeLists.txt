@@ -147,7 +147,7 @@ endif()
 # Python bindings (README "Python"): on when pybind11 and Python's headers are found (Debian
 # pybind11-dev, python3-dev; NumPy from python3-numpy at run time).
 option(SMCLAB_PYTHON "Build the smclab Python package (pybind11)" ON)
-if(SMCLAB_PYTHON AND NOT SMCLAB_FUZZ)
+if(SMCLAB_PYTHON AND NOT SMCLAB_FUZZ AND NOT SMCLAB_SANITIZE)
   # Debian's interpreter, whose NumPy and pytest come from python3-numpy/python3-pytest (a
   # pyenv or venv python3 earlier on PATH would have neither); -DPython3_EXECUTABLE overrides.
   if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
