@@ -194,3 +194,29 @@ def test_bench_and_reproduce_are_the_commands(tmp_path):
     for f in ("table3.csv", "table3.md", "practical.csv"):
         assert read(tmp_path / "rpy" / f) == read(tmp_path / "rcli" / f), f
     assert table == read(tmp_path / "rpy" / "table3.md", "r")
+
+
+def test_a_raising_progress_callback_stops_the_work_and_is_raised(tmp_path):
+    out = tmp_path / "g.ini"
+
+    def progress(e):
+        if e["stage"] == "generation" and e["done"] >= 2:
+            raise RuntimeError("enough")
+
+    with pytest.raises(RuntimeError, match="enough"):
+        smclab.tune("nnbsmc", out=out, population=4, generations=50, sets={"sim.T": 0.3},
+                    holdout_seeds=0, refine="none", progress=progress)
+    # stopped after the generation in flight, as a Ctrl-C: the best so far is written
+    assert "(INTERRUPTED: best so far)" in read(out, "r")
+
+
+def test_ctrl_c_stops_a_sweep_and_a_benchmark():
+    configs = [{"controller": "nnbtsmc", "controller.switching": "sign", "sim.T": 20,
+                "noise.seed": s} for s in range(200)]
+    for call in (lambda: smclab.simulate_many(configs, threads=2),
+                 lambda: smclab.bench(seeds=50, threads=2)):
+        timer = threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT))
+        timer.start()
+        with pytest.raises(KeyboardInterrupt, match="stopped"):
+            call()
+        timer.cancel()
