@@ -1329,8 +1329,9 @@ std::string Reproduce(const ReproduceOptions& opt) {
     files.push_back({opt.out + "/series/" + plan.rows[i].name + ".csv",
                      [&traj](core::OutputSink& o) { traj.WriteCsv(o); }});
   }
-  for (const auto& [path, text] : tables) {
-    files.push_back({path, [&text](core::OutputSink& o) { o.Write(text); }});
+  for (const auto& table : tables) {  // (clang 14 cannot capture a structured binding)
+    const std::string& text = table.second;
+    files.push_back({table.first, [&text](core::OutputSink& o) { o.Write(text); }});
   }
   core::WriteStreamsAtomic(files);
   // Figures of an earlier run in this folder would sit beside tables they were not drawn from
