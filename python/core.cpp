@@ -247,13 +247,8 @@ TuneSummary TuneLikeTheCommand(const exp::TuneArgs& args, const std::string& com
   core::PrepareOutputDir(dir.empty() ? "." : dir);
   TuneSummary sum;
   if (args.algorithm == exp::TuneAlgorithm::kNsga2) {
-    exp::ParetoRunOptions opt;
-    opt.nsga2 = args.nsga2;
-    opt.out = args.run.out;
-    opt.plots = args.plots;
-    opt.resume = args.run.resume;
+    exp::ParetoRunOptions opt = exp::ParetoOptionsFor(args, command_line);
     opt.stop = stop;
-    opt.command_line = command_line;
     opt.progress = cb;
     const exp::ParetoOutcome o = exp::RunParetoTuning(problem, opt);
     sum.algorithm = "nsga2";
@@ -429,8 +424,7 @@ PYBIND11_MODULE(_core, m) {
         if (args.help || args.list_genes) {
           throw std::invalid_argument("help and list_genes are not tunings (smclab.genes())");
         }
-        std::string command_line = "smclab tune";
-        for (const std::string& a : argv) command_line += " " + a;
+        const std::string command_line = exp::TuneCommandLine(argv);
         TuneSummary sum;
         const bool interrupted = RunInterruptible(
             [&](const std::atomic<bool>* stop, const core::ProgressCallback& cb) {

@@ -47,14 +47,9 @@ extern "C" void OnSigterm(int) {
 /// started by mpirun (rank 0 writes and prints).
 int ParetoCommand(const exp::TuneArgs& args, const exp::TuningProblem& problem, int argc,
                   char** argv) {
-  exp::ParetoRunOptions opt;
-  opt.nsga2 = args.nsga2;
-  opt.out = args.run.out;
-  opt.plots = args.plots;
-  opt.resume = args.run.resume;
+  exp::ParetoRunOptions opt =
+      exp::ParetoOptionsFor(args, exp::TuneCommandLine({argv + 1, argv + argc}));
   opt.stop = &g_stop_requested;
-  opt.command_line = "smclab tune";
-  for (int i = 1; i < argc; ++i) opt.command_line += std::string(" ") + argv[i];
   const bool root = tune::Cluster::Get().root();
   ProgressPrinter printer;
   if (!args.quiet && root) opt.progress = printer.Callback();
@@ -171,8 +166,7 @@ int TuneCommand(int argc, char** argv) {
   ProgressPrinter printer;
   if (!quiet && tune::Cluster::Get().root()) run.progress = printer.Callback();
   run.stop = &g_stop_requested;
-  run.command_line = "smclab tune";
-  for (int i = 1; i < argc; ++i) run.command_line += std::string(" ") + argv[i];
+  run.command_line = exp::TuneCommandLine({argv + 1, argv + argc});
   exp::TuneOutcome o;
   try {
     o = exp::RunTuning(*problem, run);

@@ -276,6 +276,22 @@ void CheckTuneOutput(const TuneArgs& args) {
   }
 }
 
+ParetoRunOptions ParetoOptionsFor(const TuneArgs& args, const std::string& command_line) {
+  ParetoRunOptions opt;
+  opt.nsga2 = args.nsga2;
+  opt.out = args.run.out;
+  opt.plots = args.plots;
+  opt.resume = args.run.resume;
+  opt.command_line = command_line;
+  return opt;
+}
+
+std::string TuneCommandLine(const std::vector<std::string>& args) {
+  std::string line = "smclab tune";
+  for (const std::string& a : args) line += " " + a;
+  return line;
+}
+
 std::string TuneArgsHelp() {
   std::ostringstream os;
   os << Binding().opts;

@@ -37,6 +37,13 @@ TuneArgs ParseTuneArgs(const std::vector<std::string>& args);
 /// module both call it.)
 void CheckTuneOutput(const TuneArgs& args);
 
+/// A NSGA-II run's options as the parsed arguments give them (population, generations, seed,
+/// threads, --out, --no-plots, --resume); the caller adds the stop flag and the progress.
+ParetoRunOptions ParetoOptionsFor(const TuneArgs& args, const std::string& command_line);
+
+/// "smclab tune" and the arguments after it, as a gains file records the command.
+std::string TuneCommandLine(const std::vector<std::string>& args);
+
 /// The option table --help prints.
 std::string TuneArgsHelp();
 
