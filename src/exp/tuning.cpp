@@ -396,7 +396,11 @@ Score TuningProblem::ScoreOnScenarios(const std::vector<double>& u,
 std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
   nlohmann::ordered_json j;
   j["preset"] = spec_.preset;
-  j["config"] = base_.values();
+  // Every key that can change a score; the limits before work cannot (they only refuse a run
+  // before it starts), and leaving them out keeps the fingerprints written before they existed.
+  std::map<std::string, std::string> config = base_.values();
+  for (const char* limit : {"sim.max_rows", "sim.max_restarts"}) config.erase(limit);
+  j["config"] = config;
   nlohmann::ordered_json genes = nlohmann::ordered_json::array();
   for (const auto& g : genes_) genes.push_back({g.name, g.key, g.component, g.lo, g.hi, g.log});
   j["genes"] = genes;

@@ -4,9 +4,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "smclab/core/error.hpp"
 #include "smclab/exp/run.hpp"
+#include "smclab/exp/tune_args.hpp"
 
 namespace smclab::exp {
 namespace {
@@ -240,6 +242,25 @@ TEST(TuningProblem, BoundsAreCheckedAgainstTheParameterDomain) {
   EXPECT_THROW(with({"Kv=-1:5"}), std::invalid_argument);     // K_v > 0
   EXPECT_THROW(with({"lambda=0:1"}), std::invalid_argument);  // not a terminal-surface gene
   EXPECT_THROW(with({"Kv=1"}), std::invalid_argument);        // malformed
+}
+
+// The limits before work cannot change a score, so they are not part of a tuning's fingerprint:
+// raising one to let a large run start must not orphan its checkpoint, and adding them did not
+// change the fingerprints of checkpoints written before they existed (checked against the
+// build of 902a6f1: same fingerprint for the same command). Any key that can change a score does.
+TEST(TuningProblem, LimitsAreNotPartOfTheFingerprint) {
+  const auto fingerprint = [](const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {"--controller", "nnbsmc", "--set",
+                                     "sim.T=1",      "--out",  "g.ini"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const TuneArgs parsed = ParseTuneArgs(args);
+    return TuningProblem(parsed.spec).Fingerprint(parsed.run.ga);
+  };
+  const std::string base = fingerprint({});
+  EXPECT_EQ(fingerprint({"--set", "sim.max_rows=3e7"}), base);
+  EXPECT_EQ(fingerprint({"--set", "sim.max_restarts=1e9"}), base);
+  EXPECT_NE(fingerprint({"--set", "sim.dt_out=2e-3"}), base);
+  EXPECT_NE(fingerprint({"--set", "noise.rate=20"}), base);
 }
 
 TEST(Checkpoint, RoundTripsAndRefusesAnotherConfiguration) {
