@@ -408,7 +408,19 @@ std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
   if (!spec_.profiles.empty()) j["profiles"] = spec_.profiles;  // absent: old fingerprints hold
   if (!spec_.scenarios_file.empty()) {                          // likewise
     nlohmann::ordered_json sc = nlohmann::ordered_json::array();
-    for (const ScenarioSpec& t : spec_.train_scenarios) sc.push_back({t.seed, t.profile, t.files});
+    // What each scenario's files set, not where they are: the keys on which its configuration
+    // differs from the base (includes followed), so that the checkpoint of a clone elsewhere,
+    // or run from another folder, resumes, and an edited scenario file does not.
+    for (const ScenarioSpec& t : spec_.train_scenarios) {
+      std::vector<std::string> files = spec_.config_files;
+      files.insert(files.end(), t.files.begin(), t.files.end());
+      const core::Config c = ResolveConfig(spec_.preset, files, spec_.sets);
+      nlohmann::ordered_json set = nlohmann::ordered_json::object();
+      for (const auto& [key, value] : c.values()) {
+        if (value != base_.GetString(key)) set[key] = value;
+      }
+      sc.push_back({t.seed, t.profile, set});
+    }
     j["scenarios"] = sc;
   }
   if (spec_.aggregate != Aggregate::kMean) {

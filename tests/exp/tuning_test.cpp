@@ -263,6 +263,27 @@ TEST(TuningProblem, LimitsAreNotPartOfTheFingerprint) {
   EXPECT_NE(fingerprint({"--set", "noise.rate=20"}), base);
 }
 
+// A scenario set's fingerprint holds what its files set, not their paths: the same files in
+// another folder (a clone elsewhere) give the same fingerprint, an edited file another. (It held
+// the resolved paths, absolute when run from outside the repository.)
+TEST(TuningProblem, ScenarioFingerprintIsTheFilesContentNotTheirPath) {
+  const fs::path root = fs::temp_directory_path() / "smclab_scenario_fp";
+  const auto fingerprint = [&](const std::string& folder, const std::string& tau) {
+    const fs::path dir = root / folder;
+    fs::create_directories(dir);
+    std::ofstream(dir / "limit.ini") << "[plant]\ntau_max = " << tau << "\n";
+    std::ofstream(dir / "sets.csv") << "set,first_seed,seeds,profiles,configs\ntrain,3,2,-,"
+                                    << (dir / "limit.ini").string() << "\nholdout,9,1,-,-\n";
+    const TuneArgs parsed =
+        ParseTuneArgs({"--controller", "nnbsmc", "--set", "sim.T=1", "--scenarios",
+                       (dir / "sets.csv").string(), "--out", "g.ini"});
+    return TuningProblem(parsed.spec).Fingerprint(parsed.run.ga);
+  };
+  const std::string a = fingerprint("a", "60,20");
+  EXPECT_EQ(fingerprint("elsewhere/b", "60,20"), a);
+  EXPECT_NE(fingerprint("c", "60,25"), a);
+}
+
 TEST(Checkpoint, RoundTripsAndRefusesAnotherConfiguration) {
   tune::GaState s;
   s.generation = 0;
