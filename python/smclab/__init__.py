@@ -19,6 +19,7 @@ disk.
 
 import configparser as _configparser
 import json as _json
+import numbers as _numbers
 import os as _os
 import tempfile as _tempfile
 
@@ -46,15 +47,20 @@ def keys():
 
 
 def _value_text(key, value):
-    """A Python value as the text ``--set key=value`` would carry."""
+    """A Python value as the text ``--set key=value`` would carry (NumPy scalars and arrays as
+    their Python values: a sweep over ``np.arange`` or ``np.geomspace`` works as is)."""
+    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):
+        value = value.tolist()  # numpy.int64, numpy.float64, numpy.ndarray, numpy.bool_
     if isinstance(value, bool):
         return "true" if value else "false"
-    if isinstance(value, float):
-        return repr(value)  # shortest round trip: the double the command line would parse
+    if isinstance(value, _numbers.Integral):
+        return str(int(value))
+    if isinstance(value, _numbers.Real):
+        return repr(float(value))  # shortest round trip: the double the command line would parse
     if isinstance(value, (list, tuple)):
         return ",".join(_value_text(key, v) for v in value)
-    if isinstance(value, (int, str)):
-        return str(value)
+    if isinstance(value, str):
+        return value
     raise TypeError("key %r: a %s is not a configuration value (give a number, a string, a bool "
                     "or a list of numbers)" % (key, type(value).__name__))
 

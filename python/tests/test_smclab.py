@@ -220,3 +220,14 @@ def test_ctrl_c_stops_a_sweep_and_a_benchmark():
         with pytest.raises(KeyboardInterrupt, match="stopped"):
             call()
         timer.cancel()
+
+
+def test_numpy_values_are_configuration_values():
+    kvs = np.geomspace(10, 200, 3)
+    a = smclab.simulate_many([{"controller": "nnbsmc", "sim.T": 0.3, "controller.Kv": kv,
+                               "noise.seed": s} for kv, s in zip(kvs, np.arange(1, 4))])
+    b = smclab.simulate_many([{"controller": "nnbsmc", "sim.T": 0.3, "controller.Kv": float(kv),
+                               "noise.seed": int(s)} for kv, s in zip(kvs, range(1, 4))])
+    assert [r.metrics_json for r in a] == [r.metrics_json for r in b]
+    r = smclab.simulate("nnbsmc", {"sim.T": 0.3, "controller.Kv": np.array([40.0, 60.0])})
+    assert r.config["controller.Kv"]["value"] == "40.0,60.0"
