@@ -37,6 +37,7 @@
 #include "smclab/exp/run.hpp"
 #include "smclab/exp/tune_args.hpp"
 #include "smclab/exp/tuning.hpp"
+#include "smclab/tune/ga.hpp"
 
 namespace py = pybind11;
 
@@ -135,26 +136,25 @@ constexpr const char* kColumns[] = {"t",    "q1",    "q2",    "qd1", "qd2",  "dq
                                     "dqd1", "dqd2",  "e1",    "e2",  "tau1", "tau2", "s1",
                                     "s2",   "taud1", "taud2", "m1",  "m2",   "W1",   "W2"};
 
-/// A strided view of component `c` of a vector of 2-vectors (Vec2, Masses), owned by `base`.
+/// A read-only NumPy view of n doubles `stride` bytes apart from p, owned by `base`.
+py::array ReadOnlyView(const double* p, std::size_t n, std::size_t stride, const py::object& base) {
+  py::array a(py::dtype::of<double>(), {static_cast<py::ssize_t>(n)},
+              {static_cast<py::ssize_t>(stride)}, p, base);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+/// Component `c` of a vector of 2-vectors (Vec2, Masses), as a view owned by `base`.
 template <typename T>
 py::array View(const std::vector<T>& v, int c, const py::object& base) {
   static_assert(sizeof(T) == 2 * sizeof(double), "two doubles per row");
-  const double* p = reinterpret_cast<const double*>(v.data()) + c;
-  py::array a(py::dtype::of<double>(), {static_cast<py::ssize_t>(v.size())},
-              {static_cast<py::ssize_t>(sizeof(T))}, p, base);
-  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-  return a;
+  return ReadOnlyView(reinterpret_cast<const double*>(v.data()) + c, v.size(), sizeof(T), base);
 }
 
 py::array Column(const py::object& self, const std::string& name) {
   const Run& run = self.cast<const Run&>();
   const sim::Trajectory& tr = run.result.sim.trajectory;
-  if (name == "t") {
-    py::array a(py::dtype::of<double>(), {static_cast<py::ssize_t>(tr.t.size())},
-                {static_cast<py::ssize_t>(sizeof(double))}, tr.t.data(), self);
-    py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-    return a;
-  }
+  if (name == "t") return ReadOnlyView(tr.t.data(), tr.t.size(), sizeof(double), self);
   const auto pair = [&](const auto& v, const char* base_name) -> std::optional<py::array> {
     for (int c = 0; c < 2; ++c) {
       if (name == std::string(base_name) + std::to_string(c + 1)) return View(v, c, self);
@@ -185,32 +185,29 @@ py::array Column(const py::object& self, const std::string& name) {
   throw py::key_error("no column '" + name + "' (columns: " + names + ")");
 }
 
-/// The library's simulate, as the command runs it; writes the command's files under `out`
-/// unless it is empty. Throws what the command reports as bad input (ConfigError, InputError).
-std::shared_ptr<Run> SimulateOne(const std::string& controller,
-                                 const std::vector<std::string>& files,
-                                 const std::vector<std::string>& sets, const std::string& out,
-                                 const std::atomic<bool>* stop) {
-  const core::Config config = exp::ResolveConfig(controller, files, sets);
-  exp::RunSetup setup = exp::BuildRun(config);
-  core::OutputLock lock;
-  if (!out.empty()) {
-    core::PrepareOutputDir(out);
-    lock = core::OutputLock::Folder(out);
-  }
-  setup.sim.stop = stop;
+/// A run resolved and built (validated) once, ready to execute: simulate's steps before its
+/// run, as the command takes them. Throws what the command reports as bad input.
+struct Prepared {
+  core::Config config;
+  exp::RunSetup setup;
+  std::string controller;
+};
+
+Prepared Prepare(const std::string& controller, const std::vector<std::string>& files,
+                 const std::vector<std::string>& sets) {
+  Prepared p{exp::ResolveConfig(controller, files, sets), {}, controller};
+  p.setup = exp::BuildRun(p.config);
+  return p;
+}
+
+/// The run and its metrics.json text, as the command computes them.
+std::shared_ptr<Run> Execute(Prepared& p, const std::atomic<bool>* stop) {
+  p.setup.sim.stop = stop;
   auto run = std::make_shared<Run>();
-  run->result = exp::Execute(setup);
-  run->metrics_json = exp::MetricsJson(config, setup, run->result);
-  run->warnings = setup.warnings;
-  run->controller = controller;
-  if (!out.empty()) {
-    const sim::Trajectory& traj = run->result.sim.trajectory;
-    const std::string& json = run->metrics_json;
-    core::WriteStreamsAtomic(
-        {{out + "/timeseries.csv", [&traj](core::OutputSink& o) { traj.WriteCsv(o); }},
-         {out + "/metrics.json", [&json](core::OutputSink& o) { o.Write(json); }}});
-  }
+  run->result = exp::Execute(p.setup);
+  run->metrics_json = exp::MetricsJson(p.config, p.setup, run->result);
+  run->warnings = p.setup.warnings;
+  run->controller = p.controller;
   return run;
 }
 
@@ -347,10 +344,25 @@ PYBIND11_MODULE(_core, m) {
       "simulate",
       [](const std::string& controller, const std::vector<std::string>& files,
          const std::vector<std::string>& sets, const std::string& out) {
+        Prepared p = Prepare(controller, files, sets);
+        bool created = false;
+        core::OutputLock lock;  // one writer per output folder, as the command
+        if (!out.empty()) {
+          created = core::PrepareOutputDir(out);
+          lock = core::OutputLock::Folder(out);
+        }
         std::shared_ptr<Run> run;
         const bool interrupted = RunInterruptible(
             [&](const std::atomic<bool>* stop, const core::ProgressCallback&) {
-              run = SimulateOne(controller, files, sets, out, stop);
+              run = Execute(p, stop);
+              if (out.empty()) return;
+              try {
+                exp::WriteRunFiles(out, run->result, run->metrics_json);
+              } catch (const core::WriteError&) {
+                std::error_code ec;
+                if (created) std::filesystem::remove(out, ec);  // ours, and nothing renamed in
+                throw;
+              }
             },
             py::none());
         if (interrupted) {
@@ -367,12 +379,14 @@ PYBIND11_MODULE(_core, m) {
       [](const std::vector<SimRequest>& requests, int threads) {
         if (threads < 1)
           throw std::invalid_argument("threads " + std::to_string(threads) + ": must be >= 1");
-        // Every configuration is resolved and validated first: a bad one is refused before any
-        // run, naming its index.
+        // Every configuration is resolved and validated first, once: a bad one is refused
+        // before any run, naming its index.
+        std::vector<Prepared> prepared;
+        prepared.reserve(requests.size());
         for (std::size_t i = 0; i < requests.size(); ++i) {
           try {
-            (void)exp::BuildRun(
-                exp::ResolveConfig(requests[i].controller, requests[i].files, requests[i].sets));
+            prepared.push_back(
+                Prepare(requests[i].controller, requests[i].files, requests[i].sets));
           } catch (const std::invalid_argument& e) {  // the key, the value, what is allowed
             throw std::invalid_argument(std::string(e.what()) + " (configuration " +
                                         std::to_string(i) + ")");
@@ -381,28 +395,19 @@ PYBIND11_MODULE(_core, m) {
         std::vector<std::shared_ptr<Run>> runs(requests.size());
         const bool interrupted = RunInterruptible(
             [&](const std::atomic<bool>* stop, const core::ProgressCallback&) {
-              std::atomic<std::size_t> next{0};
               std::exception_ptr first_error;
               std::mutex mu;
-              const int n = std::min<int>(
-                  threads, static_cast<int>(std::max<std::size_t>(1, requests.size())));
-              std::vector<std::thread> pool;
-              for (int w = 0; w < n; ++w) {
-                pool.emplace_back([&] {
-                  while (!stop->load()) {
-                    const std::size_t i = next.fetch_add(1);
-                    if (i >= requests.size()) return;
+              tune::ParallelFor(
+                  static_cast<int>(prepared.size()), threads,
+                  [&](int i) {
                     try {
-                      runs[i] = SimulateOne(requests[i].controller, requests[i].files,
-                                            requests[i].sets, "", stop);
-                    } catch (...) {
+                      runs[i] = Execute(prepared[i], stop);
+                    } catch (...) {  // not across a thread's edge: rethrown below
                       std::lock_guard<std::mutex> lock(mu);
                       if (!first_error) first_error = std::current_exception();
                     }
-                  }
-                });
-              }
-              for (std::thread& t : pool) t.join();
+                  },
+                  stop);
               if (first_error) std::rethrow_exception(first_error);
             },
             py::none());

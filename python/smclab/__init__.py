@@ -223,17 +223,24 @@ def genes(controller, config=None, **overrides):
 
 
 def _tune_argv(controller, out, options):
+    """smclab tune's arguments for keyword options: ``holdout_seeds=5`` is ``--holdout-seeds 5``,
+    True a bare flag, a list a comma list; ``set``/``sets`` (a dict or "key=value" strings),
+    ``config``, ``bound`` and ``constraint`` repeat their option per item."""
     argv = ["--controller", controller, "--out", _os.fspath(out)]
+    repeated = {"set": "--set", "sets": "--set", "config": "--config", "bound": "--bound",
+                "constraint": "--constraint"}
     for name, value in options.items():
+        if name in repeated:
+            if name in ("set", "sets"):
+                items = _sets_list(value if isinstance(value, (dict, list, tuple)) else [value])
+            else:
+                items = [_os.fspath(v) if isinstance(v, _os.PathLike) else str(v)
+                         for v in (value if isinstance(value, (list, tuple)) else [value])]
+            for item in items:
+                argv += [repeated[name], item]
+            continue
         flag = "--" + name.replace("_", "-")
-        if name in ("config", "set", "sets", "bound", "constraint"):
-            values = value if isinstance(value, (list, tuple)) else [value]
-            if name in ("set", "sets") and isinstance(value, dict):
-                values = ["%s=%s" % (k, _value_text(k, v)) for k, v in value.items()]
-            flag = {"sets": "--set"}.get(name, flag)
-            for v in values:
-                argv += [flag, _os.fspath(v) if isinstance(v, _os.PathLike) else str(v)]
-        elif isinstance(value, bool):
+        if isinstance(value, bool):
             if value:
                 argv.append(flag)
         elif isinstance(value, (list, tuple)):
@@ -281,8 +288,7 @@ def tune(controller, out=None, progress=None, **options):
         tmp = _tempfile.TemporaryDirectory(prefix="smclab-tune-")
         out = _os.path.join(tmp.name, "gains.ini")
     options = dict(options)
-    options.setdefault("quiet", True)
-    options.pop("quiet")  # the library prints nothing; progress goes to the callback
+    options.pop("quiet", None)  # the library prints nothing; progress goes to the callback
     try:
         res = _core.tune(_tune_argv(controller, out, options), progress)
         if res["written"]:

@@ -120,12 +120,7 @@ int Simulate(int argc, char** argv) {
   printer.Finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   try {
-    // The time series is streamed to its file (no 7 MB string); both files still land together.
-    const std::string json = exp::MetricsJson(config, setup, result);
-    const sim::Trajectory& traj = result.sim.trajectory;
-    core::WriteStreamsAtomic(
-        {{out + "/timeseries.csv", [&traj](core::OutputSink& o) { traj.WriteCsv(o); }},
-         {out + "/metrics.json", [&json](core::OutputSink& o) { o.Write(json); }}});
+    exp::WriteRunFiles(out, result, exp::MetricsJson(config, setup, result));
   } catch (const core::WriteError& e) {
     std::error_code ec;
     if (created) std::filesystem::remove(out, ec);  // ours and empty: nothing was renamed in

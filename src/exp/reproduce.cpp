@@ -1342,8 +1342,7 @@ std::string Reproduce(const ReproduceOptions& opt) {
     const std::string ext = e.path().extension().string();
     if (name.rfind("fig", 0) == 0 && (ext == ".png" || ext == ".pdf") &&
         std::isdigit(static_cast<unsigned char>(name.size() > 3 ? name[3] : 'x'))) {
-      std::error_code ec;
-      fs::remove(e.path(), ec);
+      RemoveStaleFigure(e.path().string());
     }
   }
   if (opt.plots) {

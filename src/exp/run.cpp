@@ -5,6 +5,7 @@
 
 #include "smclab/control/controller_spec.hpp"
 #include "smclab/control/presets.hpp"
+#include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
 #include "smclab/core/json_text.hpp"
@@ -131,6 +132,14 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
   if (!setup.warnings.empty()) j["warnings"] = setup.warnings;
   j["config"] = cfg;
   return core::JsonText(j, 2) + "\n";
+}
+
+void WriteRunFiles(const std::string& out, const RunResult& result,
+                   const std::string& metrics_json) {
+  const sim::Trajectory& traj = result.sim.trajectory;
+  core::WriteStreamsAtomic(
+      {{out + "/timeseries.csv", [&traj](core::OutputSink& o) { traj.WriteCsv(o); }},
+       {out + "/metrics.json", [&metrics_json](core::OutputSink& o) { o.Write(metrics_json); }}});
 }
 
 void RefuseRowDefiningSets(const std::vector<std::string>& sets, const std::string& command,

@@ -16,80 +16,86 @@ std::string Str(T x) {
   os << x;
   return os.str();
 }
-bool Fail(std::string* why, const std::string& key, const std::string& value,
-          const std::string& allowed) {
+bool Fail(std::string* why, OptionViolation* violation, const std::string& key,
+          const std::string& value, const std::string& allowed) {
   if (why) *why = "key '" + key + "' = '" + value + "': " + allowed;
+  if (violation) *violation = {key, value, allowed};
   return false;
 }
 }  // namespace
 
-bool SolverOptions::IsValid(std::string* why) const {
-  if (!(rtol > 0.0 && rtol < 1.0)) return Fail(why, "solver.rtol", Str(rtol), "must be in (0, 1)");
+bool SolverOptions::IsValid(std::string* why, OptionViolation* violation) const {
+  if (!(rtol > 0.0 && rtol < 1.0))
+    return Fail(why, violation, "solver.rtol", Str(rtol), "must be in (0, 1)");
   if (!(atol > 0.0) || !std::isfinite(atol)) {
-    return Fail(why, "solver.atol", Str(atol), "must be a finite number > 0");
+    return Fail(why, violation, "solver.atol", Str(atol), "must be a finite number > 0");
   }
   if (!(max_step >= 0.0) || !std::isfinite(max_step)) {
-    return Fail(why, "solver.max_step", Str(max_step), "must be >= 0 (0 = no limit)");
+    return Fail(why, violation, "solver.max_step", Str(max_step), "must be >= 0 (0 = no limit)");
   }
-  if (max_steps < 1) return Fail(why, "solver.max_steps", Str(max_steps), "must be >= 1");
+  if (max_steps < 1)
+    return Fail(why, violation, "solver.max_steps", Str(max_steps), "must be >= 1");
   if (!(fixed_step > 0.0) || !std::isfinite(fixed_step)) {
-    return Fail(why, "solver.h", Str(fixed_step), "must be a finite number > 0");
+    return Fail(why, violation, "solver.h", Str(fixed_step), "must be a finite number > 0");
   }
   // auto hands max_order to its BDF side.
   const int cap =
       (method == Method::kBdf || method == Method::kAuto) ? 5 : (method == Method::kAdams ? 12 : 0);
   if (max_order < 0 || max_order > cap) {
     if (!is_cvode() && method != Method::kAuto) {
-      return Fail(why, "solver.max_order", Str(max_order),
+      return Fail(why, violation, "solver.max_order", Str(max_order),
                   std::string("is a CVODE option; must be 0 for ") + ToString(method));
     }
-    return Fail(why, "solver.max_order", Str(max_order),
+    return Fail(why, violation, "solver.max_order", Str(max_order),
                 "must be in [0, " + Str(cap) + "] for " + ToString(method) + " (0 = default)");
   }
   return true;
 }
 
-bool SimOptions::IsValid(std::string* why) const {
+bool SimOptions::IsValid(std::string* why, OptionViolation* violation) const {
   if (!(t_final > 0.0) || !(t_final <= 1e6)) {
-    return Fail(why, "sim.T", Str(t_final), "must be in (0, 1e6]");
+    return Fail(why, violation, "sim.T", Str(t_final), "must be in (0, 1e6]");
   }
   if (!(dt_out > 0.0) || !(dt_out <= t_final)) {
-    return Fail(why, "sim.dt_out", Str(dt_out), "must be in (0, sim.T]");
+    return Fail(why, violation, "sim.dt_out", Str(dt_out), "must be in (0, sim.T]");
   }
   if (t_final / dt_out > max_rows) {
-    return Fail(why, "sim.dt_out", Str(dt_out),
+    return Fail(why, violation, "sim.dt_out", Str(dt_out),
                 "gives " + Str(t_final / dt_out) + " output rows (about " +
                     Str(t_final / dt_out * 152.0 / 1e9) + " GB in memory), past sim.max_rows = " +
                     Str(max_rows) + "; use a coarser grid or raise sim.max_rows");
   }
   if (mode == Mode::kSampled && (!(Ts > 0.0) || !(Ts <= t_final))) {
-    return Fail(why, "sim.Ts", Str(Ts), "must be in (0, sim.T]");
+    return Fail(why, violation, "sim.Ts", Str(Ts), "must be in (0, sim.T]");
   }
   if (mode == Mode::kSampled && t_final / Ts > max_restarts) {
-    return Fail(why, "sim.Ts", Str(Ts),
+    return Fail(why, violation, "sim.Ts", Str(Ts),
                 "gives " + Str(t_final / Ts) +
                     " controller samples (each a solver restart), past sim.max_restarts = " +
                     Str(max_restarts) + "; use a longer sample time or raise sim.max_restarts");
   }
   if (!(blowup > 0.0) || !std::isfinite(blowup)) {
-    return Fail(why, "sim.blowup", Str(blowup), "must be a finite number > 0");
+    return Fail(why, violation, "sim.blowup", Str(blowup), "must be a finite number > 0");
   }
   if (!(guard.hysteresis >= 0.0) || !std::isfinite(guard.hysteresis)) {
-    return Fail(why, "switch.hysteresis", Str(guard.hysteresis), "must be a finite number >= 0");
+    return Fail(why, violation, "switch.hysteresis", Str(guard.hysteresis),
+                "must be a finite number >= 0");
   }
   if (!(guard.dwell >= 0.0) || !std::isfinite(guard.dwell)) {
-    return Fail(why, "switch.dwell", Str(guard.dwell), "must be a finite number >= 0");
+    return Fail(why, violation, "switch.dwell", Str(guard.dwell), "must be a finite number >= 0");
   }
   if (guard.max_events < 0) {
-    return Fail(why, "switch.max_events", Str(guard.max_events), "must be >= 0");
+    return Fail(why, violation, "switch.max_events", Str(guard.max_events), "must be >= 0");
   }
   if (guard.zeno_events < 0 || guard.zeno_events > 10000000) {
-    return Fail(why, "switch.zeno_events", Str(guard.zeno_events), "must be in [0, 10000000]");
+    return Fail(why, violation, "switch.zeno_events", Str(guard.zeno_events),
+                "must be in [0, 10000000]");
   }
   if (!(guard.zeno_window > 0.0) || !std::isfinite(guard.zeno_window)) {
-    return Fail(why, "switch.zeno_window", Str(guard.zeno_window), "must be a finite number > 0");
+    return Fail(why, violation, "switch.zeno_window", Str(guard.zeno_window),
+                "must be a finite number > 0");
   }
-  return solver.IsValid(why);
+  return solver.IsValid(why, violation);
 }
 
 void RegisterSimParams(core::ParamRegistry* r) {
@@ -159,19 +165,11 @@ SimOptions SimOptionsFromConfig(const core::Config& c) {
   o.guard.zeno_events = c.GetInt("switch.zeno_events", 0, 10000000);
   o.guard.zeno_window = c.GetDouble("switch.zeno_window", Range{0.0, 1e6, true, false});
   std::string why;
-  if (!o.IsValid(&why)) {
-    // why is "key 'K' = 'V': allowed", V as the parsed number prints; the message echoes what
-    // was typed instead (1e-6, not 1e-06).
-    const std::string head = "key '";
-    const auto end = why.find("' = '");
-    const auto colon = why.find("': ", end == std::string::npos ? 0 : end);
-    if (why.rfind(head, 0) == 0 && end != std::string::npos && colon != std::string::npos) {
-      const std::string key = why.substr(head.size(), end - head.size());
-      if (c.values().count(key)) {
-        throw core::ConfigError(key, c.GetString(key), why.substr(colon + 3));
-      }
-    }
-    throw core::InputError(why);  // why names the key, value and range
+  OptionViolation v;
+  if (!o.IsValid(&why, &v)) {
+    // Echo what was typed (1e-6), not the parsed number as it prints (1e-06).
+    throw core::ConfigError(v.key, c.values().count(v.key) ? c.GetString(v.key) : v.value,
+                            v.allowed);
   }
   return o;
 }

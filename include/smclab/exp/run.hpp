@@ -49,6 +49,11 @@ RunResult Execute(const RunSetup& setup);
 /// times, keys sorted.
 std::string MetricsJson(const core::Config& config, const RunSetup& setup, const RunResult& result);
 
+/// simulate's two files under `out`: timeseries.csv, streamed row by row (no whole-file string),
+/// and metrics.json, renamed in together. Throws core::WriteError (nothing renamed in).
+void WriteRunFiles(const std::string& out, const RunResult& result,
+                   const std::string& metrics_json);
+
 /// reproduce and bench name their rows by controller (NNBTSMCWGA is the terminal surface with
 /// the exact sign): a --set of controller.kind, controller.surface or controller.switching would
 /// make every name untrue. Throws core::InputError naming the assignment and where rows are

@@ -9,6 +9,12 @@
 
 namespace smclab::sim {
 
+/// Which option an IsValid refused, in parts: SimOptionsFromConfig echoes the key's text as
+/// typed instead of `value` (the parsed number as it prints).
+struct OptionViolation {
+  std::string key, value, allowed;
+};
+
 /// Integrator settings. The production integrator is CVODE (SUNDIALS 6): BDF solved with Newton
 /// and a dense direct linear solver with a difference-quotient Jacobian, or Adams with fixed-point
 /// iteration (non-stiff). The Boost.Odeint peers run the same hybrid loop (same right-hand side,
@@ -35,8 +41,9 @@ struct SolverOptions {
   enum class ErkTable { kDormandPrince, kBogackiShampine };
   ErkTable erk_table{ErkTable::kDormandPrince};
   bool is_cvode() const { return method == Method::kBdf || method == Method::kAdams; }
-  /// False with the reason (field, value, allowed) when a value is out of range.
-  bool IsValid(std::string* why) const;
+  /// False with the reason (field, value, allowed) when a value is out of range; `violation`,
+  /// when given, receives the same in parts (the key, the value as it prints, what is allowed).
+  bool IsValid(std::string* why, OptionViolation* violation = nullptr) const;
 };
 
 /// How an exact robust sign meets ideal sliding, and the guards (DESIGN §3). kFilippov (the
@@ -82,7 +89,7 @@ struct SimOptions {
   /// Set (by a signal handler) to end the run at the next output point with status
   /// `interrupted`, the trajectory so far kept; null = never. Not a configuration key.
   const std::atomic<bool>* stop{nullptr};
-  bool IsValid(std::string* why) const;
+  bool IsValid(std::string* why, OptionViolation* violation = nullptr) const;
 };
 
 void RegisterSimParams(core::ParamRegistry* registry);
