@@ -9,6 +9,7 @@ usage: PYTHONPATH=build/python python3 bench/python_sweep.py [build/smclab] [REP
 """
 import csv
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -39,7 +40,20 @@ def run_python(threads):
     return time.perf_counter() - t0, results
 
 
+def minor_faults(who):
+    return resource.getrusage(who).ru_minflt
+
+
 with tempfile.TemporaryDirectory() as tmp:
+    # Page faults of one one-thread pass each (the sweep keeps its 100 trajectories; bench
+    # scores each run and drops it).
+    before = minor_faults(resource.RUSAGE_CHILDREN)
+    run_cli(1, tmp)
+    faults_cli = minor_faults(resource.RUSAGE_CHILDREN) - before
+    before = minor_faults(resource.RUSAGE_SELF)
+    kept = run_python(1)[1]
+    faults_py = minor_faults(resource.RUSAGE_SELF) - before
+    del kept
     times = {}
     for _ in range(repeats):
         for threads in (1, 2):
@@ -60,3 +74,5 @@ for threads in (1, 2):
     print("  %d thread(s): smclab bench %.3f s   simulate_many %.3f s   ratio %.3f"
           % (threads, c, p, p / c))
 print("  same RMS in every run: yes")
+print("  minor page faults, one pass on 1 thread: smclab bench %d (the whole process), "
+      "simulate_many %d" % (faults_cli, faults_py))
