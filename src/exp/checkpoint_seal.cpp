@@ -47,4 +47,22 @@ void CheckSeal(const nlohmann::ordered_json& parsed, const std::string& fingerpr
   }
 }
 
+long CheckpointInteger(const nlohmann::ordered_json& value, const std::string& field,
+                       const std::string& path, long lo, long hi) {
+  const auto refuse = [&] {
+    throw core::InputError("checkpoint '" + path + "': field '" + field + "' is " + value.dump() +
+                           " (an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                           "] allowed)");
+  };
+  if (value.is_number_unsigned()) {
+    const auto u = value.get<std::uint64_t>();
+    if (u > static_cast<std::uint64_t>(hi)) refuse();
+    return static_cast<long>(u);
+  }
+  if (!value.is_number_integer()) refuse();
+  const auto x = value.get<std::int64_t>();
+  if (x < lo || x > hi) refuse();
+  return static_cast<long>(x);
+}
+
 }  // namespace smclab::exp

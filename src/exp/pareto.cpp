@@ -140,8 +140,12 @@ tune::Nsga2Result ReadCheckpoint(const std::string& path, const std::string& fin
       bad("written by a tuning with another configuration, objectives or settings");
     }
     CheckSeal(j, fingerprint, path);
-    r.generations_run = j.at("generations_run").get<int>();
-    r.evaluations_count = j.at("evaluations").get<long>();
+    r.generations_run = static_cast<int>(
+        CheckpointInteger(j.at("generations_run"), "generations_run", path,
+                          std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+    r.evaluations_count =
+        CheckpointInteger(j.at("evaluations"), "evaluations", path,
+                          std::numeric_limits<long>::min(), std::numeric_limits<long>::max());
     r.population = j.at("population").get<std::vector<std::vector<double>>>();
     for (const auto& e : j.at("evaluated")) {
       r.evaluations.push_back(

@@ -529,6 +529,14 @@ tune::GaState ParseCheckpoint(const std::string& text, const std::string& path,
   auto bad = [&](const std::string& field, const std::string& why) {
     throw core::InputError("checkpoint '" + path + "': field '" + field + "' " + why);
   };
+  const auto Int = [&](const nlohmann::ordered_json& v, const std::string& field) {
+    return static_cast<int>(CheckpointInteger(v, field, path, std::numeric_limits<int>::min(),
+                                              std::numeric_limits<int>::max()));
+  };
+  const auto Long = [&](const nlohmann::ordered_json& v, const std::string& field) {
+    return CheckpointInteger(v, field, path, std::numeric_limits<long>::min(),
+                             std::numeric_limits<long>::max());
+  };
   tune::GaState s;
   try {
     const nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
@@ -544,21 +552,23 @@ tune::GaState ParseCheckpoint(const std::string& text, const std::string& path,
                              ")");
     }
     CheckSeal(j, fingerprint, path);
-    s.generation = j.at("generation").get<int>();
+    s.generation = Int(j.at("generation"), "generation");
     s.population = j.at("population").get<std::vector<std::vector<double>>>();
     s.cost = j.at("cost").get<std::vector<double>>();
-    for (int f : j.at("failed").get<std::vector<int>>()) {
+    for (const auto& v : j.at("failed")) {
+      const int f = Int(v, "failed");
       if (f != 0 && f != 1) bad("failed", "holds " + std::to_string(f) + " (0 or 1 allowed)");
       s.failed.push_back(static_cast<char>(f));
     }
     s.best_x = j.at("best_x").get<std::vector<double>>();
     s.best_cost = j.at("best_cost").get<double>();
-    s.stall_count = j.at("stall_count").get<int>();
-    s.evaluations = j.at("evaluations").get<long>();
+    s.stall_count = Int(j.at("stall_count"), "stall_count");
+    s.evaluations = Long(j.at("evaluations"), "evaluations");
     for (const auto& g : j.at("history")) {
-      s.history.push_back({g.at("generation").get<int>(), g.at("best").get<double>(),
-                           g.at("mean").get<double>(), g.at("worst").get<double>(),
-                           g.at("failures").get<int>(), g.at("evaluations").get<long>(), 0.0});
+      s.history.push_back({Int(g.at("generation"), "history.generation"),
+                           g.at("best").get<double>(), g.at("mean").get<double>(),
+                           g.at("worst").get<double>(), Int(g.at("failures"), "history.failures"),
+                           Long(g.at("evaluations"), "history.evaluations"), 0.0});
     }
   } catch (const core::InputError&) {
     throw;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "smclab/core/error.hpp"
+#include "smclab/exp/checkpoint_seal.hpp"
 #include "smclab/exp/run.hpp"
 #include "smclab/exp/tune_args.hpp"
 
@@ -375,6 +376,19 @@ TEST(Checkpoint, RefusesAnEditedOrIllFittingCheckpointNamingTheField) {
   s = state();
   s.failed[0] = 2;
   expect_refused(CheckpointJson(s, "abc"), "field 'failed' holds 2");
+  // Integers that are not: a float was truncated (1.5 read as generation 1, accepted), a literal
+  // beyond 64 bits converted with undefined behaviour (fuzz_checkpoint's finding).
+  const auto resealed = [&](const std::string& field, const nlohmann::ordered_json& value) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(CheckpointJson(state(), "abc"));
+    j.erase("checksum");
+    j[field] = value;
+    return SealedJson(j, "abc");
+  };
+  expect_refused(resealed("generation", 1.5), "field 'generation' is 1.5 (an integer in");
+  expect_refused(resealed("generation", 1.3333e36), "field 'generation' is 1.3333e+36");
+  expect_refused(resealed("evaluations", "4"), "field 'evaluations' is \"4\"");
+  expect_refused(resealed("failed", nlohmann::ordered_json::array({0, 0.5})),
+                 "field 'failed' is 0.5");
   std::filesystem::remove(path);
 }
 

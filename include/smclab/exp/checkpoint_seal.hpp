@@ -19,4 +19,11 @@ std::string SealedJson(nlohmann::ordered_json body, const std::string& fingerpri
 void CheckSeal(const nlohmann::ordered_json& parsed, const std::string& fingerprint,
                const std::string& path);
 
+/// An integer field of a checkpoint as a long: refused (core::InputError naming the field)
+/// unless it is a JSON integer in [lo, hi]. nlohmann's get<int>() converts a float or a literal
+/// too large for 64 bits (read as a float) with undefined behaviour — found by fuzz_checkpoint
+/// ("generation": 1333…532), kept in fuzz/corpus/checkpoint/regression-huge-generation.json.
+long CheckpointInteger(const nlohmann::ordered_json& value, const std::string& field,
+                       const std::string& path, long lo, long hi);
+
 }  // namespace smclab::exp
