@@ -178,7 +178,7 @@ py::array Column(const py::object& self, const std::string& name) {
     py::array_t<double> a(static_cast<py::ssize_t>(tr.size()));
     auto m = a.mutable_unchecked<1>();
     for (std::size_t k = 0; k < tr.size(); ++k) m(k) = tr.e(k)[c];
-    return std::move(a);
+    return a;
   }
   std::string names;
   for (const char* c : kColumns) names += (names.empty() ? "" : ", ") + std::string(c);

@@ -36,7 +36,7 @@ core::Config ResolveConfig(const std::string& preset, const std::vector<std::str
 
 RunSetup BuildRun(const core::Config& config) {
   RunSetup setup{plant::ScenarioFromConfig(config), nullptr, sim::SimOptionsFromConfig(config),
-                 metrics::MetricsOptionsFromConfig(config)};
+                 metrics::MetricsOptionsFromConfig(config), {}};
   // Keys that are valid alone but meaningless together: refused, echoing what was typed.
   // (The default cut-off is not held against a coarse grid the user chose for another reason:
   // only a cut-off they set is refused.)
