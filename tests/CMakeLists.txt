@@ -7,7 +7,7 @@ add_executable(smclab_tests
   plant/two_link_arm_test.cpp plant/mass_profile_test.cpp plant/disturbance_test.cpp
   plant/reference_test.cpp plant/robot_test.cpp
   control/rbf_network_test.cpp control/surface_test.cpp control/controller_contract_test.cpp
-  control/unused_keys_test.cpp
+  control/unused_keys_test.cpp control/law_registry_test.cpp control/super_twisting_law.cpp
   sim/simulate_test.cpp sim/discontinuity_test.cpp sim/integrator_test.cpp
   sim/filippov_test.cpp sim/actuator_test.cpp sim/arm_loop_test.cpp
   metrics/metrics_test.cpp

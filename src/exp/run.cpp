@@ -1,9 +1,13 @@
 #include "smclab/exp/run.hpp"
 
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "smclab/control/controller_spec.hpp"
+#include "smclab/control/law.hpp"
 #include "smclab/control/presets.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
@@ -14,15 +18,23 @@
 namespace smclab::exp {
 
 const core::ParamRegistry& AllParams() {
-  static const core::ParamRegistry registry = [] {
-    core::ParamRegistry r;
-    plant::RegisterPlantParams(&r);
-    control::RegisterControlParams(&r);
-    sim::RegisterSimParams(&r);
-    metrics::RegisterMetricsParams(&r);
-    return r;
-  }();
-  return registry;
+  // Rebuilt when a law is registered (its keys join the registry). A configuration keeps the
+  // registry it was resolved with, so every earlier one stays alive.
+  static std::mutex mu;
+  static std::vector<std::unique_ptr<const core::ParamRegistry>> built;
+  static std::size_t generation = 0;
+  std::lock_guard<std::mutex> lock(mu);
+  const std::size_t now = control::LawGeneration();
+  if (built.empty() || generation != now) {
+    auto r = std::make_unique<core::ParamRegistry>();
+    plant::RegisterPlantParams(r.get());
+    control::RegisterControlParams(r.get());
+    sim::RegisterSimParams(r.get());
+    metrics::RegisterMetricsParams(r.get());
+    built.push_back(std::move(r));
+    generation = now;
+  }
+  return *built.back();
 }
 
 core::Config ResolveConfig(const std::string& preset, const std::vector<std::string>& files,
@@ -131,7 +143,9 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
   solver["last_flag"] = s.flag;
   j["solver"] = solver;
   ordered_json cfg = ordered_json::object();
+  const std::string& kind = config.GetString("controller.kind");
   for (const auto& [k, v] : config.values()) {
+    if (control::IsAnotherLawsKey(k, kind)) continue;  // a registered law's, not this run's
     cfg[k] = {{"value", v}, {"origin", config.Origin(k)}};
   }
   if (!setup.warnings.empty()) j["warnings"] = setup.warnings;

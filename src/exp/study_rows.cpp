@@ -88,10 +88,11 @@ std::vector<RowSpec> ParseRows(const std::string& text, const std::string& name)
       throw bad("name '" + r.name + "' appears twice");
     }
     r.preset = c[1];
-    if (std::none_of(control::Presets().begin(), control::Presets().end(),
+    const std::vector<control::Preset> presets = control::Presets();
+    if (std::none_of(presets.begin(), presets.end(),
                      [&](const control::Preset& p) { return p.name == r.preset; })) {
       std::string names;
-      for (const control::Preset& p : control::Presets()) {
+      for (const control::Preset& p : presets) {
         names += (names.empty() ? "" : ", ") + p.name;
       }
       throw bad("preset '" + r.preset + "' must be one of " + names);

@@ -79,9 +79,15 @@ TEST_P(ControllerContract, InitialStatesAreTheConfiguredOnes) {
   for (double v : x) EXPECT_EQ(v, 0.0);  // Ŵ(0) = 0, the paper's
 }
 
-INSTANTIATE_TEST_SUITE_P(AllControllers, ControllerContract,
-                         ::testing::Values("nnbsmc", "nnbtsmc", "nnbbtsmc", "pd-gravity",
-                                           "computed-torque"));
+// Every preset of every registered law: the built-ins and the test law of
+// super_twisting_law.cpp, registered as a user's law is.
+std::vector<std::string> AllPresets() {
+  std::vector<std::string> names;
+  for (const Preset& p : Presets()) names.push_back(p.name);
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllControllers, ControllerContract, ::testing::ValuesIn(AllPresets()));
 
 TEST(NnSmcController, TorqueIsNetworkPlusKvSPlusRobustTerm) {
   // (22) by hand for one input: τ = Ŵᵀφ + K_v s + b tanh(s/ε).

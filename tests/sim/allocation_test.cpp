@@ -58,6 +58,7 @@ long Allocations() { return g_allocations.load(); }
 TEST(Allocation, CountsWhatItShould) {  // the counter itself: a negative check
   const long before = Allocations();
   auto* v = new std::vector<double>(100);
+  asm volatile("" : : "g"(v), "g"(v->data()) : "memory");  // escapes: the pair may not be elided
   delete v;
   void* volatile p = std::malloc(16);  // volatile: the pair may not be elided
   std::free(p);

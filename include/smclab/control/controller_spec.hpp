@@ -6,6 +6,7 @@
 
 #include "smclab/control/baselines.hpp"
 #include "smclab/control/controller.hpp"
+#include "smclab/control/law.hpp"
 #include "smclab/control/nn_smc_controller.hpp"
 #include "smclab/core/config.hpp"
 #include "smclab/core/gene.hpp"
@@ -14,12 +15,11 @@
 
 namespace smclab::control {
 
-/// The control laws smclab builds (controller.kind).
-enum class ControllerKind { kNnSmc, kPdGravity, kComputedTorque };
-inline constexpr core::NameTable<ControllerKind, 3> kControllerKindNames{
-    {{ControllerKind::kNnSmc, "nn-smc"},
-     {ControllerKind::kPdGravity, "pd-gravity"},
-     {ControllerKind::kComputedTorque, "computed-torque"}}};
+/// controller.kind of the built-in laws (src/control/laws.cpp); any registered law's kind is a
+/// value of controller.kind too (law.hpp).
+inline constexpr const char* kNnSmcKind = "nn-smc";
+inline constexpr const char* kPdGravityKind = "pd-gravity";
+inline constexpr const char* kComputedTorqueKind = "computed-torque";
 
 /// controller.saturated_adaptation.
 enum class SaturatedAdaptation { kFreeze, kIntegrate };
@@ -42,11 +42,16 @@ struct RbfSpec {
 /// it has been read (ControllerSpecFromConfig), and what the tuner writes its genes into
 /// (Gene::Write) without going back through text.
 struct ControllerSpec {
-  std::string name{"nn-smc"};  ///< The preset's name, reported in outputs.
-  ControllerKind kind{ControllerKind::kNnSmc};
-  NnSmcParams nn;  ///< kNnSmc.
-  RbfSpec rbf;     ///< kNnSmc.
-  PdParams pd;     ///< kPdGravity, kComputedTorque.
+  std::string name{"nn-smc"};                ///< The preset's name, reported in outputs.
+  std::string kind{kNnSmcKind};              ///< controller.kind: the law (law.hpp).
+  std::shared_ptr<const LawDefinition> law;  ///< The registered law of `kind`.
+  NnSmcParams nn;                            ///< nn-smc.
+  RbfSpec rbf;                               ///< nn-smc.
+  PdParams pd;                               ///< pd-gravity, computed-torque.
+  LawValues values;  ///< A law defined by its parameter list (LawDefinition::params).
+  bool IsNnSmc() const { return kind == kNnSmcKind; }
+  /// The arm's joint count the per-joint gains were read for.
+  int joints{2};
 };
 
 /// Text → typed: reads and range-checks every controller.* key. Throws ConfigError naming it.
@@ -76,7 +81,8 @@ enum class GeneField {
   kWidth,
   kSpread,
   kKp,
-  kKd
+  kKd,
+  kParam  ///< A parameter of a law defined by its parameter list (Gene::param).
 };
 
 /// A tunable parameter (scale, bounds, the key it is written as in a gains file) with the typed
@@ -89,6 +95,7 @@ inline constexpr double kBacksteppingPhiMin = 0.5;
 
 struct Gene : core::GeneSpec {
   GeneField field{GeneField::kKv};
+  std::string param;  ///< kParam: the law parameter's name (LawParam::name).
   void Write(double x, ControllerSpec* spec) const;
   double Read(const ControllerSpec& spec) const;
 };

@@ -19,14 +19,15 @@ struct Preset {
   std::vector<std::pair<std::string, std::string>> values;  ///< controller.* key, value
 };
 
-/// nnbsmc, nnbtsmc, nnbbtsmc, pd-gravity, computed-torque.
-const std::vector<Preset>& Presets();
+/// Every registered law's presets, in registration order: nnbsmc, nnbtsmc, nnbbtsmc, pd-gravity,
+/// computed-torque, then those of laws registered later (law.hpp).
+std::vector<Preset> Presets();
 /// Throws core::ConfigError("--controller", name, "must be one of ...") for an unknown name.
-const Preset& FindPreset(const std::string& name);
+Preset FindPreset(const std::string& name);
 /// Sets the preset's values into config with origin "preset <name>".
 void ApplyPreset(const Preset& preset, core::Config* config);
 
-/// Registers controller.* keys.
+/// Registers controller.preset, controller.kind and every registered law's keys.
 void RegisterControlParams(core::ParamRegistry* registry);
 /// MakeController(ControllerSpecFromConfig(config), scenario) (controller_spec.hpp). Throws
 /// ConfigError/InputError.

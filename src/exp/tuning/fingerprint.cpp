@@ -2,9 +2,11 @@
 // is resumed only by a tuning with the same fingerprint, so changing what goes into it orphans
 // every checkpoint written before; the committed gains' headers carry theirs.
 #include <cstdio>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "smclab/control/law.hpp"
 #include "smclab/core/json_text.hpp"
 #include "smclab/core/random.hpp"
 #include "smclab/exp/run.hpp"
@@ -30,6 +32,12 @@ std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
     if (p != nullptr && config.count(added) && config[added] == p->default_value) {
       config.erase(added);
     }
+  }
+  // Another registered law's keys (in a test binary, from Python) change nothing of this
+  // tuning; the tuned law's own section counts, as the controller.* keys do.
+  const std::string& kind = base_.GetString("controller.kind");
+  for (auto it = config.begin(); it != config.end();) {
+    it = control::IsAnotherLawsKey(it->first, kind) ? config.erase(it) : std::next(it);
   }
   j["config"] = config;
   nlohmann::ordered_json genes = nlohmann::ordered_json::array();

@@ -2,6 +2,7 @@
 // prepared scenarios (docs/design.md, "Tuning").
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -36,7 +37,12 @@ void ApplyBound(const std::string& text, std::vector<control::Gene>* genes) {
   std::string names;
   for (control::Gene& g : *genes) {
     names += (names.empty() ? "" : ", ") + g.name;
-    const bool base_match = g.component >= 0 && g.name.substr(0, g.name.size() - 1) == name;
+    // A per-joint gene's name is its base and the joint's number (Kv1, Kv12; a registered
+    // law's k1_1): the base alone bounds every joint.
+    std::string base = g.name;
+    while (!base.empty() && std::isdigit(static_cast<unsigned char>(base.back()))) base.pop_back();
+    if (!base.empty() && base.back() == '_') base.pop_back();
+    const bool base_match = g.component >= 0 && base == name;
     if (g.name != name && !base_match) continue;
     matched = true;
     if (!g.domain.Contains(*lo) || !g.domain.Contains(*hi)) {
@@ -132,11 +138,7 @@ control::ControllerSpec TuningProblem::WithGenes(const std::vector<double>& u,
   return spec;
 }
 
-int TuningProblem::joints() const {
-  return static_cast<int>(base_spec_.kind == control::ControllerKind::kNnSmc
-                              ? base_spec_.nn.Kv.size()
-                              : base_spec_.pd.Kp.size());
-}
+int TuningProblem::joints() const { return base_spec_.joints; }
 
 std::string TuningProblem::ScoreName() const {
   const int n = joints();
