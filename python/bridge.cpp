@@ -7,6 +7,7 @@
 #include <mutex>
 #include <thread>
 
+#include "law.hpp"
 #include "smclab/core/error.hpp"
 
 namespace py = pybind11;
@@ -14,6 +15,10 @@ namespace py = pybind11;
 namespace smclab::python {
 
 bool RunInterruptible(const Work& work, const py::object& callback) {
+  try {
+    RethrowLawError();  // one a Python law raised in an earlier call is not this call's
+  } catch (...) {
+  }
   std::atomic<bool> stop{false};
   std::mutex mu;
   std::condition_variable cv;
@@ -73,6 +78,7 @@ bool RunInterruptible(const Work& work, const py::object& callback) {
     worker.join();
   }
   if (callback_error) std::rethrow_exception(callback_error);
+  RethrowLawError();  // a Python law raised: its exception, not the failed run it caused
   if (error) {
     try {
       std::rethrow_exception(error);

@@ -13,6 +13,8 @@
 #include <mutex>
 
 #include "bridge.hpp"
+#include "law.hpp"
+#include "loop.hpp"
 #include "robot.hpp"
 #include "smclab/control/controller_spec.hpp"
 #include "smclab/control/presets.hpp"
@@ -308,4 +310,6 @@ PYBIND11_MODULE(_core, m) {
   DefineBench(m);
   DefineReproduce(m);
   DefineRobot(m);
+  DefineLaws(m);
+  DefineLoop(m);
 }

@@ -26,7 +26,8 @@ import tempfile as _tempfile
 from . import _core
 
 __all__ = ["presets", "keys", "genes", "simulate", "simulate_many", "tune", "tune_fields",
-           "bench", "reproduce", "robot", "Result", "COLUMNS"]
+           "bench", "reproduce", "robot", "Result", "COLUMNS", "Param", "Law", "register_law",
+           "closed_loop", "Loop"]
 
 #: The columns of timeseries.csv, in its order; each is an attribute of a Result.
 COLUMNS = tuple(_core.COLUMNS)
@@ -184,10 +185,100 @@ class Result:
         return {c: getattr(self, c) for c in self._run.columns}
 
 
+class Param:
+    """A parameter of a Python law (docs/laws.md): its default, and — to let ``tune`` search
+    it — gene bounds ``lo``, ``hi`` (on a log scale with ``log=True``). ``per_joint`` parameters
+    take one value for every joint or one per joint (the law receives an array of n values);
+    the others one number. Its key is ``<law name>.<parameter>`` (``my-pd.Kp``)."""
+
+    def __init__(self, default, lo=None, hi=None, log=False, per_joint=True, unit="-", help=""):
+        if (lo is None) != (hi is None):
+            raise ValueError("Param: give both lo and hi (gene bounds) or neither")
+        self.default, self.lo, self.hi, self.log = float(default), lo, hi, bool(log)
+        self.per_joint, self.unit, self.help = bool(per_joint), str(unit), str(help)
+
+    def __repr__(self):
+        return "Param(%r, lo=%r, hi=%r, log=%r, per_joint=%r)" % (
+            self.default, self.lo, self.hi, self.log, self.per_joint)
+
+
+class Law:
+    """Base class of a control law written in Python (optional: any class with the same
+    attributes will do). ``smclab`` builds one per run as ``YourLaw(joints, **params)`` — each
+    declared ``Param`` by name, an array of ``joints`` values for a per-joint one — and calls
+
+        tau = law(t, q, qd, ref)                 # num_states == 0
+        tau, xdot = law(t, q, qd, ref, x)        # num_states > 0: x integrated with the loop
+
+    with ``q``, ``qd`` and ``ref.q``, ``ref.qd``, ``ref.qdd`` NumPy arrays of n values. Optional:
+    ``initial_states()`` (x(0), zeros by default) and ``surface(t, q, qd, ref)`` (what the
+    metrics call s; ``(ref.qd - qd) + (ref.q - q)`` by default). Each call takes the GIL."""
+
+    params = {}
+    num_states = 0
+
+    def __init__(self, joints, **params):
+        self.joints = joints
+        for k, v in params.items():
+            setattr(self, k, v)
+
+
+_LAWS = {}  # id(law object) -> [(object, name), ...]: what register_law made of it, kept alive
+
+
+def _law_name(obj):
+    name = getattr(obj, "__name__", type(obj).__name__)
+    base = "py-" + "".join(c if c.isalnum() else "-" for c in name.lower()).strip("-")
+    taken = {p["name"] for p in _core.presets()}
+    kind, k = base, 2
+    while kind in taken:
+        kind, k = "%s-%d" % (base, k), k + 1
+    return kind
+
+
+def register_law(law, name=None, summary=None):
+    """Registers a control law written in Python: a ``Law`` class (or any class like it) or a
+    plain callable ``tau = law(t, q, qd, ref)``. Afterwards ``name`` (default ``py-<its name>``)
+    is a preset like ``"nnbsmc"``: ``simulate``, ``simulate_many``, ``tune`` (its ``Param``s with
+    bounds are the genes) and ``bench`` suites take it, its keys are ``name.param``. Returns the
+    name. Registering the same object again without a name returns its first name;
+    ``simulate(controller=law)`` registers it on first use. A name is registered once per
+    process: another law under a taken name raises ValueError."""
+    known = [k for (obj, k) in _LAWS.get(id(law), []) if obj is law]
+    if known and (name is None or name in known):
+        return name or known[0]
+    kind = name or _law_name(law)
+    params = getattr(law, "params", {}) if isinstance(law, type) else {}
+    rows = []
+    for pname, p in params.items():
+        if not isinstance(p, Param):
+            p = Param(p)
+        rows.append((pname, p.default, p.unit, p.help, p.per_joint,
+                     None if p.lo is None else float(p.lo), None if p.hi is None else float(p.hi),
+                     p.log))
+    if isinstance(law, type):
+        factory = lambda joints, **values: law(joints, **values)  # noqa: E731
+    elif callable(law):
+        factory = lambda joints: law  # noqa: E731
+    else:
+        raise TypeError("register_law: a %s is neither a law class nor a callable"
+                        % type(law).__name__)
+    doc = (summary or (law.__doc__ or "").strip().split("\n")[0] or "a control law from Python")
+    _core.register_law(kind, doc, factory, rows, doc + " (Python)")
+    _LAWS.setdefault(id(law), []).append((law, kind))
+    return kind
+
+
+def _preset(controller):
+    """A preset name, registering a Python law given in its place."""
+    return controller if isinstance(controller, str) else register_law(controller)
+
+
 def simulate(controller, config=None, out=None, **overrides):
     """Runs one closed-loop simulation, as ``smclab simulate`` does.
 
-    controller: a preset name (``presets()``).
+    controller: a preset name (``presets()``), or a control law written in Python (a ``Law``
+        class or a callable ``tau = law(t, q, qd, ref)``; ``register_law``).
     config: a dict of keys (``{"sim.T": 5, "controller.Kv": [40, 60]}``), an INI path (a gains
         file), or a list of these, merged in order (INI files before keys, as --config before
         --set).
@@ -199,7 +290,8 @@ def simulate(controller, config=None, out=None, **overrides):
     is a Result with ``ok`` False and the reason in ``message``, not an exception.
     """
     files, sets = _split_config(config, overrides)
-    return Result(_core.simulate(controller, files, sets, "" if out is None else _os.fspath(out)))
+    return Result(_core.simulate(_preset(controller), files, sets,
+                                 "" if out is None else _os.fspath(out)))
 
 
 def simulate_many(configs, threads=None):
@@ -218,7 +310,7 @@ def simulate_many(configs, threads=None):
         if not isinstance(c, dict) or "controller" not in c:
             raise ValueError("configuration %d: a dict with a 'controller' key is needed" % i)
         c = dict(c)
-        controller = c.pop("controller")
+        controller = _preset(c.pop("controller"))
         inis = c.pop("config", None)
         files, sets = _split_config(([] if inis is None else
                                      (inis if isinstance(inis, (list, tuple)) else [inis])) + [c],
@@ -234,7 +326,7 @@ def genes(controller, config=None, **overrides):
     ``{"name", "key", "lo", "hi", "log"}`` with the default bounds (``smclab tune --list-genes``;
     ``bound=["Kv=1:400"]`` narrows them in ``tune``)."""
     files, sets = _split_config(config, overrides)
-    return _core.genes(controller, files, sets)
+    return _core.genes(_preset(controller), files, sets)
 
 
 def _tune_request(controller, out, options):
@@ -305,7 +397,7 @@ def tune(controller, out=None, progress=None, **options):
     options = dict(options)
     options.pop("quiet", None)  # the library prints nothing; progress goes to the callback
     try:
-        res = _core.tune(_tune_request(controller, out, options), progress)
+        res = _core.tune(_tune_request(_preset(controller), out, options), progress)
         if res["written"]:
             res["gains"], res["comments"] = _read_gains(res["gains_path"])
             with open(res["history_path"], encoding="utf-8") as f:
@@ -367,6 +459,82 @@ def reproduce(out="results/paper", seeds=20, retune=False, plots=True, sets=None
     if max_runs is not None:
         opt.max_runs = int(max_runs)
     return _core.reproduce(opt, progress)
+
+
+class Loop:
+    """The closed loop of a configuration as functions (docs/python.md, "The loop as a
+    function"): ``z' = rhs(t, z)`` with ``z = [q, qd, x]`` (``state_names``; x the controller's
+    own states), ``z0``, ``jacobian(t, z)`` (central differences), ``linearize(t, z)`` and the
+    arm's ``model(t, q, qd)`` (M, C(q, qd) qd, g at the masses of time t).
+
+    ``rhs`` is the simulator's right-hand side, with its discrete state taken from (t, z): the
+    disturbance interval and mass piece holding t, every exact sign the sign of its switch value
+    at z. It jumps at ``breakpoints`` (in t) and where a switch value crosses zero (``events``:
+    solve_ivp event functions, one per exact sign). smclab's own integration never steps across
+    either; integrate between breakpoints and stop at events to do the same."""
+
+    def __init__(self, core):
+        self._core = core
+        self.num_states, self.num_joints = core.num_states, core.num_joints
+        self.state_names = list(core.state_names)
+        self.switch_names = list(core.switch_names)
+        self.t_final, self.dt_out = core.t_final, core.dt_out
+        self.rtol, self.atol = core.tolerances
+        self.breakpoints = list(core.breakpoints)
+        self.events = []
+        for i, name in enumerate(self.switch_names):
+            def event(t, z, _i=i):
+                return core.switch_values(t, z)[_i]
+            event.__name__ = name
+            self.events.append(event)
+
+    @property
+    def z0(self):
+        """The initial state [q(0), qd(0), x(0)]."""
+        return self._core.z0
+
+    def rhs(self, t, z):
+        """dz/dt at (t, z), a NumPy array (NaN when not finite)."""
+        return self._core.rhs(float(t), z)
+
+    def __call__(self, t, z):
+        return self.rhs(t, z)
+
+    def jacobian(self, t, z):
+        """d rhs / dz at (t, z) by central differences (an (N, N) array)."""
+        return self._core.jacobian(float(t), z)
+
+    def switch_values(self, t, z):
+        """The values whose signs the exact switches take (``switch_names``: s_j, dq_j)."""
+        return self._core.switch_values(float(t), z)
+
+    def linearize(self, t, z):
+        """(A, B, C, D) of the loop linearised at (t, z): A = d rhs/dz, B = d rhs/d tau_ext for a
+        joint torque added to the plant's, C picks q, D = 0 — python-control's ``ss(A, B, C, D)``
+        or scipy.signal's ``StateSpace``."""
+        import numpy as np
+        A = self.jacobian(t, z)
+        B = self._core.input_matrix(float(t), z)
+        C = np.zeros((self.num_joints, self.num_states))
+        C[:, :self.num_joints] = np.eye(self.num_joints)
+        return A, B, C, np.zeros((self.num_joints, self.num_joints))
+
+    def model(self, t, q, qd):
+        """The arm at (q, qd) with the masses of time t: ``{"M", "Cqd", "g"}``."""
+        return self._core.model(float(t), q, qd)
+
+    def segments(self, t_end=None):
+        """[(t0, t1), ...]: the intervals between breakpoints up to t_end (default sim.T)."""
+        t_end = self.t_final if t_end is None else float(t_end)
+        edges = [0.0] + [b for b in self.breakpoints if b < t_end] + [t_end]
+        return list(zip(edges[:-1], edges[1:]))
+
+
+def closed_loop(controller, config=None, **overrides):
+    """The closed loop of ``controller`` with ``config`` (as ``simulate`` takes them) as
+    functions: a ``Loop``. Refused (ValueError) for sim.mode = sampled."""
+    files, sets = _split_config(config, overrides)
+    return Loop(_core.closed_loop(_preset(controller), files, sets))
 
 
 def robot(path):
