@@ -1,7 +1,7 @@
 # The Python package (docs/python.md): smclab/ (the documented API, pure Python) and _core (the
 # C++ library through pybind11), laid out in the build tree as build/python/smclab/ so that
 # PYTHONPATH=build/python finds it, and installed by cmake --install into Python's site folder.
-pybind11_add_module(smclab_python module.cpp bridge.cpp views.cpp robot.cpp law.cpp loop.cpp)
+pybind11_add_module(smclab_python module.cpp bridge.cpp views.cpp robot.cpp law.cpp loop.cpp problem.cpp)
 set_target_properties(smclab_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/smclab)
 target_link_libraries(smclab_python PRIVATE smclab)

@@ -15,6 +15,7 @@
 #include "bridge.hpp"
 #include "law.hpp"
 #include "loop.hpp"
+#include "problem.hpp"
 #include "robot.hpp"
 #include "smclab/control/controller_spec.hpp"
 #include "smclab/control/presets.hpp"
@@ -85,11 +86,21 @@ void DefineRun(py::module_& m) {
       .def_property_readonly("metrics_json", [](const Run& r) { return r.metrics_json; })
       .def_property_readonly("warnings", [](const Run& r) { return r.warnings; })
       .def_property_readonly("controller", [](const Run& r) { return r.controller; })
-      .def_property_readonly("size", [](const Run& r) { return r.result.sim.trajectory.size(); })
+      .def_property_readonly("kept", [](const Run& r) { return r.kept; })
+      .def_property_readonly(
+          "size",
+          [](const Run& r) { return r.kept == "all" ? r.result.sim.trajectory.size() : r.rows; })
       .def_property_readonly("num_joints",
-                             [](const Run& r) { return r.result.sim.trajectory.joints(); })
+                             [](const Run& r) {
+                               return r.kept == "all" ? r.result.sim.trajectory.joints() : r.joints;
+                             })
       .def_property_readonly("columns",
-                             [](const Run& r) { return ColumnNames(r.result.sim.trajectory); })
+                             [](const Run& r) {
+                               if (r.kept == "all") return ColumnNames(r.result.sim.trajectory);
+                               std::vector<std::string> names;
+                               for (const auto& [c, v] : r.kept_columns) names.push_back(c);
+                               return names;
+                             })
       .def("column", &Column, py::arg("name"))
       .def("matrix", &Matrix, py::arg("name"));
   m.attr("COLUMNS") = kColumns;
@@ -130,32 +141,41 @@ std::shared_ptr<Run> Simulate(const std::string& controller, const std::vector<s
   return run;
 }
 
-std::vector<std::shared_ptr<Run>> SimulateMany(const std::vector<SimRequest>& requests,
-                                               int threads) {
+std::vector<std::shared_ptr<Run>> SimulateMany(const std::vector<SimRequest>& requests, int threads,
+                                               const std::vector<std::string>& keep,
+                                               long max_runs) {
   if (threads < 1)
     throw std::invalid_argument("threads " + std::to_string(threads) + ": must be >= 1");
-  // Every configuration is resolved and validated first, once: a bad one is refused before any
-  // run, naming its index.
-  std::vector<Prepared> prepared;
-  prepared.reserve(requests.size());
-  for (std::size_t i = 0; i < requests.size(); ++i) {
+  if (static_cast<long>(requests.size()) > max_runs) {
+    throw std::invalid_argument("simulate_many: " + std::to_string(requests.size()) +
+                                " configurations, past max_runs = " + std::to_string(max_runs) +
+                                "; raise max_runs to run them");
+  }
+  // Every configuration is resolved and validated first: a bad one is refused before any run,
+  // naming its index. Each is then prepared again where it runs, so that a sweep holds the
+  // setups of the runs in flight only, not of all of them.
+  const auto prepare = [&](std::size_t i) {
     try {
-      prepared.push_back(Prepare(requests[i].controller, requests[i].files, requests[i].sets));
+      return Prepare(requests[i].controller, requests[i].files, requests[i].sets);
     } catch (const std::invalid_argument& e) {  // the key, the value, what is allowed
       throw std::invalid_argument(std::string(e.what()) + " (configuration " + std::to_string(i) +
                                   ")");
     }
-  }
+  };
+  for (std::size_t i = 0; i < requests.size(); ++i) (void)prepare(i);
   std::vector<std::shared_ptr<Run>> runs(requests.size());
   const bool interrupted = RunInterruptible(
       [&](const std::atomic<bool>* stop, const core::ProgressCallback&) {
         std::exception_ptr first_error;
         std::mutex mu;
         core::ParallelFor(
-            static_cast<int>(prepared.size()), threads,
+            static_cast<int>(requests.size()), threads,
             [&](int i) {
               try {
-                runs[i] = Execute(prepared[i], stop);
+                Prepared p = prepare(static_cast<std::size_t>(i));
+                auto run = Execute(p, stop);
+                KeepOnly(run.get(), keep);
+                runs[i] = std::move(run);
               } catch (...) {  // not across a thread's edge: rethrown below
                 std::lock_guard<std::mutex> lock(mu);
                 if (!first_error) first_error = std::current_exception();
@@ -305,11 +325,13 @@ PYBIND11_MODULE(_core, m) {
   DefineRun(m);
   m.def("simulate", &Simulate, py::arg("controller"), py::arg("files"), py::arg("sets"),
         py::arg("out"));
-  m.def("simulate_many", &SimulateMany, py::arg("requests"), py::arg("threads"));
+  m.def("simulate_many", &SimulateMany, py::arg("requests"), py::arg("threads"), py::arg("keep"),
+        py::arg("max_runs"));
   m.def("tune", &Tune, py::arg("request"), py::arg("progress"));
   DefineBench(m);
   DefineReproduce(m);
   DefineRobot(m);
   DefineLaws(m);
   DefineLoop(m);
+  DefineProblem(m);
 }

@@ -1,6 +1,8 @@
 #include "views.hpp"
 
+#include <algorithm>
 #include <array>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 namespace py = pybind11;
@@ -55,6 +57,20 @@ int JointIn(const std::string& name, const std::string& stem, int joints) {
   return j >= 1 && j <= joints ? j - 1 : -1;
 }
 
+/// Row k of column `name` (a name ColumnNames lists).
+double ColumnValue(const sim::Trajectory& tr, const std::string& name, std::size_t k, int n) {
+  if (name == "t") return tr.t[k];
+  for (const auto& [vec, stem] : Series(tr)) {
+    const int j = JointIn(name, stem, n);
+    if (j >= 0) return (*vec)[k][j];
+  }
+  if (name == "m1") return tr.m[k].m1;
+  if (name == "m2") return tr.m[k].m2;
+  if (name == "mp") return tr.m[k].payload;
+  const int j = JointIn(name, "e", n);
+  return tr.q_ref[k][j] - tr.q[k][j];
+}
+
 }  // namespace
 
 std::vector<std::string> ColumnNames(const sim::Trajectory& tr) {
@@ -73,6 +89,17 @@ std::vector<std::string> ColumnNames(const sim::Trajectory& tr) {
 
 py::array Column(const py::object& self, const std::string& name) {
   const Run& run = self.cast<const Run&>();
+  if (run.kept != "all") {
+    const auto it = run.kept_columns.find(name);
+    if (it != run.kept_columns.end()) {
+      return ReadOnlyView(it->second.data(), it->second.size(), sizeof(double), self);
+    }
+    std::string names;
+    for (const auto& [c, v] : run.kept_columns) names += (names.empty() ? "" : ", ") + c;
+    throw py::key_error("no column '" + name + "': this sweep kept " +
+                        (names.empty() ? std::string("metrics only") : "the columns " + names) +
+                        " (simulate_many's keep)");
+  }
   const sim::Trajectory& tr = run.result.sim.trajectory;
   const int n = tr.joints();
   if (name == "t") return ReadOnlyView(tr.t.data(), tr.t.size(), sizeof(double), self);
@@ -93,6 +120,33 @@ py::array Column(const py::object& self, const std::string& name) {
   std::string names;
   for (const std::string& c : ColumnNames(tr)) names += (names.empty() ? "" : ", ") + c;
   throw py::key_error("no column '" + name + "' (columns: " + names + ")");
+}
+
+void KeepOnly(Run* run, const std::vector<std::string>& keep) {
+  if (keep.size() == 1 && keep[0] == "all") return;
+  const sim::Trajectory& tr = run->result.sim.trajectory;
+  const bool metrics_only = keep.size() == 1 && keep[0] == "metrics";
+  if (!metrics_only) {
+    const std::vector<std::string> names = ColumnNames(tr);
+    for (const std::string& c : keep) {
+      if (std::find(names.begin(), names.end(), c) == names.end()) {
+        std::string all;
+        for (const std::string& n : names) all += (all.empty() ? "" : ", ") + n;
+        throw std::invalid_argument("keep: no column '" + c + "' (columns: " + all + ")");
+      }
+      std::vector<double>& v = run->kept_columns[c];
+      v.resize(tr.size());
+      const int n = tr.joints();
+      for (std::size_t k = 0; k < tr.size(); ++k) v[k] = ColumnValue(tr, c, k, n);
+    }
+  }
+  run->joints = tr.joints();
+  run->rows = tr.size();
+  run->result.sim.trajectory = sim::Trajectory();
+  auto j = nlohmann::json::parse(run->metrics_json);
+  j.erase("config");
+  run->metrics_json = j.dump();
+  run->kept = "metrics";
 }
 
 /// A per-joint series as an (N, n) array view ("q" → q, "qd" → q_d, ...), or None.

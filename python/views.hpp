@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 
 #include <atomic>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,7 +21,16 @@ struct Run {
   std::string metrics_json;
   std::vector<std::string> warnings;
   std::string controller;
+  /// What a sweep kept (simulate_many's keep): "all", or "metrics" — the trajectory dropped, the
+  /// configuration left out of metrics_json — with `kept_columns` the columns asked for, copied.
+  std::string kept{"all"};
+  std::map<std::string, std::vector<double>> kept_columns;
+  int joints{0};        ///< The arm's joints (kept when the trajectory is dropped).
+  std::size_t rows{0};  ///< Rows of the trajectory, likewise.
 };
+
+/// Drops what `keep` ("all", "metrics" or column names) does not keep from a finished run.
+void KeepOnly(Run* run, const std::vector<std::string>& keep);
 
 /// The columns of timeseries.csv for the paper's arm, in its order.
 extern const std::vector<std::string> kColumns;

@@ -27,7 +27,7 @@ from . import _core
 
 __all__ = ["presets", "keys", "genes", "simulate", "simulate_many", "tune", "tune_fields",
            "bench", "reproduce", "robot", "Result", "COLUMNS", "Param", "Law", "register_law",
-           "closed_loop", "Loop"]
+           "closed_loop", "Loop", "problem", "Problem"]
 
 #: The columns of timeseries.csv, in its order; each is an attribute of a Result.
 COLUMNS = tuple(_core.COLUMNS)
@@ -110,13 +110,19 @@ class Result:
         self._json = None
 
     def __getattr__(self, name):
-        if name in self._MATRICES:
+        if name in self._MATRICES and self._run.kept == "all":
             return self._run.matrix(name)
-        if name == "e":
+        if name == "e" and self._run.kept == "all":
             return self._run.matrix("qd") - self._run.matrix("q")
+        if name.startswith("_"):
+            raise AttributeError(name)
         cols = self._run.columns
         if name in cols:
             return self._run.column(name)
+        if self._run.kept != "all":
+            raise AttributeError("Result has no attribute %r: this sweep kept %s (simulate_many's "
+                                 "keep)" % (name, "the columns " + ", ".join(cols) if cols
+                                            else "metrics only"))
         raise AttributeError("Result has no attribute %r (columns: %s)"
                              % (name, ", ".join(cols)))
 
@@ -178,6 +184,9 @@ class Result:
     @property
     def config(self):
         """Every configuration key of the run: ``{key: {"value", "origin"}}``."""
+        if self._run.kept != "all":
+            raise AttributeError("this Result kept metrics only (simulate_many's keep): no "
+                                 "configuration record")
         return self._parsed()["config"]
 
     def columns(self):
@@ -294,17 +303,28 @@ def simulate(controller, config=None, out=None, **overrides):
                                  "" if out is None else _os.fspath(out)))
 
 
-def simulate_many(configs, threads=None):
+def simulate_many(configs, threads=None, keep="all", max_runs=None):
     """Runs many simulations in parallel, the GIL released: a sweep.
 
-    configs: a list of dicts, each with ``"controller"`` and any configuration keys (and
-        optionally ``"config"``: INI paths), e.g. ``{"controller": "nnbsmc", "controller.Kv": 80}``.
+    configs: a list of dicts, each with ``"controller"`` (a preset or a Python law) and any
+        configuration keys (and optionally ``"config"``: INI paths), e.g.
+        ``{"controller": "nnbsmc", "controller.Kv": 80}``.
     threads: worker threads (default: every core).
+    keep: what each Result holds — ``"all"`` (every column and metrics.json, as ``simulate``),
+        ``"metrics"`` (metrics, solver and status; no columns and no configuration record: a
+        sweep of 10^4 runs in a few MB, docs/python.md) or a list of column names
+        (``["t", "e1", "e2"]``: those columns, copied, and the metrics).
+    max_runs: refuse more configurations than this before any run (default 10^6).
 
     Returns the Results in the order of ``configs``; each is bit-identical to ``simulate`` of
     the same configuration, whatever the thread count. Every configuration is validated before
     the first run: a bad one raises ValueError naming the key and its index.
     """
+    if isinstance(keep, str):
+        keep = [keep]
+    keep = [str(k) for k in keep]
+    if len(keep) > 1 and ("all" in keep or "metrics" in keep) or not keep:
+        raise ValueError("keep: 'all', 'metrics' or a list of column names, not %r" % (keep,))
     requests = []
     for i, c in enumerate(configs):
         if not isinstance(c, dict) or "controller" not in c:
@@ -318,7 +338,8 @@ def simulate_many(configs, threads=None):
         requests.append(_core.SimRequest(controller, files, sets))
     if threads is None:
         threads = _os.cpu_count() or 1
-    return [Result(r) for r in _core.simulate_many(requests, int(threads))]
+    limit = 1000000 if max_runs is None else int(max_runs)
+    return [Result(r) for r in _core.simulate_many(requests, int(threads), keep, limit)]
 
 
 def genes(controller, config=None, **overrides):
@@ -409,6 +430,60 @@ def tune(controller, out=None, progress=None, **options):
     finally:
         if tmp is not None:
             tmp.cleanup()
+
+
+class Problem:
+    """A tuning problem for an optimiser of your own (docs/python.md, "Bring your own
+    optimiser"), in the pygmo problem protocol: ``fitness(x)`` (a list: the training cost the GA
+    minimises — RMS1 + RMS2 + ... over the training scenarios, with the request's weights — or
+    the request's ``objectives``), ``get_bounds()``, ``get_nobj()``, ``batch_fitness(dvs)``
+    (decision vectors concatenated; evaluated on smclab's threads, the same numbers as one at a
+    time). x is in the genes' own units (``genes``: name, key, lo, hi, log). ``gains(x)`` is
+    what a gains file of x would set."""
+
+    def __init__(self, core):
+        self._core = core
+        self.genes = list(core.genes)
+        self.objective_names = list(core.objective_names)
+
+    def fitness(self, x):
+        return list(self._core.fitness([float(v) for v in x]))
+
+    def __call__(self, x):
+        """The scalar cost (scipy.optimize's objective); the first objective with several."""
+        return self.fitness(x)[0]
+
+    def batch_fitness(self, dvs):
+        import numpy as np
+        return np.asarray(self._core.batch_fitness(np.asarray(dvs, dtype=float).ravel().tolist()))
+
+    def get_bounds(self):
+        return tuple(list(b) for b in self._core.get_bounds())
+
+    def get_nobj(self):
+        return self._core.get_nobj()
+
+    def get_name(self):
+        return "smclab tuning of " + ", ".join(g["name"] for g in self.genes)
+
+    @property
+    def bounds(self):
+        """[(lo, hi), ...] per gene: scipy.optimize's bounds."""
+        lo, hi = self.get_bounds()
+        return list(zip(lo, hi))
+
+    def gains(self, x):
+        """``{key: "v1,v2"}``: the configuration keys x sets (for simulate's config)."""
+        return dict(a.split("=", 1) for a in self._core.assignments([float(v) for v in x]))
+
+
+def problem(controller, **options):
+    """The tuning problem ``tune`` would solve for ``controller`` with these options (the same
+    keywords: ``sets``, ``config``, ``bound``, ``train_seeds``, ``scenarios``, ``objectives``,
+    ``w_chatter``, ``threads`` ...), as a ``Problem`` for scipy.optimize, pygmo or a loop of
+    your own."""
+    request = _tune_request(_preset(controller), "problem.ini", dict(options))
+    return Problem(_core.problem(request))
 
 
 def bench(out=None, configs=None, seeds=3, first_seed=3001, profiles=None, switching=None,

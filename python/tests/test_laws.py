@@ -129,3 +129,55 @@ def test_a_python_law_drives_an_n_joint_arm():
 
     r = smclab.simulate(pd, os.path.join(SOURCE, "data/scenarios/puma560.ini"), sim_T=0.5)
     assert r.num_joints == 6 and r.tau.shape[1] == 6
+
+
+def test_a_sweep_keeps_what_it_is_asked_to():
+    configs = [{"controller": "nnbsmc", "sim.T": 0.5, "noise.seed": s} for s in (1, 2, 3)]
+    full = smclab.simulate_many(configs, threads=2)
+    lean = smclab.simulate_many(configs, threads=2, keep="metrics")
+    cols = smclab.simulate_many(configs, threads=2, keep=["t", "e1", "tau2"])
+    for f, m, c in zip(full, lean, cols):
+        assert m.metrics == f.metrics and m.solver == f.solver and m.status == f.status
+        assert len(m) == len(f) and m.num_joints == 2 and m.columns() == {}
+        with pytest.raises(AttributeError, match="kept metrics only"):
+            m.tau1
+        with pytest.raises(AttributeError, match="kept metrics only"):
+            m.config
+        assert sorted(c.columns()) == ["e1", "t", "tau2"]
+        np.testing.assert_array_equal(c.e1, f.e1)
+        np.testing.assert_array_equal(c.tau2, f.tau2)
+        assert c.metrics == f.metrics
+    with pytest.raises(ValueError, match="keep: no column 'tau9'"):
+        smclab.simulate_many(configs[:1], keep=["tau9"])
+    with pytest.raises(ValueError, match="past max_runs = 2"):
+        smclab.simulate_many(configs, max_runs=2)
+
+
+def test_a_problem_for_any_optimiser_scores_what_simulate_scores():
+    p = smclab.problem("nnbsmc", sets={"sim.T": 0.5}, train_seeds=1, threads=2)
+    lo, hi = p.get_bounds()
+    assert [g["lo"] for g in p.genes] == lo and [g["hi"] for g in p.genes] == hi
+    assert p.get_nobj() == 1 and p.objective_names == ["RMS1+RMS2"]
+    mid = [(a * b) ** 0.5 if g["log"] else 0.5 * (a + b) for a, b, g in zip(lo, hi, p.genes)]
+    f = p.fitness(mid)
+    # the cost is the training run's RMS1 + RMS2 (one training scenario: noise seed 1)
+    r = smclab.simulate("nnbsmc", [p.gains(mid), {"sim.T": 0.5, "noise.seed": 1}])
+    assert f == [r.metrics["joint1"]["rms"] + r.metrics["joint2"]["rms"]]
+    batch = p.batch_fitness(np.array([mid, lo, hi]))
+    assert batch[0] == f[0] and batch[1] == p.fitness(lo)[0] and batch[2] == p.fitness(hi)[0]
+    with pytest.raises(ValueError, match=r"x\[0\] \(Kv1\)"):
+        p.fitness([0.0] + mid[1:])
+    # two objectives, as NSGA-II would see them
+    q = smclab.problem("nnbsmc", sets={"sim.T": 0.5}, train_seeds=1,
+                       algorithm="nsga2", objectives=["rms", "chatter"])
+    assert q.get_nobj() == 2 and len(q.fitness(mid)) == 2
+
+
+def test_the_own_optimiser_example_runs():
+    import subprocess
+    import sys
+    env = dict(os.environ)
+    out = subprocess.run([sys.executable, os.path.join(SOURCE, "examples/own_optimiser.py"),
+                          "--maxiter", "1", "--popsize", "2", "--T", "0.5"],
+                         capture_output=True, text=True, env=env, check=True).stdout
+    assert "differential evolution: cost" in out and "held out" in out
