@@ -320,6 +320,8 @@ void DefineReproduce(py::module_& m) {
 PYBIND11_MODULE(_core, m) {
   using namespace smclab::python;
   m.doc() = "smclab's C++ library (use the smclab package, not this module)";
+  m.attr("VERSION") = SMCLAB_VERSION;
+  m.attr("COMMIT") = SMCLAB_COMMIT;
   py::register_exception<smclab::core::WriteError>(m, "WriteError", PyExc_OSError);
   DefineCatalogue(m);
   DefineRun(m);

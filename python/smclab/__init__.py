@@ -25,6 +25,10 @@ import tempfile as _tempfile
 
 from . import _core
 
+#: The version, as ``smclab --version`` prints it, and the commit the build was configured at.
+__version__ = _core.VERSION
+__commit__ = _core.COMMIT
+
 __all__ = ["presets", "keys", "genes", "simulate", "simulate_many", "tune", "tune_fields",
            "bench", "reproduce", "robot", "Result", "COLUMNS", "Param", "Law", "register_law",
            "closed_loop", "Loop", "problem", "Problem"]

@@ -181,3 +181,10 @@ def test_the_own_optimiser_example_runs():
                           "--maxiter", "1", "--popsize", "2", "--T", "0.5"],
                          capture_output=True, text=True, env=env, check=True).stdout
     assert "differential evolution: cost" in out and "held out" in out
+
+
+def test_the_version_is_the_commands():
+    import subprocess
+    out = subprocess.run([os.environ["SMCLAB_BINARY"], "--version"], capture_output=True,
+                         text=True, check=True).stdout
+    assert out == "smclab %s (commit %s)\n" % (smclab.__version__, smclab.__commit__)

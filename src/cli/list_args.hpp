@@ -36,8 +36,8 @@ inline bool ParseOptions(const std::string& command, int argc, char** argv,
     }
     po::notify(*vm);
   } catch (const po::error& e) {
-    std::cerr << "smclab " << command << ": error: " << e.what() << " (smclab " << command
-              << " --help)\n";
+    std::cerr << "smclab " << command << ": error: " << e.what() << core::OptionSuggestion(e, opts)
+              << " (smclab " << command << " --help)\n";
     return false;
   }
   return true;

@@ -48,6 +48,7 @@ const char* kUsage =
     "  list       list the controller presets and their defaults\n"
     "\n"
     "  smclab <command> --help   options of a command\n"
+    "  smclab --version          the version and the commit it was built from\n"
     "\n"
     "exit codes: 0 ok, 2 bad input (nothing written), 3 run failed (outputs marked failed),\n"
     "            4 an output could not be written (disk full; earlier outputs untouched),\n"
@@ -224,6 +225,10 @@ int Dispatch(int argc, char** argv) {
     }
   }
   const std::string cmd = argv[1];
+  if (cmd == "--version" || cmd == "-V") {
+    std::cout << "smclab " << SMCLAB_VERSION << " (commit " << SMCLAB_COMMIT << ")\n";
+    return kExitOk;
+  }
   if (cmd == "--help" || cmd == "-h" || cmd == "help") {
     std::cout << kUsage << "\nbuilt with " << smclab::tune::Cluster::Describe() << "\n";
     return kExitOk;

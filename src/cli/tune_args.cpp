@@ -3,6 +3,8 @@
 #include <boost/program_options.hpp>
 #include <sstream>
 
+#include "smclab/core/program_options.hpp"
+
 namespace smclab::cli {
 
 namespace po = boost::program_options;
@@ -53,7 +55,8 @@ TuneArgs ParseTuneArgs(const std::vector<std::string>& argv) {
     }
     po::notify(vm);
   } catch (const po::error& e) {
-    throw std::invalid_argument(std::string(e.what()) + " (smclab tune --help)");
+    throw std::invalid_argument(std::string(e.what()) + core::OptionSuggestion(e, opts) +
+                                " (smclab tune --help)");
   }
   TuneArgs a;
   a.help = vm.count("help") != 0;

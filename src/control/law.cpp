@@ -9,6 +9,7 @@
 
 #include "smclab/control/controller_spec.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/core/suggest.hpp"
 
 namespace smclab::control {
 
@@ -131,11 +132,14 @@ std::size_t LawGeneration() {
 
 std::shared_ptr<const LawDefinition> FindLaw(const std::string& kind) {
   std::string names;
+  std::vector<std::string> kinds;
   for (const auto& law : Laws()) {
     if (law->kind == kind) return law;
     names += (names.empty() ? "" : ", ") + law->kind;
+    kinds.push_back(law->kind);
   }
-  throw core::ConfigError("controller.kind", kind, "must be one of " + names);
+  throw core::ConfigError("controller.kind", kind,
+                          "must be one of " + names + core::DidYouMean(kind, kinds));
 }
 
 bool IsAnotherLawsKey(const std::string& key, const std::string& kind) {

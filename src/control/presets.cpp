@@ -3,6 +3,7 @@
 #include "smclab/control/controller_spec.hpp"
 #include "smclab/control/law.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/core/suggest.hpp"
 
 namespace smclab::control {
 
@@ -32,12 +33,21 @@ std::vector<Preset> Presets() {
 }
 
 Preset FindPreset(const std::string& name) {
-  std::string names;
-  for (const Preset& p : Presets()) {
+  const std::vector<Preset> presets = Presets();
+  std::vector<std::string> names;
+  for (const Preset& p : presets) {
     if (p.name == name) return p;
-    names += (names.empty() ? "" : ", ") + p.name;
+    names.push_back(p.name);
   }
-  throw core::ConfigError("--controller", name, "must be one of " + names);
+  // NNBSMC for nnbsmc: a name that differs only in case from one preset is that preset.
+  const std::string same = core::CaseInsensitiveMatch(name, names);
+  for (const Preset& p : presets) {
+    if (!same.empty() && p.name == same) return p;
+  }
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw core::ConfigError("--controller", name,
+                          "must be one of " + list + core::DidYouMean(name, names));
 }
 
 void ApplyPreset(const Preset& preset, core::Config* config) {

@@ -13,6 +13,7 @@
 
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/core/suggest.hpp"
 
 namespace smclab::core {
 
@@ -77,9 +78,19 @@ Config::Config(const ParamRegistry& registry) : registry_(&registry) {
   }
 }
 
+namespace {
+std::string KeySuggestion(const ParamRegistry& r, const std::string& key) {
+  std::vector<std::string> keys;
+  for (const ParamSpec& s : r.specs()) keys.push_back(s.key);
+  return DidYouMean(key, keys);
+}
+}  // namespace
+
 void Config::Set(const std::string& key, const std::string& value, const std::string& origin) {
   if (registry_->Find(key) == nullptr) {
-    throw ConfigError(key, value, "unknown key (smclab simulate --help lists every key)");
+    throw ConfigError(key, value,
+                      "unknown key" + KeySuggestion(*registry_, key) +
+                          " (smclab simulate --help lists every key)");
   }
   values_[key] = Trim(value);
   origins_[key] = origin;
@@ -183,9 +194,10 @@ void Config::MergeIniTextImpl(const std::string& text, const std::string& source
       continue;
     }
     if (registry_->Find(key) == nullptr) {
-      throw ConfigError(
-          key, value,
-          "unknown key in config file '" + source + "' (smclab simulate --help lists every key)");
+      throw ConfigError(key, value,
+                        "unknown key in config file '" + source + "'" +
+                            KeySuggestion(*registry_, key) +
+                            " (smclab simulate --help lists every key)");
     }
     own.emplace_back(key, value);
   }

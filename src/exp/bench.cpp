@@ -13,6 +13,7 @@
 #include "smclab/core/csv.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
+#include "smclab/core/suggest.hpp"
 #include "smclab/exp/run.hpp"
 #include "smclab/tune/cluster.hpp"
 
@@ -134,10 +135,15 @@ std::vector<BenchTask> PlanBench(const BenchSpec& spec, const std::vector<RowSpe
   for (const std::string& p : spec.profiles) (void)ProfileSets(p);
   for (const std::string& s : spec.switching) (void)SwitchingSets(s, "sign");
   std::string names;
-  for (const RowSpec& r : rows) names += (names.empty() ? "" : ", ") + r.name;
+  std::vector<std::string> row_names;
+  for (const RowSpec& r : rows) {
+    names += (names.empty() ? "" : ", ") + r.name;
+    row_names.push_back(r.name);
+  }
   for (const std::string& n : spec.only) {
     if (std::none_of(rows.begin(), rows.end(), [&](const RowSpec& r) { return r.name == n; })) {
-      throw core::ConfigError("--configs", n, "must be one of " + names);
+      throw core::ConfigError("--configs", n,
+                              "must be one of " + names + core::DidYouMean(n, row_names));
     }
   }
   {  // Limits before work: the matrix is planned whole (an upper bound: options collapse).

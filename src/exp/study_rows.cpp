@@ -12,6 +12,7 @@
 #include "smclab/core/config.hpp"
 #include "smclab/core/csv.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/core/suggest.hpp"
 #include "smclab/plant/scenario.hpp"
 
 namespace smclab::exp {
@@ -92,10 +93,13 @@ std::vector<RowSpec> ParseRows(const std::string& text, const std::string& name)
     if (std::none_of(presets.begin(), presets.end(),
                      [&](const control::Preset& p) { return p.name == r.preset; })) {
       std::string names;
+      std::vector<std::string> list;
       for (const control::Preset& p : presets) {
         names += (names.empty() ? "" : ", ") + p.name;
+        list.push_back(p.name);
       }
-      throw bad("preset '" + r.preset + "' must be one of " + names);
+      throw bad("preset '" + r.preset + "' must be one of " + names +
+                core::DidYouMean(r.preset, list));
     }
     if (c[2].empty()) throw bad("gains must be a file or '-'");
     r.gains = c[2] == "-" ? "" : c[2];

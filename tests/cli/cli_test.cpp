@@ -36,6 +36,10 @@ TEST(Cli, HelpListAndUsage) {
   r = RunSmclab("frobnicate");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(Lines(r.err), 1);
+  r = RunSmclab("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out.rfind("smclab 0.", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("(commit "), std::string::npos) << r.out;
 }
 
 TEST(Cli, SimulateWritesOutputsAndIsByteReproducible) {
@@ -87,6 +91,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadCase{"--controller nnsmc", "'--controller' = 'nnsmc'"},
         BadCase{"--controller nnbsmc --bogus", "unrecognised option '--bogus'"},
+        BadCase{"--controller nnbsmc --confg x.ini", "(did you mean '--config'?)"},
+        BadCase{"--controller nnbsm", "(did you mean 'nnbsmc'?)"},
+        BadCase{"--controller nnbsmc --set controler.Kv=3", "(did you mean 'controller.Kv'?)"},
         BadCase{"--controller nnbsmc stray", "unexpected argument 'stray'"},
         BadCase{"--controller nnbsmc --set metrics.hf_cutoff=6e2",
                 "'metrics.hf_cutoff' = '6e2': must be below the output grid's Nyquist frequency"},

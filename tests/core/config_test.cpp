@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "smclab/core/error.hpp"
+#include "smclab/core/suggest.hpp"
 
 namespace smclab::core {
 namespace {
@@ -133,6 +134,42 @@ TEST(ParamRegistry, DuplicateRegistrationIsAProgrammingError) {
   ParamRegistry r;
   r.Add({"a", "1", "-", ""});
   EXPECT_THROW(r.Add({"a", "2", "-", ""}), std::logic_error);
+}
+
+}  // namespace
+}  // namespace smclab::core
+
+namespace smclab::core {
+namespace {
+
+// "Did you mean": the closest name within a typo's distance, ignoring case; nothing for a name
+// far from every candidate.
+TEST(Suggest, NamesTheClosestCandidateWithinATyposDistance) {
+  const std::vector<std::string> presets = {"nnbsmc", "nnbtsmc", "nnbbtsmc", "pd-gravity"};
+  EXPECT_EQ(DidYouMean("nnbsm", presets), " (did you mean 'nnbsmc'?)");
+  EXPECT_EQ(DidYouMean("nbtsmc", presets), " (did you mean 'nnbtsmc'?)");
+  EXPECT_EQ(DidYouMean("pd-gravtiy", presets), " (did you mean 'pd-gravity'?)");  // a swap
+  EXPECT_EQ(DidYouMean("computed", presets), "");
+  EXPECT_EQ(DidYouMean("", presets), "");
+  EXPECT_EQ(CaseInsensitiveMatch("NNBSMC", presets), "nnbsmc");
+  EXPECT_EQ(CaseInsensitiveMatch("NNBSMC", {"nnbsmc", "NnBsMc"}), "");  // ambiguous
+  ParamRegistry r;
+  r.Add({"sim.T", "20", "s", "horizon"});
+  r.Add({"controller.Kv", "50", "-", "gain"});
+  Config c(r);
+  try {
+    c.Set("controler.Kv", "3", "--set");
+    FAIL() << "accepted an unknown key";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("(did you mean 'controller.Kv'?)"), std::string::npos)
+        << e.what();
+  }
+  try {
+    c.MergeIniText("[sim]\nt = 3\n", "f.ini");
+    FAIL() << "accepted an unknown key";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("(did you mean 'sim.T'?)"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

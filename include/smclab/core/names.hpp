@@ -6,8 +6,10 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "smclab/core/error.hpp"
+#include "smclab/core/suggest.hpp"
 
 namespace smclab::core {
 
@@ -56,7 +58,9 @@ std::string JoinNames(const NameTable<E, N>& table, std::initializer_list<E> exc
 template <typename E, std::size_t N>
 E ParseName(const NameTable<E, N>& table, const std::string& key, const std::string& name) {
   if (const std::optional<E> v = FindName(table, name)) return *v;
-  throw ConfigError(key, name, "must be one of " + JoinNames(table));
+  std::vector<std::string> names;
+  for (const NamedValue<E>& entry : table) names.push_back(entry.name);
+  throw ConfigError(key, name, "must be one of " + JoinNames(table) + DidYouMean(name, names));
 }
 
 }  // namespace smclab::core
