@@ -26,14 +26,22 @@ if(SMCLAB_BUILD_TESTS)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import nbconvert, ipykernel"
                   RESULT_VARIABLE smclab_nbconvert_missing OUTPUT_QUIET ERROR_QUIET)
   if(smclab_nbconvert_missing EQUAL 0)
-    add_test(NAME Python.Notebook
-             COMMAND ${Python3_EXECUTABLE} -m nbconvert --to notebook --execute
-                     --ExecutePreprocessor.timeout=600 --output-dir ${PROJECT_BINARY_DIR}/examples
-                     ${PROJECT_SOURCE_DIR}/examples/quickstart.ipynb
-             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(Python.Notebook PROPERTIES
-      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYDEVD_DISABLE_FILE_VALIDATION=1"
-      TIMEOUT 600)
+    # quickstart; your own law in Python, tuned and benchmarked; the loop in solve_ivp.
+    foreach(smclab_notebook quickstart own_law closed_loop)
+      set(smclab_test Python.Notebook.${smclab_notebook})
+      if(smclab_notebook STREQUAL "quickstart")
+        set(smclab_test Python.Notebook)
+      endif()
+      add_test(NAME ${smclab_test}
+               COMMAND ${Python3_EXECUTABLE} -m nbconvert --to notebook --execute
+                       --ExecutePreprocessor.timeout=600
+                       --output-dir ${PROJECT_BINARY_DIR}/examples
+                       ${PROJECT_SOURCE_DIR}/examples/${smclab_notebook}.ipynb
+               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+      set_tests_properties(${smclab_test} PROPERTIES
+        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYDEVD_DISABLE_FILE_VALIDATION=1"
+        TIMEOUT 600)
+    endforeach()
   else()
     message(STATUS "smclab: examples/quickstart.ipynb not tested (needs python3-nbconvert, "
                    "python3-ipykernel)")

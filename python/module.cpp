@@ -265,6 +265,7 @@ void DefineBench(py::module_& m) {
       "bench",
       [](exp::BenchSpec spec, const std::string& out, bool plots, const py::object& progress) {
         std::string table;
+        std::pair<std::string, std::string> csv;
         const bool interrupted = RunInterruptible(
             [&](const std::atomic<bool>* stop, const core::ProgressCallback& cb) {
               spec.stop = stop;
@@ -277,11 +278,12 @@ void DefineBench(py::module_& m) {
               }
               const exp::BenchResult r = exp::RunBench(spec, tasks);
               table = exp::BenchMarkdown(spec, r);
+              csv = exp::BenchCsvTables(r);
               if (!out.empty()) exp::WriteBench(spec, r, out, plots);
             },
             progress);
         if (interrupted) RaiseInterrupted("bench stopped between runs; nothing written");
-        return table;
+        return py::make_tuple(table, csv.first, csv.second);
       },
       py::arg("spec"), py::arg("out"), py::arg("plots"), py::arg("progress"));
 }

@@ -31,7 +31,7 @@ __commit__ = _core.COMMIT
 
 __all__ = ["presets", "keys", "genes", "simulate", "simulate_many", "tune", "tune_fields",
            "bench", "reproduce", "robot", "Result", "COLUMNS", "Param", "Law", "register_law",
-           "closed_loop", "Loop", "problem", "Problem"]
+           "closed_loop", "Loop", "problem", "Problem", "table", "load"]
 
 #: The columns of timeseries.csv, in its order; each is an attribute of a Result.
 COLUMNS = tuple(_core.COLUMNS)
@@ -88,6 +88,50 @@ def _split_config(config, overrides):
         key = k.replace("_", ".", 1) if "." not in k else k
         sets.append("%s=%s" % (key, _value_text(key, v)))
     return files, sets
+
+
+def _number(text):
+    """A CSV cell as a float when it is a number ("" as NaN), else the text."""
+    if text == "":
+        return float("nan")
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def _records(csv_text):
+    """A CSV table's rows as dicts, numbers as floats."""
+    import csv
+    import io
+    return [{k: _number(v) for k, v in row.items()} for row in csv.DictReader(io.StringIO(csv_text))]
+
+
+def _numeric_gains(gains):
+    """``{"controller.Kv": "197.8,500"}`` as ``{"controller.Kv": [197.8, 500.0]}``."""
+    out = {}
+    for k, v in gains.items():
+        try:
+            out[k] = [float(x) for x in v.split(",")]
+        except ValueError:
+            out[k] = v  # a word (a surface's name): kept as text
+    return out
+
+
+def _pandas():
+    try:
+        import pandas
+    except ImportError as e:
+        raise ImportError("this needs pandas (Debian: apt-get install python3-pandas); the "
+                          "records without it: result='records', Result.metrics_record()") from e
+    return pandas
+
+
+def table(results, pandas=False):
+    """Many Results (simulate_many's) as one metrics table: a list of ``metrics_record()``
+    dicts, or a DataFrame with ``pandas=True``."""
+    rows = [r.metrics_record() for r in results]
+    return _pandas().DataFrame(rows) if pandas else rows
 
 
 def _sets_list(sets):
@@ -196,6 +240,26 @@ class Result:
     def columns(self):
         """Every column as a dict of arrays, in timeseries.csv's order."""
         return {c: getattr(self, c) for c in self._run.columns}
+
+    def to_pandas(self):
+        """The columns as a pandas DataFrame (needs Debian's python3-pandas), indexed by row."""
+        return _pandas().DataFrame(self.columns())
+
+    def metrics_record(self):
+        """One flat dict of the run: status, the per-joint metrics as ``rms1``, ``rms2``,
+        ``tv_per_s1``, ... (bench_runs.csv's names), effort and the solver's counters."""
+        rec = {"controller": self._run.controller, "ok": self.ok, "status": self.status}
+        m = self.metrics or {}
+        for j in range(1, self.num_joints + 1):
+            for k, v in (m.get("joint%d" % j) or {}).items():
+                rec["%s%d" % (k, j)] = v
+        for k, v in m.items():
+            if not k.startswith("joint") and isinstance(v, (int, float)):
+                rec[k] = v
+        for k, v in self.solver.items():
+            if isinstance(v, (int, float)) and not isinstance(v, bool):
+                rec["solver_" + k] = v
+        return rec
 
 
 class Param:
@@ -410,8 +474,10 @@ def tune(controller, out=None, progress=None, **options):
         config=["data/scenarios/practical.ini"], bound=["Kv=1:400"], resume=True, ...``
         (``smclab tune --help``).
 
-    Returns a dict: ``gains`` (the gains file's keys), ``comments`` (its header: scores, the
-    command), ``history`` (the history JSON), the paths, and the GA's or NSGA-II's figures.
+    Returns a dict: ``gains`` (the gains file's keys, as text), ``values`` (the same as numbers:
+    ``{"controller.Kv": [197.8, 500.0], ...}``), ``verdict``, ``comments`` (its header: scores,
+    the command), ``history`` (the history JSON), the paths, the GA's or NSGA-II's figures and,
+    for NSGA-II, ``front`` (the Pareto front's rows as records, kept with ``out=None`` too).
     Ctrl-C stops after the generation in flight, writes the best so far as the command does,
     and raises KeyboardInterrupt.
     """
@@ -425,8 +491,12 @@ def tune(controller, out=None, progress=None, **options):
         res = _core.tune(_tune_request(_preset(controller), out, options), progress)
         if res["written"]:
             res["gains"], res["comments"] = _read_gains(res["gains_path"])
+            res["values"] = _numeric_gains(res["gains"])
             with open(res["history_path"], encoding="utf-8") as f:
                 res["history"] = _json.load(f)
+            if res.get("front_csv"):
+                with open(res["front_csv"], encoding="utf-8") as f:
+                    res["front"] = _records(f.read())
         if tmp is not None:
             for k in ("gains_path", "history_path", "checkpoint_path", "front_csv"):
                 res.pop(k, None)
@@ -492,13 +562,17 @@ def problem(controller, **options):
 
 def bench(out=None, configs=None, seeds=3, first_seed=3001, profiles=None, switching=None,
           tau_max=None, ts=None, sets=None, threads=None, suite=None, plots=False,
-          max_runs=None, progress=None):
+          max_runs=None, progress=None, result="markdown"):
     """The controller benchmark, as ``smclab bench`` (docs/bench.md).
 
     Arguments are the command's options (lists for its comma lists; ``sets`` a dict or a list of
     "key=value"). out: the folder for bench_runs.csv, bench.csv, bench.md (and pareto.png with
-    plots=True); None writes nothing. Returns bench.md's text.
+    plots=True); None writes nothing. result: "markdown" (bench.md's text), "records"
+    (``{"runs": [...], "summary": [...], "markdown": ...}``: bench_runs.csv's and bench.csv's rows
+    as dicts, numbers as floats) or "pandas" (the same as DataFrames).
     """
+    if result not in ("markdown", "records", "pandas"):
+        raise ValueError("result: 'markdown', 'records' or 'pandas', not %r" % (result,))
     spec = _core.BenchSpec()
     if suite is not None:
         spec.suite = _os.fspath(suite)
@@ -519,7 +593,16 @@ def bench(out=None, configs=None, seeds=3, first_seed=3001, profiles=None, switc
     spec.threads = int(threads) if threads else (_os.cpu_count() or 1)
     if max_runs is not None:
         spec.max_runs = int(max_runs)
-    return _core.bench(spec, "" if out is None else _os.fspath(out), bool(plots), progress)
+    md, runs_csv, summary_csv = _core.bench(spec, "" if out is None else _os.fspath(out),
+                                            bool(plots), progress)
+    if result == "markdown":
+        return md
+    tables = {"runs": _records(runs_csv), "summary": _records(summary_csv), "markdown": md}
+    if result == "records":
+        return tables
+    pd = _pandas()
+    return {"runs": pd.DataFrame(tables["runs"]), "summary": pd.DataFrame(tables["summary"]),
+            "markdown": md}
 
 
 def reproduce(out="results/paper", seeds=20, retune=False, plots=True, sets=None, threads=None,
@@ -614,6 +697,98 @@ def closed_loop(controller, config=None, **overrides):
     functions: a ``Loop``. Refused (ValueError) for sim.mode = sampled."""
     files, sets = _split_config(config, overrides)
     return Loop(_core.closed_loop(_preset(controller), files, sets))
+
+
+class _LoadedRun:
+    """A simulate output folder (timeseries.csv, metrics.json) behind Result's interface."""
+
+    def __init__(self, folder):
+        import numpy as np
+        with open(_os.path.join(folder, "metrics.json"), encoding="utf-8") as f:
+            self.metrics_json = f.read()
+        meta = _json.loads(self.metrics_json)
+        path = _os.path.join(folder, "timeseries.csv")
+        with open(path, encoding="utf-8") as f:
+            header = f.readline().strip().split(",")
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        self._cols = {name: np.ascontiguousarray(data[:, i]) for i, name in enumerate(header)}
+        for a in self._cols.values():
+            a.setflags(write=False)
+        self.columns = header
+        self.size = data.shape[0]
+        self.num_joints = sum(1 for c in header if c[:1] == "q" and c[1:].isdigit())
+        self.ok, self.status, self.message = meta["ok"], meta["status"], meta["message"]
+        self.warnings = meta.get("warnings", [])
+        self.controller = meta.get("config", {}).get("controller.preset", {}).get("value", "")
+        self.kept = "all"
+
+    def column(self, name):
+        if name not in self._cols:
+            raise KeyError("no column '%s' (columns: %s)" % (name, ", ".join(self.columns)))
+        return self._cols[name]
+
+    def matrix(self, name):
+        import numpy as np
+        cols = ["%s%d" % (name, j) for j in range(1, self.num_joints + 1)]
+        if not all(c in self._cols for c in cols):
+            return None
+        return np.column_stack([self._cols[c] for c in cols])
+
+
+def load(path):
+    """Reads a command's output back into the objects the Python calls return:
+
+    - a ``simulate`` folder (timeseries.csv + metrics.json): a ``Result``;
+    - a gains file of ``tune`` (``g.ini``, its ``.history.json`` and, for NSGA-II, its
+      ``.pareto.csv`` beside it): tune's dict (``gains``, ``values``, ``comments``, ``history``,
+      ``verdict``, ``front``);
+    - a ``bench`` folder: ``{"runs", "summary", "markdown"}`` (bench(result="records"));
+    - a ``workprec`` folder: ``{"points", "markdown"}``;
+    - a ``reproduce`` folder: ``{"table3", "practical", "practical_comparison",
+      "practical_fronts", "table3_md", "report"}`` (the tables as records).
+    """
+    path = _os.fspath(path)
+    join = _os.path.join
+
+    def text(p):
+        with open(p, encoding="utf-8") as f:
+            return f.read()
+
+    if _os.path.isfile(path):
+        gains, comments = _read_gains(path)
+        out = {"gains": gains, "values": _numeric_gains(gains), "comments": comments,
+               "gains_path": path}
+        stem = path[:-4] if path.endswith(".ini") else path
+        hist = stem + ".history.json"
+        if _os.path.exists(hist):
+            out["history"] = _json.loads(text(hist))
+            h = out["history"]
+            verdict = h.get("result", {}).get("verdict", h.get("verdict"))
+            if verdict is not None:
+                out["verdict"] = verdict
+        if _os.path.exists(stem + ".pareto.csv"):
+            out["front"] = _records(text(stem + ".pareto.csv"))
+        return out
+    if not _os.path.isdir(path):
+        raise FileNotFoundError("load: '%s' is neither a gains file nor an output folder" % path)
+    if _os.path.exists(join(path, "metrics.json")):
+        return Result(_LoadedRun(path))
+    if _os.path.exists(join(path, "bench_runs.csv")):
+        return {"runs": _records(text(join(path, "bench_runs.csv"))),
+                "summary": _records(text(join(path, "bench.csv"))),
+                "markdown": text(join(path, "bench.md"))}
+    if _os.path.exists(join(path, "workprec.csv")):
+        return {"points": _records(text(join(path, "workprec.csv"))),
+                "markdown": text(join(path, "workprec.md"))}
+    if _os.path.exists(join(path, "table3.csv")):
+        out = {"table3": _records(text(join(path, "table3.csv"))),
+               "table3_md": text(join(path, "table3.md")), "report": text(join(path, "report.md"))}
+        for name in ("practical", "practical_comparison", "practical_fronts"):
+            if _os.path.exists(join(path, name + ".csv")):
+                out[name] = _records(text(join(path, name + ".csv")))
+        return out
+    raise ValueError("load: '%s' holds no smclab output (metrics.json, bench_runs.csv, "
+                     "workprec.csv or table3.csv)" % path)
 
 
 def robot(path):

@@ -104,7 +104,8 @@ def test_a_failed_run_is_a_result_not_an_exception():
 
 
 def test_warnings_name_gains_the_controller_does_not_use():
-    r = smclab.simulate("pd-gravity", {"sim.T": 0.2, "controller.Kv": 9})
+    r = smclab.simulate("pd-gravity", {"sim.T": 0.2, "metrics.window_start": 0.1,
+                                       "controller.Kv": 9})
     assert r.warnings == ["controller.Kv = '9' (--set) is not used with "
                           "controller.kind = pd-gravity"]
 

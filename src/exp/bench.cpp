@@ -477,8 +477,7 @@ std::string BenchMarkdown(const BenchSpec& spec, const BenchResult& r) {
   return md.str();
 }
 
-void WriteBench(const BenchSpec& spec, const BenchResult& r, const std::string& out, bool plots) {
-  core::PrepareOutputDir(out);
+std::pair<std::string, std::string> BenchCsvTables(const BenchResult& r) {
   std::vector<std::string> columns = {"config", "preset", "switching", "profile",
                                       "seed",   "ok",     "status"};
   for (const std::string& c : metrics::MetricColumns(r.joints)) columns.push_back(c);
@@ -509,8 +508,14 @@ void WriteBench(const BenchSpec& spec, const BenchResult& r, const std::string& 
     }
     sum.Integer(s.pareto ? 1 : 0);
   }
-  core::WriteFilesAtomic({{out + "/bench_runs.csv", runs.ToString()},
-                          {out + "/bench.csv", sum.ToString()},
+  return {runs.ToString(), sum.ToString()};
+}
+
+void WriteBench(const BenchSpec& spec, const BenchResult& r, const std::string& out, bool plots) {
+  core::PrepareOutputDir(out);
+  const auto [runs, sum] = BenchCsvTables(r);
+  core::WriteFilesAtomic({{out + "/bench_runs.csv", runs},
+                          {out + "/bench.csv", sum},
                           {out + "/bench.md", BenchMarkdown(spec, r)}});
   RemoveStaleFigure(out + "/pareto.png");  // not drawn from the tables just written
   if (plots) RunPlotScript("plot_bench.py", out);

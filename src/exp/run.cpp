@@ -46,6 +46,16 @@ core::Config ResolveConfig(const std::string& preset, const std::vector<std::str
   return config;
 }
 
+std::string WindowWarning(const core::Config& config) {
+  if (config.GetDouble("metrics.window_start") < config.GetDouble("sim.T")) return "";
+  // The window holds the last grid point only: its metrics are not after-transient ones.
+  return "metrics.window_start = '" + config.GetString("metrics.window_start") + "' (" +
+         config.Origin("metrics.window_start") + ") is not before sim.T = '" +
+         config.GetString("sim.T") +
+         "': the after-transient metrics (rms_window, max_abs_e_window, tv_per_s, hf_ratio, "
+         "switch_rate; tune's chatter objective) cover the last output point only";
+}
+
 RunSetup BuildRun(const core::Config& config) {
   RunSetup setup{plant::ScenarioFromConfig(config),
                  nullptr,
@@ -80,6 +90,7 @@ RunSetup BuildRun(const core::Config& config) {
       control::ControllerSpecFromConfig(config, setup.scenario.num_joints());
   setup.controller = control::MakeController(spec, setup.scenario);
   setup.warnings = control::UnusedControllerKeys(config, spec);
+  if (std::string w = WindowWarning(config); !w.empty()) setup.warnings.push_back(w);
   return setup;
 }
 

@@ -349,7 +349,8 @@ TEST(Cli, GainsTheControllerDoesNotUseAreWarnedAbout) {
   const fs::path dir = FreshDir("unused_gains");
   fs::create_directories(dir);
   const Outcome r = RunSmclab(
-      "simulate --controller pd-gravity --set sim.T=0.2 --quiet --set controller.Kv=9 --out " +
+      "simulate --controller pd-gravity --set sim.T=0.2 --set metrics.window_start=0.1 --quiet "
+      "--set controller.Kv=9 --out " +
       (dir / "out").string());
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err,
@@ -412,6 +413,33 @@ TEST(Cli, ProgressLinesInALogAndNoneWhenQuiet) {
 
 // Gains that fail on the held-out scenarios are written, marked as failing, and the command exits
 // 3 with one line on stderr saying why, so that scripts and CI notice (quiet or not).
+// A metrics window that starts at or after the end of the run holds the last output point only:
+// said on stderr and in metrics.json for simulate; for tune only where its score uses it.
+TEST(Cli, AWindowPastTheRunIsWarnedAbout) {
+  const fs::path dir = FreshDir("window_warning");
+  Outcome r = RunSmclab("simulate --controller nnbsmc --set sim.T=0.5 --quiet --out " +
+                        (dir / "a").string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("metrics.window_start = '2' (default) is not before sim.T = '0.5'"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(Slurp(dir / "a" / "metrics.json").find("is not before sim.T"), std::string::npos);
+  r = RunSmclab(
+      "simulate --controller nnbsmc --set sim.T=0.5 --set metrics.window_start=0.25 "
+      "--quiet --out " +
+      (dir / "b").string());
+  EXPECT_EQ(r.err, "");
+  const std::string tune =
+      "tune --controller nnbsmc --set sim.T=0.3 --population 4 "
+      "--generations 1 --refine none --holdout-seeds 1 --train-seeds 1 "
+      "--quiet --out " +
+      (dir / "g.ini").string();
+  r = RunSmclab(tune);  // scored on the whole run's RMS: the window does not matter
+  EXPECT_EQ(r.err.find("is not before sim.T"), std::string::npos) << r.err;
+  r = RunSmclab(tune + " --w-chatter 1e-3");
+  EXPECT_NE(r.err.find("is not before sim.T"), std::string::npos) << r.err;
+}
+
 TEST(Cli, TuneWhoseGainsFailHeldOutExitsThree) {
   const fs::path dir = FreshDir("tune_verdict");
   fs::create_directories(dir);

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "smclab/core/limits.hpp"
@@ -110,5 +111,8 @@ BenchResult RunBench(const BenchSpec& spec, const std::vector<BenchTask>& tasks)
 void WriteBench(const BenchSpec& spec, const BenchResult& result, const std::string& out,
                 bool plots);
 std::string BenchMarkdown(const BenchSpec& spec, const BenchResult& result);
+/// bench_runs.csv (one row per run) and bench.csv (one per configuration and switching option),
+/// as WriteBench writes them.
+std::pair<std::string, std::string> BenchCsvTables(const BenchResult& result);
 
 }  // namespace smclab::exp

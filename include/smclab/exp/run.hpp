@@ -34,6 +34,9 @@ struct RunSetup {
 
 /// Throws ConfigError/InputError naming the key, the value and what is allowed.
 RunSetup BuildRun(const core::Config& config);
+/// The warning for a metrics window that starts at or after sim.T (its "after transient"
+/// metrics then cover the last output point only), or "".
+std::string WindowWarning(const core::Config& config);
 
 /// A finished run: trajectory, solver summary and metrics (metrics only when >= 2 grid points).
 struct RunResult {

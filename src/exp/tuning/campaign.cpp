@@ -2,6 +2,7 @@
 // writer with a stop flag, progress, checkpoints and the MPI map, whichever search it is.
 #include "campaign.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include "smclab/core/format.hpp"
 #include "smclab/core/json_text.hpp"
 #include "smclab/core/parallel.hpp"
+#include "smclab/exp/run.hpp"
 
 namespace smclab::exp {
 
@@ -226,6 +228,18 @@ Tuning::Tuning(const TuneRequest& request)
   CheckOutputs(request_, plan_, paths_);
   warnings_ = control::UnusedControllerKeys(problem_->base(),
                                             control::ControllerSpecFromConfig(problem_->base()));
+  // A short run's window matters to a tuning only through what it scores after the transient.
+  const TuneSpec& s = plan_.spec;
+  const auto windowed = [](Objective o) {
+    return o == Objective::kChatter || o == Objective::kRmsWindow;
+  };
+  const bool uses_window =
+      s.w_chatter > 0.0 || std::any_of(s.objectives.begin(), s.objectives.end(), windowed) ||
+      std::any_of(s.constraints.begin(), s.constraints.end(),
+                  [&](const ObjectiveBound& b) { return windowed(b.objective); });
+  if (std::string w = WindowWarning(problem_->base()); uses_window && !w.empty()) {
+    warnings_.push_back(w);
+  }
   strategy_ = request_.algorithm == TuneAlgorithm::kNsga2 ? MakeNsga2Strategy(*this)
                                                           : MakeGaStrategy(*this);
   if (request_.resume) strategy_->LoadCheckpoint(paths_.checkpoint);
