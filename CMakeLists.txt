@@ -79,7 +79,8 @@ if(SMCLAB_SANITIZE OR SMCLAB_FUZZ)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=address,undefined)
 endif()
-add_compile_definitions(SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_compile_definitions(SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                        SMCLAB_DATA_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/share/smclab")
 
 include(cmake/SmclabModule.cmake)
 
@@ -169,6 +170,11 @@ set(SMCLAB_VERSION_DEFINES SMCLAB_VERSION="${PROJECT_VERSION}" SMCLAB_COMMIT="${
 target_compile_definitions(smclab_cli PRIVATE ${SMCLAB_VERSION_DEFINES})
 
 install(TARGETS smclab_cli RUNTIME DESTINATION bin)
+# The data a run names as data/... (gains, scenarios, robots, mass tables, suites), found there by
+# an installed smclab run from any folder (plant::ResolveDataPath).
+install(DIRECTORY data DESTINATION share/smclab
+        PATTERN "*.checkpoint.json" EXCLUDE PATTERN "*.lock" EXCLUDE
+        PATTERN "reproduction" EXCLUDE PATTERN "benchmarks" EXCLUDE)
 
 if(SMCLAB_BUILD_TESTS)
   enable_testing()

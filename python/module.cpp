@@ -25,6 +25,7 @@
 #include "smclab/exp/bench.hpp"
 #include "smclab/exp/reproduce.hpp"
 #include "smclab/exp/tune.hpp"
+#include "smclab/plant/scenario.hpp"
 #include "views.hpp"
 
 namespace py = pybind11;
@@ -332,6 +333,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("simulate_many", &SimulateMany, py::arg("requests"), py::arg("threads"), py::arg("keep"),
         py::arg("max_runs"));
   m.def("tune", &Tune, py::arg("request"), py::arg("progress"));
+  m.def("data_path", &smclab::plant::ResolveDataPath, py::arg("path"));
   DefineBench(m);
   DefineReproduce(m);
   DefineRobot(m);

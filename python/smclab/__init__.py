@@ -31,7 +31,8 @@ __commit__ = _core.COMMIT
 
 __all__ = ["presets", "keys", "genes", "simulate", "simulate_many", "tune", "tune_fields",
            "bench", "reproduce", "robot", "Result", "COLUMNS", "Param", "Law", "register_law",
-           "closed_loop", "Loop", "problem", "Problem", "table", "load"]
+           "closed_loop", "Loop", "problem", "Problem", "table", "load",
+           "data_path"]
 
 #: The columns of timeseries.csv, in its order; each is an attribute of a Result.
 COLUMNS = tuple(_core.COLUMNS)
@@ -789,6 +790,17 @@ def load(path):
         return out
     raise ValueError("load: '%s' holds no smclab output (metrics.json, bench_runs.csv, "
                      "workprec.csv or table3.csv)" % path)
+
+
+def data_path(path):
+    """A file of smclab's data folder ("data/gains/nnbtsmc.ini") wherever it is: as given from
+    the working folder, else in the source tree this build came from, else in an installed
+    smclab (<prefix>/share/smclab) — what the commands do with such paths."""
+    found = _core.data_path(_os.fspath(path))
+    if not _os.path.exists(found):
+        raise FileNotFoundError("data_path: '%s' is not in the working folder, the source tree or "
+                                "the installed data" % path)
+    return found
 
 
 def robot(path):

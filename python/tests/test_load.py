@@ -84,3 +84,13 @@ def test_workprec_and_reproduce_folders_are_their_tables(tmp_path):
     assert rep["report"].startswith("#") and "practical" in rep
     with pytest.raises(ValueError, match="holds no smclab output"):
         smclab.load(tmp_path)
+
+
+def test_data_files_are_found_from_any_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # not the source tree: a copied notebook's folder
+    gains = smclab.data_path("data/gains/nnbtsmc.ini")
+    assert os.path.isabs(gains) and os.path.isfile(gains)
+    r = smclab.simulate("nnbtsmc", ["data/gains/nnbtsmc.ini", {"sim.T": 0.2}])
+    assert r.ok and r.config["controller.Kv"]["origin"].endswith("nnbtsmc.ini")
+    with pytest.raises(FileNotFoundError, match="data/nope.ini"):
+        smclab.data_path("data/nope.ini")

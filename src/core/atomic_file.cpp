@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -183,23 +184,36 @@ bool PrepareOutputDir(const std::string& dir) {
 
 OutputLock OutputLock::Acquire(const std::string& lock_path, const std::string& output,
                                bool folder) {
-  OutputLock lock;
-  lock.fd_ = folder ? ::open(lock_path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)
-                    : ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock.fd_ < 0) {
-    throw InputError("output '" + output + "': cannot open " + lock_path + " to lock it (" +
-                     std::strerror(errno) + ")");
-  }
-  if (::flock(lock.fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int err = errno;
-    if (err == EWOULDBLOCK) {
-      throw InputError("output '" + output +
-                       "': another smclab is writing it now; wait for it to finish or choose "
-                       "another output");
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    OutputLock lock;
+    lock.fd_ = folder ? ::open(lock_path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)
+                      : ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (lock.fd_ < 0) {
+      throw InputError("output '" + output + "': cannot open " + lock_path + " to lock it (" +
+                       std::strerror(errno) + ")");
     }
-    throw InputError("output '" + output + "': cannot lock it (" + std::strerror(err) + ")");
+    if (::flock(lock.fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      if (err == EWOULDBLOCK) {
+        throw InputError("output '" + output +
+                         "': another smclab is writing it now; wait for it to finish or choose "
+                         "another output");
+      }
+      throw InputError("output '" + output + "': cannot lock it (" + std::strerror(err) + ")");
+    }
+    if (folder) return lock;
+    // The file locked must still be the one the path names: a writer that finished between our
+    // open and our flock removed it (and a third may have created another).
+    struct stat held {
+    }, named{};
+    if (::fstat(lock.fd_, &held) == 0 && ::stat(lock_path.c_str(), &named) == 0 &&
+        held.st_dev == named.st_dev && held.st_ino == named.st_ino) {
+      lock.path_ = lock_path;
+      return lock;
+    }
   }
-  return lock;
+  throw InputError("output '" + output + "': its lock file " + lock_path +
+                   " keeps being replaced; is another program removing it?");
 }
 
 OutputLock OutputLock::Folder(const std::string& dir) { return Acquire(dir, dir, true); }
@@ -208,17 +222,25 @@ OutputLock OutputLock::File(const std::string& file) {
   return Acquire(file + ".lock", file, false);
 }
 
+void OutputLock::Release() {
+  if (fd_ < 0) return;
+  if (!path_.empty()) ::unlink(path_.c_str());  // still locked: no one else holds this file
+  ::close(fd_);                                 // closing the descriptor releases the flock
+  fd_ = -1;
+  path_.clear();
+}
+
 OutputLock& OutputLock::operator=(OutputLock&& other) noexcept {
   if (this != &other) {
-    if (fd_ >= 0) ::close(fd_);
+    Release();
     fd_ = other.fd_;
+    path_ = std::move(other.path_);
     other.fd_ = -1;
+    other.path_.clear();
   }
   return *this;
 }
 
-OutputLock::~OutputLock() {
-  if (fd_ >= 0) ::close(fd_);  // closing the descriptor releases the flock
-}
+OutputLock::~OutputLock() { Release(); }
 
 }  // namespace smclab::core

@@ -41,7 +41,9 @@ core::Config ResolveConfig(const std::string& preset, const std::vector<std::str
                            const std::vector<std::string>& assignments) {
   core::Config config(AllParams());
   control::ApplyPreset(control::FindPreset(preset), &config);
-  for (const auto& f : files) config.MergeIniFile(f);
+  // A data/... file (gains, scenarios) is found as tables are: from the working folder, else
+  // the source tree, else the installed data (plant::ResolveDataPath).
+  for (const auto& f : files) config.MergeIniFile(plant::ResolveDataPath(f));
   for (const auto& a : assignments) config.MergeAssignment(a);
   return config;
 }

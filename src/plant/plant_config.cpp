@@ -89,6 +89,8 @@ std::string ResolveDataPath(const std::string& path) {
   if (fs::path(path).is_absolute() || fs::exists(path, ec)) return path;
   const fs::path alt = fs::path(SMCLAB_SOURCE_DIR) / path;
   if (fs::exists(alt, ec)) return alt.string();
+  const fs::path installed = fs::path(SMCLAB_DATA_INSTALL_DIR) / path;  // cmake --install
+  if (fs::exists(installed, ec)) return installed.string();
   return path;
 }
 

@@ -454,6 +454,7 @@ TEST(Cli, TuneWhoseGainsFailHeldOutExitsThree) {
   EXPECT_EQ(Lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("do not hold on held-out scenarios"), std::string::npos) << r.err;
   EXPECT_NE(Slurp(dir / "g.ini").find("# verdict: FAIL: "), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "g.ini.lock")) << "the lock file is removed with the lock";
   // The same tuning held out on scenarios it can run passes and exits 0.
   const Outcome ok = RunSmclab(
       "tune --controller nnbsmc --set sim.T=0.3 --population 4 "

@@ -265,8 +265,8 @@ TEST(Reliability, FullDiskExitsFourAndLeavesEarlierResultsIntact) {
       "simulate --controller nnbsmc --set sim.T=0.02 --quiet --out " + out.string(), disk.prefix);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string ts = Slurp(out / "timeseries.csv"), mj = Slurp(out / "metrics.json");
-  // A 2 s run does not fit.
-  r = RunSmclab("simulate --controller nnbsmc --set sim.T=2 --quiet --out " + out.string(),
+  // A 2.5 s run does not fit.
+  r = RunSmclab("simulate --controller nnbsmc --set sim.T=2.5 --quiet --out " + out.string(),
                 disk.prefix);
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_EQ(Lines(r.err), 1) << r.err;

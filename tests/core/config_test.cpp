@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/suggest.hpp"
 
@@ -170,6 +171,33 @@ TEST(Suggest, NamesTheClosestCandidateWithinATyposDistance) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("(did you mean 'sim.T'?)"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace smclab::core
+
+namespace smclab::core {
+namespace {
+
+// The lock file goes with the lock; while it is held a second writer is refused; a lock file a
+// killed writer left is locked and removed in turn.
+TEST(OutputLock, ItsFileIsRemovedWithTheLock) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "smclab_lock_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string out = (dir / "g.ini").string();
+  {
+    OutputLock a = OutputLock::File(out);
+    EXPECT_TRUE(std::filesystem::exists(out + ".lock"));
+    EXPECT_THROW(OutputLock::File(out), InputError);
+    OutputLock moved = std::move(a);
+    EXPECT_THROW(OutputLock::File(out), InputError);
+  }
+  EXPECT_FALSE(std::filesystem::exists(out + ".lock"));
+  std::ofstream(out + ".lock") << "";  // as a SIGKILLed writer leaves it
+  { OutputLock b = OutputLock::File(out); }
+  EXPECT_FALSE(std::filesystem::exists(out + ".lock"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

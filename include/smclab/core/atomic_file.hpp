@@ -53,17 +53,22 @@ void WriteStreamsAtomic(const std::vector<StreamedFile>& files);
 bool PrepareOutputDir(const std::string& dir);
 
 /// One writer per output: an exclusive advisory lock (flock) held for the object's lifetime —
-/// on an output folder itself, or on `<file>.lock` beside an output file (the lock file stays:
-/// removing it would let a third writer lock a fresh one while a second still holds the old).
-/// A second smclab writing the same output is refused at once, not queued: Acquire throws
-/// InputError naming the output. The kernel drops the lock when the process ends, however it
-/// ends, so a killed run leaves nothing to clean up.
+/// on an output folder itself, or on `<file>.lock` beside an output file. A second smclab
+/// writing the same output is refused at once, not queued: Acquire throws InputError naming the
+/// output. The lock file is removed when the lock is released: a writer that locked a file which
+/// was removed meanwhile (its path gone or another file now) retries on the file the path names,
+/// so two writers never hold locks on different files for one output. The kernel drops the lock
+/// when the process ends, however it ends; a killed run leaves its lock file, which the next
+/// writer locks and removes in turn.
 class OutputLock {
  public:
   OutputLock() = default;
   static OutputLock Folder(const std::string& dir);
   static OutputLock File(const std::string& file);
-  OutputLock(OutputLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+  OutputLock(OutputLock&& other) noexcept : fd_(other.fd_), path_(std::move(other.path_)) {
+    other.fd_ = -1;
+    other.path_.clear();
+  }
   OutputLock& operator=(OutputLock&& other) noexcept;
   OutputLock(const OutputLock&) = delete;
   OutputLock& operator=(const OutputLock&) = delete;
@@ -71,7 +76,9 @@ class OutputLock {
 
  private:
   static OutputLock Acquire(const std::string& lock_path, const std::string& output, bool folder);
+  void Release();
   int fd_{-1};
+  std::string path_;  ///< The lock file to remove on release ("" for a folder's lock).
 };
 
 /// The whole of a regular text file, at most max_bytes. Throws InputError naming the file and

@@ -49,7 +49,8 @@ Scenario ScenarioFromConfig(const core::Config& config);
 int JointsFromConfig(const core::Config& config);
 
 /// Resolves a data file path: as given if it exists (absolute, or relative to the working
-/// folder), else relative to the smclab source folder (so "data/..." works from anywhere).
+/// folder), else relative to the smclab source folder, else to the installed copy
+/// (<prefix>/share/smclab, cmake --install) — so "data/..." works from anywhere.
 std::string ResolveDataPath(const std::string& path);
 
 }  // namespace smclab::plant
