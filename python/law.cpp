@@ -168,6 +168,42 @@ class PythonLaw final : public control::Controller {
   bool has_initial_;
 };
 
+/// A reference from Python: (q, qd, qdd) = fn(t).
+class PythonReference final : public plant::Reference {
+ public:
+  PythonReference(py::object fn, int joints) : fn_(std::move(fn)), n_(joints) {}
+  ~PythonReference() override {
+    Gil gil;
+    fn_ = py::object();
+  }
+  plant::RefSample Eval(double t) const override {
+    plant::RefSample r;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    r.q = r.qd = r.qdd = VecN::Constant(n_, nan);
+    if (Failed()) return r;
+    Gil gil;
+    try {
+      const py::object out = fn_(t);
+      if (!py::isinstance<py::tuple>(out) || py::len(out) != 3) {
+        throw py::value_error("reference: return (q, qd, qdd) at t, got " +
+                              std::string(py::repr(out)));
+      }
+      r.q = ToVec(out[py::int_(0)], n_, "q", "reference");
+      r.qd = ToVec(out[py::int_(1)], n_, "qd", "reference");
+      r.qdd = ToVec(out[py::int_(2)], n_, "qdd", "reference");
+    } catch (...) {
+      StoreError(std::current_exception());
+      r.q = r.qd = r.qdd = VecN::Constant(n_, nan);
+    }
+    return r;
+  }
+  std::string name() const override { return "python"; }
+
+ private:
+  py::object fn_;
+  int n_;
+};
+
 /// One parameter as Python describes it: (name, default, unit, help, per_joint, gene lo, gene
 /// hi, log); the gene bounds None when the parameter is not tuned.
 using ParamTuple = std::tuple<std::string, double, std::string, std::string, bool,
@@ -220,6 +256,11 @@ void Register(const std::string& kind, const std::string& summary, py::object fa
 }
 
 }  // namespace
+
+std::shared_ptr<const plant::Reference> MakePythonReference(py::object fn, int joints) {
+  if (!PyCallable_Check(fn.ptr())) throw py::type_error("reference: a callable ref(t) is needed");
+  return std::make_shared<PythonReference>(std::move(fn), joints);
+}
 
 void RethrowLawError() {
   std::exception_ptr e;

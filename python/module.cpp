@@ -36,6 +36,7 @@ namespace {
 struct SimRequest {
   std::string controller;
   std::vector<std::string> files, sets;
+  py::object reference = py::none();  ///< A Python reference callable, or None.
 };
 
 /// presets(), keys(), genes(): what the command line's list and --help print.
@@ -106,15 +107,18 @@ void DefineRun(py::module_& m) {
       .def("matrix", &Matrix, py::arg("name"));
   m.attr("COLUMNS") = kColumns;
   py::class_<SimRequest>(m, "SimRequest")
-      .def(py::init([](std::string c, std::vector<std::string> f, std::vector<std::string> s) {
-             return SimRequest{std::move(c), std::move(f), std::move(s)};
+      .def(py::init([](std::string c, std::vector<std::string> f, std::vector<std::string> s,
+                       py::object ref) {
+             return SimRequest{std::move(c), std::move(f), std::move(s), std::move(ref)};
            }),
-           py::arg("controller"), py::arg("files"), py::arg("sets"));
+           py::arg("controller"), py::arg("files"), py::arg("sets"),
+           py::arg("reference") = py::none());
 }
 
 std::shared_ptr<Run> Simulate(const std::string& controller, const std::vector<std::string>& files,
-                              const std::vector<std::string>& sets, const std::string& out) {
-  Prepared p = Prepare(controller, files, sets);
+                              const std::vector<std::string>& sets, const std::string& out,
+                              const py::object& reference) {
+  Prepared p = Prepare(controller, files, sets, reference);
   bool created = false;
   core::OutputLock lock;  // one writer per output folder, as the command
   if (!out.empty()) {
@@ -157,7 +161,8 @@ std::vector<std::shared_ptr<Run>> SimulateMany(const std::vector<SimRequest>& re
   // setups of the runs in flight only, not of all of them.
   const auto prepare = [&](std::size_t i) {
     try {
-      return Prepare(requests[i].controller, requests[i].files, requests[i].sets);
+      return Prepare(requests[i].controller, requests[i].files, requests[i].sets,
+                     requests[i].reference);
     } catch (const std::invalid_argument& e) {  // the key, the value, what is allowed
       throw std::invalid_argument(std::string(e.what()) + " (configuration " + std::to_string(i) +
                                   ")");
@@ -329,7 +334,7 @@ PYBIND11_MODULE(_core, m) {
   DefineCatalogue(m);
   DefineRun(m);
   m.def("simulate", &Simulate, py::arg("controller"), py::arg("files"), py::arg("sets"),
-        py::arg("out"));
+        py::arg("out"), py::arg("reference") = py::none());
   m.def("simulate_many", &SimulateMany, py::arg("requests"), py::arg("threads"), py::arg("keep"),
         py::arg("max_runs"));
   m.def("tune", &Tune, py::arg("request"), py::arg("progress"));

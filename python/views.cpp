@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "law.hpp"
+
 namespace py = pybind11;
 
 namespace smclab::python {
@@ -168,9 +170,17 @@ py::object Matrix(const py::object& self, const std::string& name) {
 }
 
 Prepared Prepare(const std::string& controller, const std::vector<std::string>& files,
-                 const std::vector<std::string>& sets) {
+                 const std::vector<std::string>& sets, const py::object& reference) {
   Prepared p{exp::ResolveConfig(controller, files, sets), {}, controller};
   p.setup = exp::BuildRun(p.config);
+  if (!reference.is_none()) {
+    py::gil_scoped_acquire gil;  // simulate_many prepares on its worker threads
+    p.setup.scenario.reference = MakePythonReference(reference, p.setup.scenario.num_joints());
+    p.setup.warnings.push_back("the reference is a Python callable (" +
+                               std::string(py::repr(reference)) + "): ref.kind = '" +
+                               p.config.GetString("ref.kind") +
+                               "' and the other ref.* keys are not used");
+  }
   return p;
 }
 

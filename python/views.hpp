@@ -51,8 +51,11 @@ struct Prepared {
   exp::RunSetup setup;
   std::string controller;
 };
+/// `reference`: None, or a Python callable (q, qd, qdd) = ref(t) that replaces the configured
+/// reference (a warning says so in the run's record).
 Prepared Prepare(const std::string& controller, const std::vector<std::string>& files,
-                 const std::vector<std::string>& sets);
+                 const std::vector<std::string>& sets,
+                 const pybind11::object& reference = pybind11::none());
 /// The run and its metrics.json text, as the command computes them.
 std::shared_ptr<Run> Execute(Prepared& p, const std::atomic<bool>* stop);
 

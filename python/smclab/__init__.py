@@ -352,7 +352,7 @@ def _preset(controller):
     return controller if isinstance(controller, str) else register_law(controller)
 
 
-def simulate(controller, config=None, out=None, **overrides):
+def simulate(controller, config=None, out=None, reference=None, **overrides):
     """Runs one closed-loop simulation, as ``smclab simulate`` does.
 
     controller: a preset name (``presets()``), or a control law written in Python (a ``Law``
@@ -362,6 +362,9 @@ def simulate(controller, config=None, out=None, **overrides):
         --set).
     out: a folder to write timeseries.csv and metrics.json to, as the command would; None
         writes nothing.
+    reference: None (the configured ref.*), or a callable ``(q, qd, qdd) = reference(t)``
+        (arrays of n values; docs/laws.md) — or a table: ``{"ref.kind": "table", "ref.table":
+        path}`` in config.
     overrides: more keys, ``sim_T=5`` for ``sim.T`` (the first underscore is the dot).
 
     Returns a Result. Bad input raises ValueError naming the key; a run that fails numerically
@@ -369,7 +372,7 @@ def simulate(controller, config=None, out=None, **overrides):
     """
     files, sets = _split_config(config, overrides)
     return Result(_core.simulate(_preset(controller), files, sets,
-                                 "" if out is None else _os.fspath(out)))
+                                 "" if out is None else _os.fspath(out), reference))
 
 
 def simulate_many(configs, threads=None, keep="all", max_runs=None):
@@ -400,11 +403,12 @@ def simulate_many(configs, threads=None, keep="all", max_runs=None):
             raise ValueError("configuration %d: a dict with a 'controller' key is needed" % i)
         c = dict(c)
         controller = _preset(c.pop("controller"))
+        reference = c.pop("reference", None)
         inis = c.pop("config", None)
         files, sets = _split_config(([] if inis is None else
                                      (inis if isinstance(inis, (list, tuple)) else [inis])) + [c],
                                     {})
-        requests.append(_core.SimRequest(controller, files, sets))
+        requests.append(_core.SimRequest(controller, files, sets, reference))
     if threads is None:
         threads = _os.cpu_count() or 1
     limit = 1000000 if max_runs is None else int(max_runs)

@@ -188,3 +188,25 @@ def test_the_version_is_the_commands():
     out = subprocess.run([os.environ["SMCLAB_BINARY"], "--version"], capture_output=True,
                          text=True, check=True).stdout
     assert out == "smclab %s (commit %s)\n" % (smclab.__version__, smclab.__commit__)
+
+
+def test_a_reference_from_python_is_the_configured_one():
+    def paper(t):  # the paper's Table 2, as data/design.md writes it
+        q = np.array([np.pi / 2 - np.pi / 4 * np.cos(0.5 * t), np.pi / 3 * np.sin(0.5 * t)])
+        qd = np.array([np.pi / 8 * np.sin(0.5 * t), np.pi / 6 * np.cos(0.5 * t)])
+        qdd = np.array([np.pi / 16 * np.cos(0.5 * t), -np.pi / 12 * np.sin(0.5 * t)])
+        return q, qd, qdd
+
+    built_in = smclab.simulate("nnbsmc", {"sim.T": 1})
+    mine = smclab.simulate("nnbsmc", {"sim.T": 1}, reference=paper)
+    np.testing.assert_allclose(mine.qd, built_in.qd, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(mine.q, built_in.q, rtol=0, atol=1e-8)
+    assert any("the reference is a Python callable" in w for w in mine.warnings)
+    many = smclab.simulate_many([{"controller": "nnbsmc", "sim.T": 1, "reference": paper}])
+    np.testing.assert_array_equal(many[0].q, mine.q)
+
+    def broken(t):
+        raise RuntimeError("no reference at t = %g" % t)
+
+    with pytest.raises(RuntimeError, match="no reference at t"):
+        smclab.simulate("nnbsmc", {"sim.T": 1}, reference=broken)
