@@ -3,6 +3,7 @@
 // thread count, and interrupt safety of tune under SIGINT and SIGKILL.
 #include <gtest/gtest.h>
 #include <sys/mount.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -546,6 +547,49 @@ TEST(Reliability, TuneKilledAtAnyMomentLeavesCompleteFilesAndResumes) {
 
   EXPECT_EQ(GainsBody(Slurp(part)), GainsBody(Slurp(full)));
   EXPECT_EQ(Slurp(dir / "part.history.json"), Slurp(dir / "full.history.json"));
+}
+
+}  // namespace
+
+namespace {
+
+// One way in: the inputs that were read without the checks config files get — a --scenarios
+// file and a --resume checkpoint — refuse a FIFO (it hung), /dev/zero (read to 2.1 GB), a folder
+// (reported as "empty") and a NUL byte, at once with exit 2 and one line; a scenarios file with
+// CRLF line ends reads as LF (the suite reader's policy).
+TEST(Reliability, EveryInputFileGoesThroughTheOneOpener) {
+  const fs::path dir = fs::temp_directory_path() / "smclab_one_way_in";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "folder");
+  const std::string fifo = (dir / "fifo").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::ofstream(dir / "nul.csv") << std::string("set,first_seed,seeds,profiles,configs\0x", 41);
+  const std::string tune =
+      "tune --controller nnbsmc --set sim.T=0.2 --population 4 --generations 1 --refine none "
+      "--quiet ";
+  for (const std::string& bad :
+       {fifo, std::string("/dev/zero"), (dir / "folder").string(), (dir / "nul.csv").string()}) {
+    const Outcome r = RunSmclab(tune + "--scenarios " + bad + " --out " + (dir / "g.ini").string());
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("scenarios '" + bad + "'"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "g.ini"));
+  }
+  // A checkpoint that is a FIFO or a device, given to --resume.
+  for (const std::string& bad : {fifo, std::string("/dev/zero")}) {
+    fs::remove(dir / "h.checkpoint.json");
+    fs::create_symlink(bad, dir / "h.checkpoint.json");
+    const Outcome r = RunSmclab(tune + "--train-seeds 1 --holdout-seeds 1 --resume --out " +
+                                (dir / "h.ini").string());
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << r.err;
+  }
+  std::ofstream(dir / "crlf.csv") << "set,first_seed,seeds,profiles,configs\r\ntrain,1,1,-,-\r\n"
+                                  << "holdout,1001,1,-,-\r\n";
+  const Outcome ok = RunSmclab(tune + "--scenarios " + (dir / "crlf.csv").string() + " --out " +
+                               (dir / "c.ini").string());
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  fs::remove_all(dir);
 }
 
 }  // namespace

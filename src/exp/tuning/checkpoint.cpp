@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 
+#include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/json_text.hpp"
 #include "smclab/core/random.hpp"
@@ -102,13 +103,14 @@ std::string CheckpointJson(const tune::GaState& s, const std::string& fingerprin
   return SealedJson(std::move(j), fingerprint);
 }
 
+/// The largest checkpoint read: a front of 10^4 members of 50 genes is a few MiB.
+constexpr std::size_t kMaxCheckpointBytes = std::size_t{64} << 20;
+
 tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerprint,
                              const CheckpointShape& shape) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw core::InputError("checkpoint '" + path + "': cannot be opened for reading");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseCheckpoint(text.str(), path, fingerprint, shape);
+  // A regular text file of at most 64 MiB (a FIFO, a device or a folder is refused at once).
+  return ParseCheckpoint(core::ReadTextFile(path, "checkpoint", kMaxCheckpointBytes), path,
+                         fingerprint, shape);
 }
 
 tune::GaState ParseCheckpoint(const std::string& text, const std::string& path,
@@ -293,8 +295,7 @@ void CheckNsga2Fields(const Nsga2Checkpoint& c, const Nsga2Shape& shape,
 
 Nsga2Checkpoint ReadNsga2Checkpoint(const std::string& path, const std::string& fingerprint,
                                     const Nsga2Shape& shape) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw core::InputError("checkpoint '" + path + "': cannot be opened for reading");
+  const std::string in = core::ReadTextFile(path, "checkpoint", kMaxCheckpointBytes);
   Nsga2Checkpoint c;
   tune::Nsga2Result& r = c.result;
   const auto bad = [&](const std::string& why) {

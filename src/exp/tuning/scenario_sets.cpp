@@ -4,14 +4,16 @@
 #include <fstream>
 #include <sstream>
 
+#include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/exp/tuning.hpp"
 
 namespace smclab::exp {
 
 ScenarioSets LoadScenarioSets(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw core::InputError("scenarios '" + path + "': cannot be opened for reading");
+  // One way in (core::ReadTextFile): a regular text file up to 16 MiB without NUL bytes; CRLF
+  // line ends read as LF, as the suite reader does.
+  std::istringstream in(core::ReadTextFile(path, "scenarios"));
   ScenarioSets sets;
   std::string line;
   int n = 0;
@@ -26,6 +28,7 @@ ScenarioSets LoadScenarioSets(const std::string& path) {
   };
   while (std::getline(in, line)) {
     ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     auto fail = [&](const std::string& why) {
       throw core::InputError("scenarios '" + path + "' line " + std::to_string(n) + ": " + why);
