@@ -184,6 +184,10 @@ INSTANTIATE_TEST_SUITE_P(
     AllCases, TuneBadInput,
     ::testing::Values(
         BadCase{"--controller nnbtsmc --bound Kv=5:1", "lo must be below hi"},
+        BadCase{"--controller nnbtsmc --w-effort 1e308",
+                "--w-effort 1e+308: must be a number in [0, 1e+06]"},
+        BadCase{"--controller nnbtsmc --penalty inf", "--penalty 'inf': must be a finite number"},
+        BadCase{"--controller nnbtsmc --penalty 0", "--penalty 0: must be a number in (0, 1e+06]"},
         BadCase{"--controller nnbtsmc 40", "unexpected argument '40'"},
         BadCase{"--controller nnbtsmc --bound phi=0:1.5", "must be a number in (0, 1)"},
         BadCase{"--controller nnbtsmc --population 3", "--population 3: must be in [4, 100000]"},

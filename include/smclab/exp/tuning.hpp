@@ -89,6 +89,8 @@ struct TuneSpec {
   double w_chatter{0.0};  ///< Weight on TV(τ1) + TV(τ2) per second [rad per N·m/s].
   double w_effort{0.0};   ///< Weight on ∫τᵀτ dt.
   double penalty{10.0};   ///< Cost of a failed run: penalty·(1 + unfinished fraction).
+  /// The largest weight or penalty a tuning takes (w_chatter, w_effort, penalty).
+  static constexpr double kMaxCostWeight = 1e6;
 };
 
 /// Score of one candidate over a scenario set.

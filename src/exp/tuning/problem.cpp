@@ -83,9 +83,18 @@ TuningProblem::TuningProblem(TuneSpec spec)
   genes_ = control::DeclareGenes(base_spec_);
   for (const auto& b : spec_.bounds) ApplyBound(b, &genes_);
   if (spec_.train_seeds.empty()) throw std::invalid_argument("tuning needs a training seed");
-  if (!(spec_.w_chatter >= 0.0) || !(spec_.w_effort >= 0.0) || !(spec_.penalty > 0.0)) {
-    throw std::invalid_argument("--w-chatter and --w-effort must be >= 0, --penalty > 0");
-  }
+  // Bounded, so that a weighted score stays finite (a checkpoint holds it as a number) and a
+  // failed run's penalty keeps its meaning: worse than any run that finishes.
+  const auto check = [](const char* option, double v, bool positive) {
+    if (!(positive ? v > 0.0 : v >= 0.0) || !(v <= TuneSpec::kMaxCostWeight)) {
+      throw std::invalid_argument(std::string(option) + " " + core::ShortestNumber(v) +
+                                  ": must be a number in " + (positive ? "(0, " : "[0, ") +
+                                  core::ShortestNumber(TuneSpec::kMaxCostWeight) + "]");
+    }
+  };
+  check("--w-chatter", spec_.w_chatter, false);
+  check("--w-effort", spec_.w_effort, false);
+  check("--penalty", spec_.penalty, true);
   BuildRun(base_);  // every key of the base configuration, not only the controller's
   train_ = BuildCases(spec_.Training());  // every profile and scenario file builds
   for (const ScenarioSpec& h : spec_.HeldOut()) {
