@@ -86,10 +86,22 @@ include(cmake/SmclabModule.cmake)
 
 # Modules depend one way: core -> plant -> control -> sim -> metrics -> (tune -> exp) -> cli.
 # tests/layering_test.cmake refuses an include that points backwards.
+# The version (project()) and the commit this tree was configured at, compiled into
+# src/core/version.cpp alone: --version, smclab.__version__, metrics.json, gains headers and
+# histories (re-run cmake after a checkout to refresh the commit).
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE SMCLAB_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                RESULT_VARIABLE smclab_git_failed ERROR_QUIET)
+if(smclab_git_failed)
+  set(SMCLAB_COMMIT "unknown")
+endif()
+set(SMCLAB_VERSION_DEFINES SMCLAB_VERSION="${PROJECT_VERSION}" SMCLAB_COMMIT="${SMCLAB_COMMIT}")
+set_source_files_properties(src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
+                            "${SMCLAB_VERSION_DEFINES}")
 smclab_module(core
   SOURCES src/core/config.cpp src/core/error.cpp src/core/switching.cpp src/core/csv.cpp
           src/core/atomic_file.cpp src/core/gene.cpp src/core/limits.cpp src/core/parallel.cpp
-          src/core/suggest.cpp
+          src/core/suggest.cpp src/core/version.cpp
   DEPS Eigen3::Eigen Boost::program_options Threads::Threads)
 smclab_module(plant
   SOURCES src/plant/arm_params.cpp src/plant/two_link_arm.cpp src/plant/mass_profile.cpp
@@ -158,16 +170,7 @@ add_executable(smclab_cli src/cli/main.cpp src/cli/tune_args.cpp src/cli/tune_co
                           src/cli/bench_command.cpp src/cli/robot_command.cpp)
 set_target_properties(smclab_cli PROPERTIES OUTPUT_NAME smclab)
 target_link_libraries(smclab_cli PRIVATE smclab)
-# The version (project()) and the commit this tree was configured at: `smclab --version` and
-# smclab.__version__ (re-run cmake after a checkout to refresh the commit).
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE SMCLAB_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                RESULT_VARIABLE smclab_git_failed ERROR_QUIET)
-if(smclab_git_failed)
-  set(SMCLAB_COMMIT "unknown")
-endif()
-set(SMCLAB_VERSION_DEFINES SMCLAB_VERSION="${PROJECT_VERSION}" SMCLAB_COMMIT="${SMCLAB_COMMIT}")
-target_compile_definitions(smclab_cli PRIVATE ${SMCLAB_VERSION_DEFINES})
+
 
 install(TARGETS smclab_cli RUNTIME DESTINATION bin)
 # The data a run names as data/... (gains, scenarios, robots, mass tables, suites), found there by

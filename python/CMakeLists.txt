@@ -5,7 +5,6 @@ pybind11_add_module(smclab_python module.cpp bridge.cpp views.cpp robot.cpp law.
 set_target_properties(smclab_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/smclab)
 target_link_libraries(smclab_python PRIVATE smclab)
-target_compile_definitions(smclab_python PRIVATE ${SMCLAB_VERSION_DEFINES})
 configure_file(smclab/__init__.py ${PROJECT_BINARY_DIR}/python/smclab/__init__.py COPYONLY)
 
 # Debian's layout for a package installed under a prefix: <prefix>/lib/python3/dist-packages.

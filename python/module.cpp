@@ -22,6 +22,7 @@
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/parallel.hpp"
+#include "smclab/core/version.hpp"
 #include "smclab/exp/bench.hpp"
 #include "smclab/exp/reproduce.hpp"
 #include "smclab/exp/tune.hpp"
@@ -328,8 +329,8 @@ void DefineReproduce(py::module_& m) {
 PYBIND11_MODULE(_core, m) {
   using namespace smclab::python;
   m.doc() = "smclab's C++ library (use the smclab package, not this module)";
-  m.attr("VERSION") = SMCLAB_VERSION;
-  m.attr("COMMIT") = SMCLAB_COMMIT;
+  m.attr("VERSION") = smclab::core::Version();
+  m.attr("COMMIT") = smclab::core::Commit();
   py::register_exception<smclab::core::WriteError>(m, "WriteError", PyExc_OSError);
   DefineCatalogue(m);
   DefineRun(m);

@@ -188,6 +188,12 @@ def test_the_version_is_the_commands():
     out = subprocess.run([os.environ["SMCLAB_BINARY"], "--version"], capture_output=True,
                          text=True, check=True).stdout
     assert out == "smclab %s (commit %s)\n" % (smclab.__version__, smclab.__commit__)
+    line = out.strip()
+    import json
+    assert json.loads(smclab.simulate("nnbsmc", {"sim.T": 0.1}).metrics_json)["version"] == line
+    res = smclab.tune("nnbsmc", population=4, generations=1, refine="none", holdout_seeds=1,
+                      sets={"sim.T": 0.2})
+    assert res["comments"][0] == "written by " + line and res["history"]["version"] == line
 
 
 def test_a_reference_from_python_is_the_configured_one():

@@ -18,6 +18,7 @@
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
+#include "smclab/core/version.hpp"
 #include "smclab/exp/run.hpp"
 #include "smclab/tune/cluster.hpp"
 
@@ -226,7 +227,7 @@ int Dispatch(int argc, char** argv) {
   }
   const std::string cmd = argv[1];
   if (cmd == "--version" || cmd == "-V") {
-    std::cout << "smclab " << SMCLAB_VERSION << " (commit " << SMCLAB_COMMIT << ")\n";
+    std::cout << smclab::core::VersionLine() << "\n";
     return kExitOk;
   }
   if (cmd == "--help" || cmd == "-h" || cmd == "help") {

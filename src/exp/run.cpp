@@ -14,6 +14,7 @@
 #include "smclab/core/format.hpp"
 #include "smclab/core/json_text.hpp"
 #include "smclab/core/switching.hpp"
+#include "smclab/core/version.hpp"
 
 namespace smclab::exp {
 
@@ -118,6 +119,7 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
   const sim::IntegrationSummary& s = result.sim.summary;
   ordered_json j;
   j["smclab"] = "simulate";
+  j["version"] = core::VersionLine();  // which build wrote it
   j["status"] = sim::ToString(s.status);
   j["ok"] = s.ok;
   j["message"] = s.message;

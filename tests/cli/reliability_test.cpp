@@ -563,7 +563,8 @@ TEST(Reliability, EveryInputFileGoesThroughTheOneOpener) {
   fs::create_directories(dir / "folder");
   const std::string fifo = (dir / "fifo").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  std::ofstream(dir / "nul.csv") << std::string("set,first_seed,seeds,profiles,configs\0x", 41);
+  const char with_nul[] = "set,first_seed,seeds,profiles,configs\0x";
+  std::ofstream(dir / "nul.csv") << std::string(with_nul, sizeof with_nul - 1);
   const std::string tune =
       "tune --controller nnbsmc --set sim.T=0.2 --population 4 --generations 1 --refine none "
       "--quiet ";

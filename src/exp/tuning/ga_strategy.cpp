@@ -8,6 +8,7 @@
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/format.hpp"
 #include "smclab/core/json_text.hpp"
+#include "smclab/core/version.hpp"
 #include "smclab/exp/checkpoint.hpp"
 
 namespace smclab::exp {
@@ -64,6 +65,7 @@ void WriteGaFiles(const Campaign& c, const TuneReport& o) {
   comments.push_back("use: " + c.UseLine(c.paths().gains));
   nlohmann::ordered_json history;
   history["request"] = nlohmann::ordered_json::parse(TuneRequestJson(c.tuning().request()));
+  history["version"] = core::VersionLine();
   history["genes"] = nlohmann::ordered_json::parse(GenesJson(c.problem().genes()));
   history["generations"] = GenerationsJson(o.state);
   history["result"] = res;

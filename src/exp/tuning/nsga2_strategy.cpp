@@ -14,6 +14,7 @@
 #include "smclab/core/format.hpp"
 #include "smclab/core/json_text.hpp"
 #include "smclab/core/parallel.hpp"
+#include "smclab/core/version.hpp"
 #include "smclab/exp/checkpoint.hpp"
 
 namespace smclab::exp {
@@ -151,6 +152,7 @@ void WriteFrontFiles(const Campaign& c, const TuneReport& o) {
     gens.push_back({{"generation", g}, {"hypervolume", o.hypervolume[g]}});
   }
   h["request"] = nlohmann::ordered_json::parse(TuneRequestJson(c.tuning().request()));
+  h["version"] = core::VersionLine();
   h["genes"] = nlohmann::ordered_json::parse(GenesJson(c.problem().genes()));
   h["algorithm"] = "nsga2";
   h["objectives"] = ObjectiveNames(c.problem().spec());

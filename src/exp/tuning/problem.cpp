@@ -12,6 +12,7 @@
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
 #include "smclab/core/parallel.hpp"
+#include "smclab/core/version.hpp"
 #include "smclab/exp/run.hpp"
 #include "smclab/exp/tuning.hpp"
 
@@ -442,7 +443,7 @@ Score TuningProblem::ScoreOnScenarios(const std::vector<double>& u,
 
 std::string GainsIni(const TuningProblem& problem, const std::vector<double>& u,
                      const std::vector<std::string>& comments) {
-  std::string out;
+  std::string out = "# written by " + core::VersionLine() + "\n";
   for (const auto& c : comments) out += "# " + c + "\n";
   std::map<std::string, std::map<std::string, std::string>> sections;
   for (const auto& a : problem.Assignments(u)) {
