@@ -263,6 +263,36 @@ class Result:
         return rec
 
 
+def _python_words(fn):
+    """Re-raises the library's ValueError in Python's words: a command-line option becomes the
+    keyword it is here (``--w-effort 2e9:`` -> ``w_effort=2e9:``, ``'--controller'`` ->
+    ``controller``), and a pointer to ``smclab ... --help`` the function that lists the same."""
+    import functools
+    import re
+
+    hints = ((r" \(smclab simulate --help lists every key\)", " (smclab.keys() lists every key)"),
+             (r" \(smclab tune --help\)", " (smclab.tune_fields() lists the keywords)"),
+             (r" \(smclab list\)", " (smclab.presets())"),
+             (r" \(smclab \w+ --help\)", ""),
+             (r"key '--([a-z][a-z0-9-]*)' = ", lambda m: m.group(1).replace("-", "_") + "="),
+             (r"--([a-z][a-z0-9-]*) ('[^']*'|\S+):",
+              lambda m: "%s=%s:" % (m.group(1).replace("-", "_"), m.group(2))),
+             (r"--([a-z][a-z0-9-]*)", lambda m: m.group(1).replace("-", "_")))
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except ValueError as e:
+            text = str(e)
+            for pattern, repl in hints:
+                text = re.sub(pattern, repl, text)
+            if text == str(e):
+                raise
+            raise ValueError(text) from None
+    return wrapper
+
+
 class Param:
     """A parameter of a Python law (docs/laws.md): its default, and — to let ``tune`` search
     it — gene bounds ``lo``, ``hi`` (on a log scale with ``log=True``). ``per_joint`` parameters
@@ -352,6 +382,7 @@ def _preset(controller):
     return controller if isinstance(controller, str) else register_law(controller)
 
 
+@_python_words
 def simulate(controller, config=None, out=None, reference=None, **overrides):
     """Runs one closed-loop simulation, as ``smclab simulate`` does.
 
@@ -375,6 +406,7 @@ def simulate(controller, config=None, out=None, reference=None, **overrides):
                                  "" if out is None else _os.fspath(out), reference))
 
 
+@_python_words
 def simulate_many(configs, threads=None, keep="all", max_runs=None):
     """Runs many simulations in parallel, the GIL released: a sweep.
 
@@ -415,6 +447,7 @@ def simulate_many(configs, threads=None, keep="all", max_runs=None):
     return [Result(r) for r in _core.simulate_many(requests, int(threads), keep, limit)]
 
 
+@_python_words
 def genes(controller, config=None, **overrides):
     """The genes ``tune`` searches for a controller with its configuration: a list of
     ``{"name", "key", "lo", "hi", "log"}`` with the default bounds (``smclab tune --list-genes``;
@@ -466,6 +499,7 @@ def _read_gains(path):
     return gains, comments
 
 
+@_python_words
 def tune(controller, out=None, progress=None, **options):
     """Tunes a controller's gains, as ``smclab tune`` does (the paper's GA, then NLopt; or
     ``algorithm="nsga2"`` for a Pareto front).
@@ -556,6 +590,7 @@ class Problem:
         return dict(a.split("=", 1) for a in self._core.assignments([float(v) for v in x]))
 
 
+@_python_words
 def problem(controller, **options):
     """The tuning problem ``tune`` would solve for ``controller`` with these options (the same
     keywords: ``sets``, ``config``, ``bound``, ``train_seeds``, ``scenarios``, ``objectives``,
@@ -565,6 +600,7 @@ def problem(controller, **options):
     return Problem(_core.problem(request))
 
 
+@_python_words
 def bench(out=None, configs=None, seeds=3, first_seed=3001, profiles=None, switching=None,
           tau_max=None, ts=None, sets=None, threads=None, suite=None, plots=False,
           max_runs=None, progress=None, result="markdown"):
@@ -610,6 +646,7 @@ def bench(out=None, configs=None, seeds=3, first_seed=3001, profiles=None, switc
             "markdown": md}
 
 
+@_python_words
 def reproduce(out="results/paper", seeds=20, retune=False, plots=True, sets=None, threads=None,
               max_runs=None, progress=None):
     """The paper's reproduction, as ``smclab reproduce`` (docs/reproduce.md):
@@ -697,6 +734,7 @@ class Loop:
         return list(zip(edges[:-1], edges[1:]))
 
 
+@_python_words
 def closed_loop(controller, config=None, **overrides):
     """The closed loop of ``controller`` with ``config`` (as ``simulate`` takes them) as
     functions: a ``Loop``. Refused (ValueError) for sim.mode = sampled."""

@@ -216,3 +216,12 @@ def test_a_reference_from_python_is_the_configured_one():
 
     with pytest.raises(RuntimeError, match="no reference at t"):
         smclab.simulate("nnbsmc", {"sim.T": 1}, reference=broken)
+
+
+def test_messages_are_in_pythons_words():
+    with pytest.raises(ValueError, match=r"^controller='nnbsm': must be one of .*\(did you mean 'nnbsmc'\?\)"):
+        smclab.simulate("nnbsm")
+    with pytest.raises(ValueError, match=r"^w_effort=1e\+308: must be a number in \[0, 1e\+06\]"):
+        smclab.tune("nnbsmc", w_effort=1e308, population=4, generations=1, sets={"sim.T": 0.1})
+    with pytest.raises(ValueError, match=r"smclab.keys\(\) lists every key"):
+        smclab.simulate("nnbsmc", {"sim.t": 1})

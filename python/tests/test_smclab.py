@@ -189,7 +189,7 @@ def test_bench_and_reproduce_are_the_commands(tmp_path):
     for f in ("bench.csv", "bench_runs.csv", "bench.md"):
         assert read(tmp_path / "py" / f) == read(tmp_path / "cli" / f), f
     assert md == read(tmp_path / "py" / "bench.md", "r")
-    with pytest.raises(ValueError, match="--switching"):
+    with pytest.raises(ValueError, match="switching"):
         smclab.bench(switching=["bang"])
     cli("reproduce", "--seeds", "1", "--set", "sim.T=0.2", "--no-plots", "--quiet",
         "--out", str(tmp_path / "rcli"), cwd=SOURCE)
