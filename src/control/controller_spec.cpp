@@ -19,6 +19,13 @@ RbfNetwork RbfSpec::Build(int joints) const {
   return RbfNetwork::FromLevels(RbfNetwork::UniformLevels(neurons, spread), w, joints);
 }
 
+namespace {
+/// The spec's registered law (a spec built by hand may name only its kind).
+std::shared_ptr<const LawDefinition> LawOf(const ControllerSpec& spec) {
+  return spec.law ? spec.law : FindLaw(spec.kind);
+}
+}  // namespace
+
 ControllerSpec ControllerSpecFromConfig(const core::Config& c, int joints) {
   if (joints < 0) joints = plant::JointsFromConfig(c);
   ControllerSpec spec;
@@ -42,7 +49,7 @@ ControllerSpec ControllerSpecFromConfig(const core::Config& c, int joints) {
 std::vector<std::string> UnusedControllerKeys(const core::Config& c, const ControllerSpec& spec) {
   // A controller.* key this law does not read, or a key of another law's section: read (and
   // range-checked) but it changes nothing.
-  const std::shared_ptr<const LawDefinition> law = spec.law ? spec.law : FindLaw(spec.kind);
+  const std::shared_ptr<const LawDefinition> law = LawOf(spec);
   const std::string kind = "controller.kind = " + spec.kind;
   std::vector<std::string> out;
   for (const auto& [key, value] : c.values()) {
@@ -63,7 +70,7 @@ std::vector<std::string> UnusedControllerKeys(const core::Config& c, const Contr
 
 std::unique_ptr<Controller> MakeController(const ControllerSpec& spec,
                                            const plant::Scenario& scenario) {
-  const std::shared_ptr<const LawDefinition> law = spec.law ? spec.law : FindLaw(spec.kind);
+  const std::shared_ptr<const LawDefinition> law = LawOf(spec);
   if (law->build) return law->build(spec, scenario);
   std::unique_ptr<Controller> c = law->make(spec.name, spec.values, scenario);
   if (c == nullptr || c->num_joints() != scenario.num_joints()) {
@@ -136,7 +143,7 @@ void AddGene(std::vector<Gene>* genes, const std::string& name, const std::strin
 }
 
 std::vector<Gene> DeclareGenes(const ControllerSpec& spec) {
-  const std::shared_ptr<const LawDefinition> law = spec.law ? spec.law : FindLaw(spec.kind);
+  const std::shared_ptr<const LawDefinition> law = LawOf(spec);
   if (law->genes) return law->genes(spec);
   std::vector<Gene> genes;
   for (const LawParam& p : law->params) {

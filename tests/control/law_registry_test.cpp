@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "../exp/small_tune.hpp"
 #include "smclab/control/controller_spec.hpp"
 #include "smclab/control/law.hpp"
 #include "smclab/core/error.hpp"
@@ -146,17 +147,9 @@ TEST(LawRegistry, ARegisteredLawTunesAndBenchmarks) {
   const fs::path dir = fs::temp_directory_path() / "smclab_law_registry";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  exp::TuneRequest r;
-  r.controller = "super-twisting";
+  exp::TuneRequest r = testing::SmallTuneRequest("super-twisting", dir / "g.ini");
   r.set = {"sim.T=0.5"};
   r.population = 6;
-  r.generations = 2;
-  r.seed = 5;
-  r.refine = tune::RefineMethod::kSbplx;
-  r.refine_evals = 4;
-  r.holdout_seeds = 1;
-  r.threads = 2;
-  r.out = (dir / "g.ini").string();
   const exp::TuneReport rep = exp::Tune(r);
   ASSERT_TRUE(rep.written);
   std::ifstream in(dir / "g.ini");

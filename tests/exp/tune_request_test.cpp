@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "small_tune.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/exp/tune.hpp"
 
@@ -33,20 +34,7 @@ std::string Body(const std::string& ini) {
   return out;
 }
 
-TuneRequest Small(const fs::path& out) {
-  TuneRequest r;
-  r.controller = "nnbsmc";
-  r.set = {"sim.T=0.3"};
-  r.population = 4;
-  r.generations = 2;
-  r.seed = 5;
-  r.refine = tune::RefineMethod::kSbplx;
-  r.refine_evals = 4;
-  r.holdout_seeds = 1;
-  r.threads = 2;
-  r.out = out.string();
-  return r;
-}
+TuneRequest Small(const fs::path& out) { return testing::SmallTuneRequest("nnbsmc", out); }
 
 TEST(TuneRequest, RoundTripsThroughJsonAndTheCommandLine) {
   TuneRequest r = Small("g.ini");
