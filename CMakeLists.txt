@@ -100,7 +100,7 @@ set_source_files_properties(src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
                             "${SMCLAB_VERSION_DEFINES}")
 smclab_module(core
   SOURCES src/core/config.cpp src/core/error.cpp src/core/switching.cpp src/core/csv.cpp
-          src/core/atomic_file.cpp src/core/gene.cpp src/core/limits.cpp src/core/parallel.cpp
+          src/core/atomic_file.cpp src/core/output_set.cpp src/core/gene.cpp src/core/limits.cpp src/core/parallel.cpp
           src/core/suggest.cpp src/core/version.cpp
   DEPS Eigen3::Eigen Boost::program_options Threads::Threads)
 smclab_module(plant

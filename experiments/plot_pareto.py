@@ -13,6 +13,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+import figio  # noqa: E402
+
 
 def main(path):
     with open(path, newline="") as f:
@@ -28,8 +30,11 @@ def main(path):
                     label="front (training)", zorder=3)
     if len(objectives) > 2:
         fig.colorbar(sc, label=objectives[2])
-    ax.scatter([float(r["holdout_" + x]) for r in rows], [float(r["holdout_" + y]) for r in rows],
-               facecolors="none", edgecolors="grey", label="same gains, held out", zorder=2)
+    held = [r for r in rows if r["holdout_" + x] != "" and r["holdout_" + y] != ""]
+    if held:  # none without held-out scenarios (--holdout-seeds 0)
+        ax.scatter([float(r["holdout_" + x]) for r in held],
+                   [float(r["holdout_" + y]) for r in held],
+                   facecolors="none", edgecolors="grey", label="same gains, held out", zorder=2)
     knee = [r for r in rows if r["knee"] == "1"]
     if knee:
         ax.scatter([float(knee[0][x])], [float(knee[0][y])], marker="*", s=220, c="C3",
@@ -42,7 +47,8 @@ def main(path):
     ax.legend()
     ax.set_title(os.path.basename(path))
     fig.tight_layout()
-    fig.savefig(os.path.splitext(path)[0] + ".png", dpi=120)
+    stem = os.path.splitext(path)[0]
+    figio.save(fig, os.path.dirname(stem), os.path.basename(stem), dpi=120)
 
 
 if __name__ == "__main__":

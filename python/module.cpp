@@ -119,25 +119,16 @@ void DefineRun(py::module_& m) {
 std::shared_ptr<Run> Simulate(const std::string& controller, const std::vector<std::string>& files,
                               const std::vector<std::string>& sets, const std::string& out,
                               const py::object& reference) {
+  const core::RunFilesScope scope;  // this call's inputs and outputs, checked against each other
   Prepared p = Prepare(controller, files, sets, reference);
-  bool created = false;
-  core::OutputLock lock;  // one writer per output folder, as the command
-  if (!out.empty()) {
-    created = core::PrepareOutputDir(out);
-    lock = core::OutputLock::Folder(out);
-  }
+  core::OutputSet outputs;  // created, locked, its files declared, as the command's
+  if (!out.empty()) outputs = exp::RunOutputs(out);
   std::shared_ptr<Run> run;
   const bool interrupted = RunInterruptible(
       [&](const std::atomic<bool>* stop, const core::ProgressCallback&) {
         run = Execute(p, stop);
         if (out.empty()) return;
-        try {
-          exp::WriteRunFiles(out, run->result, run->metrics_json);
-        } catch (const core::WriteError&) {
-          std::error_code ec;
-          if (created) std::filesystem::remove(out, ec);  // ours, and nothing renamed in
-          throw;
-        }
+        exp::WriteRunFiles(outputs, run->result, run->metrics_json);  // nothing partial
       },
       py::none());
   if (interrupted) {
@@ -230,6 +221,7 @@ py::dict TuneDict(const exp::TuneReport& o) {
 
 /// tune(request_json, progress): the request as the command's (exp::TuneRequestFromJson).
 py::dict Tune(const std::string& request_json, const py::object& progress) {
+  const core::RunFilesScope scope;  // this call's inputs and outputs, checked against each other
   const exp::TuneRequest request = exp::TuneRequestFromJson(request_json, "smclab.tune");
   const exp::Tuning tuning(request);
   exp::TuneReport o;
@@ -275,18 +267,16 @@ void DefineBench(py::module_& m) {
         std::pair<std::string, std::string> csv;
         const bool interrupted = RunInterruptible(
             [&](const std::atomic<bool>* stop, const core::ProgressCallback& cb) {
+              const core::RunFilesScope scope;  // inputs and outputs checked against each other
               spec.stop = stop;
               spec.progress = cb;
               const std::vector<exp::BenchTask> tasks = exp::PlanBench(spec);
-              core::OutputLock lock;
-              if (!out.empty()) {
-                core::PrepareOutputDir(out);
-                lock = core::OutputLock::Folder(out);
-              }
+              core::OutputSet outputs;  // as the command's
+              if (!out.empty()) outputs = exp::BenchOutputs(out);
               const exp::BenchResult r = exp::RunBench(spec, tasks);
               table = exp::BenchMarkdown(spec, r);
               csv = exp::BenchCsvTables(r);
-              if (!out.empty()) exp::WriteBench(spec, r, out, plots);
+              if (!out.empty()) exp::WriteBench(spec, r, outputs, plots);
             },
             progress);
         if (interrupted) RaiseInterrupted("bench stopped between runs; nothing written");
@@ -311,6 +301,7 @@ void DefineReproduce(py::module_& m) {
         std::string table;
         const bool interrupted = RunInterruptible(
             [&](const std::atomic<bool>* stop, const core::ProgressCallback& cb) {
+              const core::RunFilesScope scope;  // inputs and outputs checked against each other
               opt.stop = stop;
               opt.progress = cb;
               table = exp::Reproduce(opt);

@@ -101,12 +101,11 @@ int BenchCommand(int argc, char** argv) {
     if (!quiet && tune::Cluster::Get().root()) spec.progress = printer.Callback();
     // Every bad input is reported here, before anything is written.
     const std::vector<exp::BenchTask> tasks = exp::PlanBench(spec);
-    core::PrepareOutputDir(out);
-    core::OutputLock lock;  // one writer per output folder (rank 0 writes)
-    if (tune::Cluster::Get().root()) lock = core::OutputLock::Folder(out);
+    core::OutputSet outputs;  // created, locked, its files declared (rank 0 writes)
+    if (tune::Cluster::Get().root()) outputs = exp::BenchOutputs(out);
     spec.stop = InstallStopHandlers();
     const exp::BenchResult r = exp::RunBench(spec, tasks);
-    if (tune::Cluster::Get().root()) exp::WriteBench(spec, r, out, vm.count("no-plots") == 0);
+    if (tune::Cluster::Get().root()) exp::WriteBench(spec, r, outputs, vm.count("no-plots") == 0);
     printer.Finish();
     if (!quiet) {
       std::cout << "\n"

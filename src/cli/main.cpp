@@ -15,9 +15,9 @@
 #include "progress_printer.hpp"
 #include "signals.hpp"
 #include "smclab/control/presets.hpp"
-#include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
+#include "smclab/core/output_set.hpp"
 #include "smclab/core/version.hpp"
 #include "smclab/exp/run.hpp"
 #include "smclab/tune/cluster.hpp"
@@ -100,13 +100,11 @@ int Simulate(int argc, char** argv) {
   }
   core::Config config(exp::AllParams());
   exp::RunSetup setup;
-  bool created = false;
-  core::OutputLock lock;  // one writer per output folder
+  core::OutputSet outputs;  // created, locked, its files declared before the run
   try {
     config = exp::ResolveConfig(controller, configs, sets);
     setup = exp::BuildRun(config);
-    created = core::PrepareOutputDir(out);
-    lock = core::OutputLock::Folder(out);
+    outputs = exp::RunOutputs(out);
   } catch (const std::invalid_argument& e) {
     std::cerr << "smclab simulate: error: " << e.what() << "\n";
     return kExitBadInput;
@@ -124,10 +122,8 @@ int Simulate(int argc, char** argv) {
   printer.Finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   try {
-    exp::WriteRunFiles(out, result, exp::MetricsJson(config, setup, result));
-  } catch (const core::WriteError& e) {
-    std::error_code ec;
-    if (created) std::filesystem::remove(out, ec);  // ours and empty: nothing was renamed in
+    exp::WriteRunFiles(outputs, result, exp::MetricsJson(config, setup, result));
+  } catch (const core::WriteError& e) {  // nothing renamed in; a folder we created is removed
     std::cerr << "smclab simulate: error: " << e.what() << "\n";
     return kExitWriteFailed;
   }
@@ -269,6 +265,8 @@ int main(int argc, char** argv) {
   }
   int code = kExitInternal;
   try {
+    // One way in, one way out: this run's inputs and outputs are checked against each other.
+    const smclab::core::RunFilesScope files;
     code = Dispatch(argc, argv);
   } catch (const std::exception& e) {
     std::cerr << "smclab: internal error: " << e.what() << "\n";

@@ -55,16 +55,13 @@ int WorkPrecCommand(int argc, char** argv) {
     spec.methods = SplitList("--methods", methods);
     spec.rtols = ParseDoubles("--rtols", rtols);
     spec.steps = ParseDoubles("--steps", steps);
-    if (!(spec.ref_rtol > 0.0 && spec.ref_rtol < 1e-6)) {
-      throw core::ConfigError("--ref-rtol", std::to_string(spec.ref_rtol), "must be in (0, 1e-6)");
-    }
     ProgressPrinter printer;
     if (!quiet) spec.progress = printer.Callback();
     spec.stop = InstallStopHandlers();
     exp::ValidateWorkPrecision(spec);  // every bad input is reported before anything is written
-    core::PrepareOutputDir(out);
+    core::OutputSet outputs = exp::WorkPrecisionOutputs(out);  // locked, declared
     const exp::WorkPrecResult r = exp::RunWorkPrecision(spec);
-    exp::WriteWorkPrecision(spec, r, out, vm.count("no-plots") == 0);
+    exp::WriteWorkPrecision(spec, r, outputs, vm.count("no-plots") == 0);
     printer.Finish();
     if (!quiet) {
       std::cout << "\n"

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "smclab/core/error.hpp"
+#include "smclab/core/format.hpp"
 
 namespace smclab::control {
 
@@ -20,7 +21,7 @@ RbfNetwork::RbfNetwork(const CentreMatrix& centres, const NeuronVector& widths)
   inv_width_sq_.resize(n);
   for (int i = 0; i < n; ++i) {
     if (!(widths[i] > 0.0) || !std::isfinite(widths[i])) {
-      throw core::ConfigError("controller.width", std::to_string(widths[i]),
+      throw core::ConfigError("controller.width", core::ShortestNumber(widths[i]),
                               "every RBF width sigma_i must be a finite number > 0");
     }
     inv_width_sq_[i] = 1.0 / (widths[i] * widths[i]);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "smclab/core/error.hpp"
+#include "smclab/core/output_set.hpp"
 
 namespace smclab::core {
 
@@ -96,7 +97,23 @@ void WriteFilesAtomic(const std::vector<std::pair<std::string, std::string>>& fi
   WriteStreamsAtomic(streams);
 }
 
+void StageStream(const std::string& staged, const std::string& shown,
+                 const std::function<void(OutputSink&)>& produce) {
+  FileSink sink(staged, shown);
+  produce(sink);
+  sink.Finish();
+}
+
 void WriteStreamsAtomic(const std::vector<StreamedFile>& files) {
+  // A target that is a folder (or a device) cannot be renamed over: found before anything is
+  // staged, so no file of the new result is written.
+  for (const StreamedFile& f : files) {
+    std::error_code ec;
+    const auto st = std::filesystem::status(f.path, ec);
+    if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
+      throw WriteError("cannot write '" + f.path + "': exists and is not a regular file");
+    }
+  }
   std::vector<std::string> staged;
   try {
     for (const StreamedFile& f : files) {
@@ -118,13 +135,15 @@ void WriteStreamsAtomic(const std::vector<StreamedFile>& files) {
   }
 }
 
-std::string ReadTextFile(const std::string& path, const std::string& what, std::size_t max_bytes) {
+std::string ReadTextFile(const std::string& path, const std::string& what, std::size_t max_bytes,
+                         bool replaced_by_this_run) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st)) {
     throw InputError(what + " '" + path + "': cannot be opened for reading");
   }
+  if (!replaced_by_this_run) NoteInputFile(path, what);
   if (!fs::is_regular_file(st)) {
     throw InputError(what + " '" + path + "': not a regular file");
   }
@@ -220,6 +239,10 @@ OutputLock OutputLock::Folder(const std::string& dir) { return Acquire(dir, dir,
 
 OutputLock OutputLock::File(const std::string& file) {
   return Acquire(file + ".lock", file, false);
+}
+
+OutputLock OutputLock::File(const std::string& lock_path, const std::string& output) {
+  return Acquire(lock_path, output, false);
 }
 
 void OutputLock::Release() {

@@ -511,14 +511,24 @@ std::pair<std::string, std::string> BenchCsvTables(const BenchResult& r) {
   return {runs.ToString(), sum.ToString()};
 }
 
-void WriteBench(const BenchSpec& spec, const BenchResult& r, const std::string& out, bool plots) {
-  core::PrepareOutputDir(out);
+core::OutputSet BenchOutputs(const std::string& out) {
+  core::OutputSet set = core::OutputSet::Folder(out);
+  for (const char* f : {"/bench_runs.csv", "/bench.csv", "/bench.md"}) set.Declare(out + f);
+  set.DeclareReplaced(out + "/pareto.png");  // drawn from these tables, or gone
+  return set;
+}
+
+void WriteBench(const BenchSpec& spec, const BenchResult& r, core::OutputSet& outputs, bool plots) {
+  const std::string& out = outputs.name();
   const auto [runs, sum] = BenchCsvTables(r);
-  core::WriteFilesAtomic({{out + "/bench_runs.csv", runs},
-                          {out + "/bench.csv", sum},
-                          {out + "/bench.md", BenchMarkdown(spec, r)}});
-  RemoveStaleFigure(out + "/pareto.png");  // not drawn from the tables just written
-  if (plots) RunPlotScript("plot_bench.py", out);
+  core::OutputSet::Draw draw;
+  if (plots) {
+    draw = [&](const auto& staged) { RunPlotScript("plot_bench.py", staged(out), spec.stop); };
+  }
+  outputs.Commit({{out + "/bench_runs.csv", runs},
+                  {out + "/bench.csv", sum},
+                  {out + "/bench.md", BenchMarkdown(spec, r)}},
+                 draw);
 }
 
 }  // namespace smclab::exp

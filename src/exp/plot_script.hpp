@@ -1,16 +1,17 @@
 #pragma once
 
+#include <atomic>
 #include <string>
 
 namespace smclab::exp {
 
-/// Runs experiments/<script> OUT_DIR with Debian's /usr/bin/python3 (matplotlib from
-/// python3-matplotlib, never PyPI). Throws std::runtime_error naming the command when it fails.
-void RunPlotScript(const std::string& script, const std::string& out_dir);
-
-/// Removes a figure an earlier run left at `path` (nothing when there is none): called once the
-/// new tables are on disk and before plotting, so that with --no-plots, or when plotting fails,
-/// no figure sits beside tables it was not drawn from.
-void RemoveStaleFigure(const std::string& path);
+/// Runs experiments/<script> ARG with Debian's /usr/bin/python3 (matplotlib from
+/// python3-matplotlib, never PyPI). The script runs in its own process group, so a Ctrl-C at
+/// the terminal reaches smclab alone; when `stop` is set while it draws, it is ended and
+/// core::Interrupted is thrown (the figures are drawn on a staged result: nothing of it is in
+/// place yet, core::OutputSet). Throws core::WriteError naming the command when it fails: the
+/// figures cannot be written, so the result is not (exit 4).
+void RunPlotScript(const std::string& script, const std::string& arg,
+                   const std::atomic<bool>* stop);
 
 }  // namespace smclab::exp

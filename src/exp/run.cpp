@@ -168,10 +168,18 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
   return core::JsonText(j, 2) + "\n";
 }
 
-void WriteRunFiles(const std::string& out, const RunResult& result,
+core::OutputSet RunOutputs(const std::string& out) {
+  core::OutputSet set = core::OutputSet::Folder(out);
+  set.Declare(out + "/timeseries.csv");
+  set.Declare(out + "/metrics.json");
+  return set;
+}
+
+void WriteRunFiles(core::OutputSet& outputs, const RunResult& result,
                    const std::string& metrics_json) {
   const sim::Trajectory& traj = result.sim.trajectory;
-  core::WriteStreamsAtomic(
+  const std::string& out = outputs.name();
+  outputs.Commit(
       {{out + "/timeseries.csv", [&traj](core::OutputSink& o) { traj.WriteCsv(o); }},
        {out + "/metrics.json", [&metrics_json](core::OutputSink& o) { o.Write(metrics_json); }}});
 }

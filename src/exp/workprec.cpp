@@ -68,14 +68,23 @@ struct Timed {
   double time_ms{0.0};
 };
 
-Timed RunTimed(const RunSetup& setup, int repeats) {
+/// The median of `repeats` timed runs. A stop signal ends the run in flight at its next output
+/// point (the integrators' stop flag) and throws core::Interrupted: nothing is written.
+Timed RunTimed(const RunSetup& setup, int repeats, const std::atomic<bool>* stop) {
   Timed out;
   std::vector<double> times;
+  sim::SimOptions opts = setup.sim;
+  opts.stop = stop;
   for (int r = 0; r < std::max(1, repeats); ++r) {
     const auto t0 = std::chrono::steady_clock::now();
-    sim::SimulationResult res = sim::Simulate(setup.scenario, *setup.controller, setup.sim);
+    sim::SimulationResult res = sim::Simulate(setup.scenario, *setup.controller, opts);
     times.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    if (stop != nullptr && stop->load()) {
+      throw core::Interrupted(
+          "stopped during a run (t = " + core::FormatNumber("%.6g", res.summary.t_end) +
+          " s); nothing written");
+    }
     if (r == 0) out.result = std::move(res);
   }
   std::sort(times.begin(), times.end());
@@ -119,15 +128,27 @@ void ValidateWorkPrecision(const WorkPrecSpec& spec) {
     }
   }
   for (double r : spec.rtols) {
-    if (!(r > 0.0 && r < 1.0))
-      throw core::ConfigError("--rtols", Setting(r), "each must be in (0, 1)");
+    if (!(r >= sim::kMinRtol && r < 1.0)) {
+      throw core::ConfigError("--rtols", Setting(r),
+                              "each must be in [1e-14, 1) (below 1e-14 double precision cannot "
+                              "meet it)");
+    }
   }
   for (double h : spec.steps) {
     if (!(h > 0.0 && h < 1.0))
       throw core::ConfigError("--steps", Setting(h), "each must be in (0, 1) s");
   }
-  if (spec.repeats < 1) {
-    throw core::ConfigError("--repeats", std::to_string(spec.repeats), "must be >= 1");
+  // Below 1e-14 no method meets a relative tolerance in double precision (unit roundoff
+  // 2.2e-16: CVODE stops with CV_TOO_MUCH_ACC), so such a reference is refused here.
+  if (!(spec.ref_rtol >= 1e-14 && spec.ref_rtol < 1e-6)) {
+    throw core::ConfigError("--ref-rtol", Setting(spec.ref_rtol),
+                            "must be in [1e-14, 1e-6) (below 1e-14 double precision cannot meet "
+                            "it; above, the reference is no better than the runs)");
+  }
+  if (spec.repeats < 1 || spec.repeats > WorkPrecSpec::kMaxRepeats) {
+    throw core::ConfigError("--repeats", std::to_string(spec.repeats),
+                            "must be in [1, " + std::to_string(WorkPrecSpec::kMaxRepeats) +
+                                "] (timed runs per point; the median is reported)");
   }
   const std::vector<std::string> common = Join(spec.sets, {"solver.max_steps=1000000"});
   for (const std::string& c : spec.cases) {
@@ -163,13 +184,13 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
       throw core::Interrupted("stopped before case " + c + "; nothing written");
     }
     const RunSetup ref_setup = setup_for({"solver.method=bdf", rt, at});
-    const Timed ref = RunTimed(ref_setup, 1);
+    const Timed ref = RunTimed(ref_setup, 1, spec.stop);
     if (!ref.result.summary.ok) {
       throw std::runtime_error("work-precision reference run (" + c +
                                ", bdf) failed: " + ref.result.summary.message);
     }
     const RunSetup chk_setup = setup_for({"solver.method=dopri5", rt, at});
-    const Timed chk = RunTimed(chk_setup, 1);
+    const Timed chk = RunTimed(chk_setup, 1, spec.stop);
     const double floor =
         chk.result.summary.ok ? MaxJointError(chk.result.trajectory, ref.result.trajectory) : kInf;
     out.cases.push_back(c);
@@ -191,7 +212,7 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
                                   core::FormatNumber("%.0f", total) + " runs; nothing written");
         }
         const RunSetup setup = setup_for(extra);
-        const Timed run = RunTimed(setup, spec.repeats);
+        const Timed run = RunTimed(setup, spec.repeats, spec.stop);
         WorkPrecRow row;
         row.case_name = c;
         row.method = m;
@@ -283,9 +304,17 @@ std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult
   return md.str();
 }
 
-void WriteWorkPrecision(const WorkPrecSpec& spec, const WorkPrecResult& r, const std::string& out,
+core::OutputSet WorkPrecisionOutputs(const std::string& out) {
+  core::OutputSet set = core::OutputSet::Folder(out);
+  set.Declare(out + "/workprec.csv");
+  set.Declare(out + "/workprec.md");
+  set.DeclareReplaced(out + "/workprec.png");  // drawn from these tables, or gone
+  return set;
+}
+
+void WriteWorkPrecision(const WorkPrecSpec& spec, const WorkPrecResult& r, core::OutputSet& outputs,
                         bool plots) {
-  core::PrepareOutputDir(out);
+  const std::string& out = outputs.name();
   core::CsvTable csv({"case", "method", "tol", "ok", "status", "err_q", "err_rms", "time_ms",
                       "steps", "rhs", "events", "floor"});
   for (const WorkPrecRow& row : r.rows) {
@@ -295,10 +324,13 @@ void WriteWorkPrecision(const WorkPrecSpec& spec, const WorkPrecResult& r, const
     csv.Text(row.status).Number(row.err_q).Number(row.err_rms).Number(row.time_ms);
     csv.Integer(row.steps).Integer(row.rhs).Integer(row.events).Number(r.floor[ci]);
   }
-  core::WriteFilesAtomic({{out + "/workprec.csv", csv.ToString()},
-                          {out + "/workprec.md", WorkPrecisionMarkdown(spec, r)}});
-  RemoveStaleFigure(out + "/workprec.png");  // not drawn from the tables just written
-  if (plots) RunPlotScript("plot_workprec.py", out);
+  core::OutputSet::Draw draw;
+  if (plots) {
+    draw = [&](const auto& staged) { RunPlotScript("plot_workprec.py", staged(out), spec.stop); };
+  }
+  outputs.Commit({{out + "/workprec.csv", csv.ToString()},
+                  {out + "/workprec.md", WorkPrecisionMarkdown(spec, r)}},
+                 draw);
 }
 
 }  // namespace smclab::exp

@@ -8,6 +8,7 @@
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/csv.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/core/format.hpp"
 
 namespace smclab::plant {
 
@@ -52,7 +53,7 @@ StepMassProfile::StepMassProfile(const Masses& base, std::vector<double> times,
   }
   for (std::size_t k = 0; k < breakpoints_.size(); ++k) {
     if (!(breakpoints_[k] > (k ? breakpoints_[k - 1] : 0.0))) {
-      throw core::ConfigError("mass.step_times", std::to_string(breakpoints_[k]),
+      throw core::ConfigError("mass.step_times", core::ShortestNumber(breakpoints_[k]),
                               "step times must be > 0 and strictly increasing");
     }
   }

@@ -25,8 +25,10 @@ bool Fail(std::string* why, OptionViolation* violation, const std::string& key,
 }  // namespace
 
 bool SolverOptions::IsValid(std::string* why, OptionViolation* violation) const {
-  if (!(rtol > 0.0 && rtol < 1.0))
-    return Fail(why, violation, "solver.rtol", Str(rtol), "must be in (0, 1)");
+  if (!(rtol >= kMinRtol && rtol < 1.0)) {  // below: unmeetable in double precision
+    return Fail(why, violation, "solver.rtol", Str(rtol),
+                "must be in [1e-14, 1) (below 1e-14 no method can meet it in double precision)");
+  }
   if (!(atol > 0.0) || !std::isfinite(atol)) {
     return Fail(why, violation, "solver.atol", Str(atol), "must be a finite number > 0");
   }
@@ -153,7 +155,7 @@ SimOptions SimOptionsFromConfig(const core::Config& c) {
   o.solver.fixed_step = c.GetDouble("solver.h", Range::Positive());
   o.solver.erk_table =
       core::ParseName(kErkTableNames, "solver.erk_table", c.GetString("solver.erk_table"));
-  o.solver.rtol = c.GetDouble("solver.rtol", Range{0.0, 1.0, true, true});
+  o.solver.rtol = c.GetDouble("solver.rtol", Range{kMinRtol, 1.0, false, true});
   o.solver.atol = c.GetDouble("solver.atol", Range::Positive());
   o.solver.max_step = c.GetDouble("solver.max_step", Range::NonNegative());
   o.solver.max_steps = c.GetInt("solver.max_steps", 1, 100000000);

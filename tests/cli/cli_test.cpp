@@ -314,7 +314,7 @@ TEST(Cli, OneWriterPerOutputAndNoOutputOverAnInput) {
                               " --set sim.T=1 --population 4 --generations 1 --quiet --out " +
                               (dir / "g.ini").string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("would overwrite"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is one of this run's inputs"), std::string::npos) << r.err;
   EXPECT_EQ(Slurp(dir / "g.ini"), "[controller]\nKv = 50,50\n");
 
   const std::string t =

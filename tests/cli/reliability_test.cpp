@@ -319,11 +319,8 @@ TEST(Reliability, FullDiskDuringReproduceLeavesNoFileOfTheNewResult) {
       RunSmclab("reproduce --set sim.T=0.1 --seeds 1 --no-plots --quiet --out " + out.string());
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_EQ(Lines(r.err), 1) << r.err;
-  std::vector<std::string> left;
-  for (const auto& e : fs::recursive_directory_iterator(out)) {
-    if (e.is_regular_file()) left.push_back(e.path().filename().string());
-  }
-  EXPECT_TRUE(left.empty()) << "left behind: " << left.front();
+  // No file of the new result, and the folder the command created is gone with it.
+  EXPECT_FALSE(fs::exists(out)) << "left behind: " << out;
 }
 
 // The figure of an earlier run does not outlive the tables it was drawn from.

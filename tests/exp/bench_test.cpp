@@ -225,7 +225,10 @@ TEST(Bench, AnArmFromAModelFile) {
   EXPECT_NE(md.find("| RMS6 [rad] |"), std::string::npos);
   EXPECT_NE(md.find("summed over the joints"), std::string::npos);
   const std::string out = ::testing::TempDir() + "/bench_arm";
-  WriteBench(s, r, out, false);
+  {
+    core::OutputSet outputs = BenchOutputs(out);
+    WriteBench(s, r, outputs, false);
+  }
   std::ifstream f(out + "/bench.csv");
   std::string header;
   std::getline(f, header);

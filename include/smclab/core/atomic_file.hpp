@@ -48,6 +48,11 @@ struct StreamedFile {
 /// removes every temporary and leaves the earlier files as they were.
 void WriteStreamsAtomic(const std::vector<StreamedFile>& files);
 
+/// Writes one produced file at `staged` in full and flushes it to disk (a stage of a result,
+/// renamed into place later: OutputSet::Commit); errors name `shown`, the file's final path.
+void StageStream(const std::string& staged, const std::string& shown,
+                 const std::function<void(OutputSink&)>& produce);
+
 /// Checks that `dir` exists or can be created and that a file can be created in it; throws
 /// InputError naming the folder otherwise. Returns true when it created the folder.
 bool PrepareOutputDir(const std::string& dir);
@@ -65,6 +70,9 @@ class OutputLock {
   OutputLock() = default;
   static OutputLock Folder(const std::string& dir);
   static OutputLock File(const std::string& file);
+  /// The lock of output `output` at `lock_path` (siblings that share one lock: a gains file
+  /// `g` and `g.ini` have one history and one checkpoint, so they share `g.lock`).
+  static OutputLock File(const std::string& lock_path, const std::string& output);
   OutputLock(OutputLock&& other) noexcept : fd_(other.fd_), path_(std::move(other.path_)) {
     other.fd_ = -1;
     other.path_.clear();
@@ -83,8 +91,14 @@ class OutputLock {
 
 /// The whole of a regular text file, at most max_bytes. Throws InputError naming the file and
 /// `what` ("config file", "table") when it can't be opened, isn't a regular file (a folder, a
-/// device such as /dev/zero, a FIFO), is larger than max_bytes, or holds a NUL byte (binary).
+/// device such as /dev/zero, a FIFO), is larger than max_bytes, or holds a NUL byte (binary),
+/// or is one of this run's declared outputs (output_set.hpp; the file is noted as an input).
+/// CRLF line ends are the readers' to take as LF; bytes that are not UTF-8 are kept as they
+/// are (they can only matter in a name, and JSON output replaces them with U+FFFD).
+/// `replaced_by_this_run`: a file the run reads and then rewrites by design (the checkpoint
+/// --resume continues), not noted as an input.
 std::string ReadTextFile(const std::string& path, const std::string& what,
-                         std::size_t max_bytes = std::size_t{16} << 20);
+                         std::size_t max_bytes = std::size_t{16} << 20,
+                         bool replaced_by_this_run = false);
 
 }  // namespace smclab::core

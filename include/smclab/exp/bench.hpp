@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "smclab/core/limits.hpp"
+#include "smclab/core/output_set.hpp"
 #include "smclab/core/progress.hpp"
 #include "smclab/exp/study_rows.hpp"
 #include "smclab/metrics/metrics.hpp"
@@ -106,9 +107,13 @@ BenchResult RunBench(const BenchSpec& spec);
 /// The same on tasks PlanBench(spec) already made (the command validates first, then runs).
 BenchResult RunBench(const BenchSpec& spec, const std::vector<BenchTask>& tasks);
 
+/// bench's output folder with its files declared (bench_runs.csv, bench.csv, bench.md,
+/// pareto.png): created when missing, locked, each target checked. Before any work.
+core::OutputSet BenchOutputs(const std::string& out);
 /// bench_runs.csv (every run), bench.csv (the summary), bench.md and, with plots, pareto.png
-/// via experiments/plot_bench.py; each atomically under out.
-void WriteBench(const BenchSpec& spec, const BenchResult& result, const std::string& out,
+/// drawn from them by experiments/plot_bench.py: all in place together or none (a stop while
+/// drawing throws core::Interrupted, spec.stop); without plots an earlier pareto.png goes.
+void WriteBench(const BenchSpec& spec, const BenchResult& result, core::OutputSet& outputs,
                 bool plots);
 std::string BenchMarkdown(const BenchSpec& spec, const BenchResult& result);
 /// bench_runs.csv (one row per run) and bench.csv (one per configuration and switching option),

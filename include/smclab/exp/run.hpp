@@ -6,6 +6,7 @@
 
 #include "smclab/control/controller.hpp"
 #include "smclab/core/config.hpp"
+#include "smclab/core/output_set.hpp"
 #include "smclab/metrics/metrics.hpp"
 #include "smclab/plant/scenario.hpp"
 #include "smclab/sim/simulate.hpp"
@@ -52,9 +53,13 @@ RunResult Execute(const RunSetup& setup);
 /// times, keys sorted.
 std::string MetricsJson(const core::Config& config, const RunSetup& setup, const RunResult& result);
 
-/// simulate's two files under `out`: timeseries.csv, streamed row by row (no whole-file string),
-/// and metrics.json, renamed in together. Throws core::WriteError (nothing renamed in).
-void WriteRunFiles(const std::string& out, const RunResult& result,
+/// simulate's output folder `out` with its two files declared (timeseries.csv, metrics.json):
+/// created when missing, locked, each target checked (core::OutputSet). Before any work.
+core::OutputSet RunOutputs(const std::string& out);
+
+/// simulate's two files: timeseries.csv, streamed row by row (no whole-file string), and
+/// metrics.json, renamed in together. Throws core::WriteError (nothing renamed in).
+void WriteRunFiles(core::OutputSet& outputs, const RunResult& result,
                    const std::string& metrics_json);
 
 }  // namespace smclab::exp

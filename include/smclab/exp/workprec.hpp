@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "smclab/core/output_set.hpp"
 #include "smclab/core/progress.hpp"
 #include "smclab/sim/trajectory.hpp"
 
@@ -33,8 +34,9 @@ struct WorkPrecSpec {
   /// The reference: CVODE BDF at this rtol; dopri5 at the same rtol gives the floor (how far
   /// two independent references disagree), below which errors are not resolved.
   double ref_rtol{1e-11};
-  int repeats{3};                   ///< Timed runs per point; the median is reported.
-  core::ProgressCallback progress;  ///< one event per finished run; empty = silent
+  int repeats{3};                           ///< Timed runs per point; the median is reported.
+  static constexpr int kMaxRepeats = 1000;  ///< More is a typo, not a measurement.
+  core::ProgressCallback progress;          ///< one event per finished run; empty = silent
   /// Set (a stop signal) to end the study after the run in flight: RunWorkPrecision then throws
   /// core::Interrupted and nothing is written. Null = never.
   const std::atomic<bool>* stop{nullptr};
@@ -67,10 +69,14 @@ void ValidateWorkPrecision(const WorkPrecSpec& spec);
 /// before any run.
 WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec);
 
+/// workprec's output folder with its files declared (workprec.csv, workprec.md, workprec.png):
+/// created when missing, locked (one writer), each target checked. Before any work.
+core::OutputSet WorkPrecisionOutputs(const std::string& out);
 /// workprec.csv, workprec.md (the fastest setting per case and accuracy target) and, with
-/// plots, workprec.png via experiments/plot_workprec.py; atomically under out.
+/// plots, workprec.png drawn from them by experiments/plot_workprec.py: all in place together
+/// or none (a stop while drawing throws core::Interrupted, spec.stop).
 void WriteWorkPrecision(const WorkPrecSpec& spec, const WorkPrecResult& result,
-                        const std::string& out, bool plots);
+                        core::OutputSet& outputs, bool plots);
 
 /// The markdown summary alone (also the terminal's).
 std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult& result);

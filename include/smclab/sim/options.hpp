@@ -9,6 +9,10 @@
 
 namespace smclab::sim {
 
+/// The smallest relative tolerance smclab takes: below it no method can meet the tolerance in
+/// double precision (unit roundoff 2.2e-16; CVODE ends with CV_TOO_MUCH_ACC).
+inline constexpr double kMinRtol = 1e-14;
+
 /// Which option an IsValid refused, in parts: SimOptionsFromConfig echoes the key's text as
 /// typed instead of `value` (the parsed number as it prints).
 struct OptionViolation {
@@ -27,7 +31,7 @@ struct SolverOptions {
   /// kErk: ARKODE ERKStep, Dormand-Prince 5(4), alone.
   enum class Method { kBdf, kAdams, kDopri5, kRosenbrock4, kRk4, kErk, kAuto };
   Method method{Method::kAuto};
-  double rtol{1e-6};        ///< Relative tolerance.
+  double rtol{1e-6};        ///< Relative tolerance, in [kMinRtol, 1).
   double atol{1e-8};        ///< Absolute tolerance, every state.
   double max_step{0.0};     ///< Largest step [s]; 0 = no limit.
   long max_steps{5000};     ///< Largest number of steps between two outputs (CVODE's mxstep).

@@ -17,6 +17,13 @@ using namespace repro;
 
 namespace {
 
+constexpr const char* kTables[] = {"table3.csv",
+                                   "table3.md",
+                                   "report.md",
+                                   "practical.csv",
+                                   "practical_fronts.csv",
+                                   "practical_comparison.csv"};
+
 /// Every row's configuration validated before anything is written (without the gains files a
 /// retune is about to write), and the plan's size against --max-runs.
 void CheckPlan(const Plan& plan, const Practical& practical, const ReproduceOptions& opt) {
@@ -32,9 +39,24 @@ void CheckPlan(const Plan& plan, const Practical& practical, const ReproduceOpti
   }
 }
 
+/// The result's files, declared before any work: the series of the paper's rows, the tables
+/// and the report; an earlier run's series and figures not in this result are removed with it.
+core::OutputSet DeclareResult(const Plan& plan, const ReproduceOptions& opt) {
+  core::OutputSet set = core::OutputSet::Folder(opt.out);
+  for (const RowSpec& row : plan.rows) set.Declare(opt.out + "/series/" + row.name + ".csv");
+  for (const char* f : kTables) set.Declare(opt.out + "/" + f);
+  set.DeclareFamily(opt.out + "/series", "", ".csv");
+  for (char d = '1'; d <= '9'; ++d) {  // figN*.png|pdf (plot_paper.py, plot_practical.py)
+    for (const char* ext : {".png", ".pdf"})
+      set.DeclareFamily(opt.out, std::string("fig") + d, ext);
+  }
+  return set;
+}
+
 /// Every file of the result lands together or none does (a full disk half way must not leave
-/// new series beside an old table): the series stream in, the tables are strings.
-void WriteResult(const Plan& plan, const std::vector<RowResult>& res,
+/// new series beside an old table): the series stream in, the tables are strings, the figures
+/// are drawn from the staged copies.
+void WriteResult(core::OutputSet& outputs, const Plan& plan, const std::vector<RowResult>& res,
                  const std::vector<std::pair<std::string, std::string>>& tables,
                  const ReproduceOptions& opt) {
   std::vector<core::StreamedFile> files;
@@ -47,25 +69,14 @@ void WriteResult(const Plan& plan, const std::vector<RowResult>& res,
     const std::string& text = table.second;
     files.push_back({table.first, [&text](core::OutputSink& o) { o.Write(text); }});
   }
-  core::WriteStreamsAtomic(files);
-}
-
-/// Figures of an earlier run in this folder would sit beside tables they were not drawn from
-/// (with --no-plots, or when plotting fails half way): ours are removed first, by name; nothing
-/// else in the folder is touched.
-void DrawFigures(const ReproduceOptions& opt) {
-  for (const auto& e : fs::directory_iterator(opt.out)) {
-    const std::string name = e.path().filename().string();
-    const std::string ext = e.path().extension().string();
-    if (name.rfind("fig", 0) == 0 && (ext == ".png" || ext == ".pdf") &&
-        std::isdigit(static_cast<unsigned char>(name.size() > 3 ? name[3] : 'x'))) {
-      RemoveStaleFigure(e.path().string());
-    }
-  }
+  core::OutputSet::Draw draw;
   if (opt.plots) {
-    RunPlotScript("plot_paper.py", opt.out);
-    RunPlotScript("plot_practical.py", opt.out);
+    draw = [&](const auto& staged) {
+      RunPlotScript("plot_paper.py", staged(opt.out), opt.stop);
+      RunPlotScript("plot_practical.py", staged(opt.out), opt.stop);
+    };
   }
+  outputs.Commit(files, draw);
 }
 
 }  // namespace
@@ -78,9 +89,7 @@ std::string Reproduce(const ReproduceOptions& opt) {
   const Plan plan = PlanRows(opt);
   Practical practical = PlanPractical(opt);
   CheckPlan(plan, practical, opt);
-  core::PrepareOutputDir(opt.out);
-  const core::OutputLock lock = core::OutputLock::Folder(opt.out);  // one writer per folder
-  core::PrepareOutputDir(opt.out + "/series");
+  core::OutputSet outputs = DeclareResult(plan, opt);  // created, locked, one writer
   double retune_seconds = 0.0;
   if (opt.retune) {
     core::PrepareOutputDir(opt.out + "/gains");
@@ -101,7 +110,7 @@ std::string Reproduce(const ReproduceOptions& opt) {
   const std::string md = Table3Markdown(plan.rows, res, opt.seeds, opt.first_seed);
   const Results results{plan.rows, res};
   const double T = res[0].has_metrics ? res[0].m.duration : 0.0;
-  WriteResult(plan, res,
+  WriteResult(outputs, plan, res,
               {{opt.out + "/table3.csv", Table3Csv(plan.rows, res, opt.seeds)},
                {opt.out + "/table3.md", md},
                {opt.out + "/report.md", ReportRun(plan, results, opt, retune_seconds, md) +
@@ -112,7 +121,6 @@ std::string Reproduce(const ReproduceOptions& opt) {
                {opt.out + "/practical_fronts.csv", FrontsCsv(front_points)},
                {opt.out + "/practical_comparison.csv", ComparisonCsv(fronts)}},
               opt);
-  DrawFigures(opt);
   return md;
 }
 

@@ -45,32 +45,16 @@ std::string Profiles(const TuneSpec& spec) {
   return out;
 }
 
-/// The output checks of a tuning, before any work: --out given, not a folder, and none of the
-/// files it writes one of its inputs (config and scenario files).
-void CheckOutputs(const TuneRequest& request, const TunePlan& plan, const TunePaths& paths) {
+/// The output checks of a tuning, before any work: --out given and naming a file. That none of
+/// its files is one of its inputs is the output set's check (TuneOutputs), made for every input
+/// this run has read.
+void CheckOutputs(const TuneRequest& request) {
   const std::string& out = request.out;
-  const TuneSpec& spec = plan.spec;
   auto bad = [](const std::string& msg) { throw std::invalid_argument(msg); };
   if (out.empty()) bad("--out is required (the gains INI to write)");
-  if (fs::is_directory(out)) {
-    bad("--out '" + out + "': is a folder; give the gains file to write, e.g. " + out +
-        "/gains.ini");
-  }
-  std::vector<std::string> inputs = spec.config_files;
-  if (!spec.scenarios_file.empty()) inputs.push_back(spec.scenarios_file);
-  for (const auto* set : {&spec.train_scenarios, &spec.holdout_scenarios}) {
-    for (const auto& sc : *set) inputs.insert(inputs.end(), sc.files.begin(), sc.files.end());
-  }
-  std::vector<std::string> outputs = {paths.gains, paths.history, paths.checkpoint};
-  if (request.algorithm == TuneAlgorithm::kNsga2) outputs.push_back(paths.front_csv);
-  std::error_code ec;
-  for (const std::string& o : outputs) {
-    for (const std::string& in : inputs) {
-      if (fs::weakly_canonical(o, ec) == fs::weakly_canonical(in, ec)) {
-        bad("--out '" + out + "': would overwrite '" + in +
-            "', an input of this tuning; write the gains elsewhere");
-      }
-    }
+  if (fs::is_directory(out) || out.back() == '/') {
+    bad("--out '" + out + "': is a folder; give the gains file to write, e.g. " +
+        (out.back() == '/' ? out : out + "/") + "gains.ini");
   }
 }
 
@@ -192,10 +176,12 @@ std::string ScenariosJson(const std::vector<ScenarioSpec>& scenarios) {
   return core::JsonText(out);
 }
 
-Campaign::Campaign(const Tuning& tuning, const TuneHooks& hooks, std::string fingerprint)
+Campaign::Campaign(const Tuning& tuning, const TuneHooks& hooks, std::string fingerprint,
+                   core::OutputSet* outputs)
     : tuning_(tuning),
       hooks_(hooks),
       fingerprint_(std::move(fingerprint)),
+      outputs_(outputs),
       cluster_(tune::Cluster::Get()),
       t0_(std::chrono::steady_clock::now()) {}
 
@@ -215,7 +201,12 @@ void Campaign::Progress(const core::ProgressEvent& event) const {
 }
 
 void Campaign::WriteCheckpoint(const std::string& text) const {
-  if (root()) core::WriteFileAtomic(paths().checkpoint, text);
+  WriteResult({{paths().checkpoint, text}});
+}
+
+void Campaign::WriteResult(const std::vector<std::pair<std::string, std::string>>& files,
+                           const core::OutputSet::Draw& draw) const {
+  if (root() && outputs_ != nullptr) outputs_->Commit(files, draw);
 }
 
 double Campaign::Elapsed() const {
@@ -225,7 +216,7 @@ double Campaign::Elapsed() const {
 Tuning::Tuning(const TuneRequest& request)
     : request_(request), plan_(PlanTune(request)), paths_(request.out) {
   problem_ = std::make_unique<TuningProblem>(plan_.spec);
-  CheckOutputs(request_, plan_, paths_);
+  CheckOutputs(request_);
   warnings_ = control::UnusedControllerKeys(problem_->base(),
                                             control::ControllerSpecFromConfig(problem_->base()));
   // A short run's window matters to a tuning only through what it scores after the transient.
@@ -243,16 +234,34 @@ Tuning::Tuning(const TuneRequest& request)
   strategy_ = request_.algorithm == TuneAlgorithm::kNsga2 ? MakeNsga2Strategy(*this)
                                                           : MakeGaStrategy(*this);
   if (request_.resume) strategy_->LoadCheckpoint(paths_.checkpoint);
-  const std::string dir = fs::path(request_.out).parent_path().string();
-  core::PrepareOutputDir(dir.empty() ? "." : dir);
 }
 
 Tuning::~Tuning() = default;
 
+namespace {
+
+/// The tuning's files, declared before any work (rank 0): the gains, their history and
+/// checkpoint and, for NSGA-II, the front, its members and its figure. One lock for the stem:
+/// `g` and `g.ini` share a history and a checkpoint, so they share `g.lock` too.
+core::OutputSet TuneOutputs(const TuneRequest& request, const TunePaths& paths) {
+  const std::string dir = fs::path(request.out).parent_path().string();
+  core::OutputSet set = core::OutputSet::Beside(dir.empty() ? "." : dir,
+                                                SiblingPath(paths.gains, ".lock"), request.out);
+  for (const std::string* f : {&paths.gains, &paths.history, &paths.checkpoint}) set.Declare(*f);
+  if (request.algorithm == TuneAlgorithm::kNsga2) {
+    set.Declare(paths.front_csv);
+    set.DeclareReplaced(paths.front_png);
+    set.DeclareFamily(paths.members_dir, "member_", ".ini");  // a smaller front leaves none
+  }
+  return set;
+}
+
+}  // namespace
+
 TuneReport Tuning::Run(const TuneHooks& hooks) const {
-  const Campaign campaign(*this, hooks, strategy_->Fingerprint());
-  core::OutputLock lock;  // one writer per gains file (rank 0 writes)
-  if (campaign.root()) lock = core::OutputLock::File(request_.out);
+  core::OutputSet outputs;  // rank 0 writes
+  if (tune::Cluster::Get().root()) outputs = TuneOutputs(request_, paths_);
+  const Campaign campaign(*this, hooks, strategy_->Fingerprint(), &outputs);
   TuneReport report;
   report.algorithm = request_.algorithm;
   report.paths = paths_;

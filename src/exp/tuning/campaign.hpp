@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "smclab/core/output_set.hpp"
 #include "smclab/exp/tune.hpp"
 #include "smclab/tune/cluster.hpp"
 
@@ -18,7 +19,9 @@ namespace smclab::exp {
 /// One run of a Tuning: what a strategy may use while it searches.
 class Campaign {
  public:
-  Campaign(const Tuning& tuning, const TuneHooks& hooks, std::string fingerprint);
+  /// `outputs`: the tuning's declared files (rank 0; null on the other ranks).
+  Campaign(const Tuning& tuning, const TuneHooks& hooks, std::string fingerprint,
+           core::OutputSet* outputs);
 
   const Tuning& tuning() const { return tuning_; }
   const TuningProblem& problem() const { return tuning_.problem(); }
@@ -49,12 +52,16 @@ class Campaign {
   bool has_progress() const { return static_cast<bool>(hooks_.progress) && root(); }
   /// Rank 0 writes the checkpoint, atomically.
   void WriteCheckpoint(const std::string& text) const;
+  /// Rank 0 writes the result: the files together, figures drawn from them (core::OutputSet).
+  void WriteResult(const std::vector<std::pair<std::string, std::string>>& files,
+                   const core::OutputSet::Draw& draw = {}) const;
   double Elapsed() const;
 
  private:
   const Tuning& tuning_;
   const TuneHooks& hooks_;
   std::string fingerprint_;
+  core::OutputSet* outputs_;
   const tune::Cluster& cluster_;
   std::chrono::steady_clock::time_point t0_;
   mutable std::atomic<bool> collective_stop_{false};

@@ -109,8 +109,9 @@ constexpr std::size_t kMaxCheckpointBytes = std::size_t{64} << 20;
 tune::GaState ReadCheckpoint(const std::string& path, const std::string& fingerprint,
                              const CheckpointShape& shape) {
   // A regular text file of at most 64 MiB (a FIFO, a device or a folder is refused at once).
-  return ParseCheckpoint(core::ReadTextFile(path, "checkpoint", kMaxCheckpointBytes), path,
-                         fingerprint, shape);
+  return ParseCheckpoint(
+      core::ReadTextFile(path, "checkpoint", kMaxCheckpointBytes, /*replaced_by_this_run=*/true),
+      path, fingerprint, shape);
 }
 
 tune::GaState ParseCheckpoint(const std::string& text, const std::string& path,
@@ -295,7 +296,8 @@ void CheckNsga2Fields(const Nsga2Checkpoint& c, const Nsga2Shape& shape,
 
 Nsga2Checkpoint ReadNsga2Checkpoint(const std::string& path, const std::string& fingerprint,
                                     const Nsga2Shape& shape) {
-  const std::string in = core::ReadTextFile(path, "checkpoint", kMaxCheckpointBytes);
+  const std::string in =
+      core::ReadTextFile(path, "checkpoint", kMaxCheckpointBytes, /*replaced_by_this_run=*/true);
   Nsga2Checkpoint c;
   tune::Nsga2Result& r = c.result;
   const auto bad = [&](const std::string& why) {

@@ -69,8 +69,8 @@ void WriteGaFiles(const Campaign& c, const TuneReport& o) {
   history["genes"] = nlohmann::ordered_json::parse(GenesJson(c.problem().genes()));
   history["generations"] = GenerationsJson(o.state);
   history["result"] = res;
-  core::WriteFilesAtomic({{c.paths().gains, GainsIni(c.problem(), o.refine.x, comments)},
-                          {c.paths().history, core::JsonText(history, 2) + "\n"}});
+  c.WriteResult({{c.paths().gains, GainsIni(c.problem(), o.refine.x, comments)},
+                 {c.paths().history, core::JsonText(history, 2) + "\n"}});
 }
 
 class GaStrategy final : public Tuning::Strategy {

@@ -139,7 +139,6 @@ std::string MemberIni(const Campaign& c, const TuneReport& o, std::size_t p) {
 void WriteFrontFiles(const Campaign& c, const TuneReport& o) {
   const TunePaths& paths = c.paths();
   std::vector<std::pair<std::string, std::string>> files;
-  core::PrepareOutputDir(paths.members_dir);
   for (std::size_t p = 0; p < o.front.front.size(); ++p) {
     const std::string ini = MemberIni(c, o, p);
     files.emplace_back(paths.members_dir + "/member_" + std::to_string(p) + ".ini", ini);
@@ -164,9 +163,13 @@ void WriteFrontFiles(const Campaign& c, const TuneReport& o) {
   h["complete"] = !o.interrupted;
   h["verdict"] = nlohmann::ordered_json::parse(VerdictJson(o.verdict));
   files.emplace_back(paths.history, core::JsonText(h, 2) + "\n");
-  core::WriteFilesAtomic(files);
-  RemoveStaleFigure(paths.front_png);  // not drawn from the front just written
-  if (c.tuning().request().plots) RunPlotScript("plot_pareto.py", paths.front_csv);
+  core::OutputSet::Draw draw;  // the figure from the staged front, or an earlier one removed
+  if (c.tuning().request().plots) {
+    draw = [&](const auto& staged) {
+      RunPlotScript("plot_pareto.py", staged(paths.front_csv), c.UserStop());
+    };
+  }
+  c.WriteResult(files, draw);
 }
 
 class Nsga2Strategy final : public Tuning::Strategy {
