@@ -13,6 +13,7 @@
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
 #include "smclab/core/json_text.hpp"
+#include "smclab/core/limits.hpp"
 #include "smclab/core/switching.hpp"
 #include "smclab/core/version.hpp"
 
@@ -89,6 +90,12 @@ RunSetup BuildRun(const core::Config& config) {
                             "must be shorter than the run, sim.T = " + config.GetString("sim.T") +
                                 " s (a dwell that long would freeze the sign for the whole run)");
   }
+  // The trajectory is held whole: sim.max_rows caps what is planned, this what the machine has.
+  core::CheckFitsInMemory((std::floor(setup.sim.t_final / setup.sim.dt_out) + 1.0) *
+                              sim::Trajectory::RowBytes(setup.scenario.num_joints()),
+                          "sim.dt_out", config.GetString("sim.dt_out"),
+                          "the trajectory of sim.T / sim.dt_out output rows",
+                          "use a coarser sim.dt_out or a shorter sim.T");
   const control::ControllerSpec spec =
       control::ControllerSpecFromConfig(config, setup.scenario.num_joints());
   setup.controller = control::MakeController(spec, setup.scenario);

@@ -52,9 +52,11 @@ StepMassProfile::StepMassProfile(const Masses& base, std::vector<double> times,
                            " step times but " + std::to_string(values_.size()) + " mass values");
   }
   for (std::size_t k = 0; k < breakpoints_.size(); ++k) {
-    if (!(breakpoints_[k] > (k ? breakpoints_[k - 1] : 0.0))) {
+    if (!(breakpoints_[k] >= (k ? breakpoints_[k - 1] : kMinBreakTime)) ||
+        (k > 0 && breakpoints_[k] == breakpoints_[k - 1])) {
       throw core::ConfigError("mass.step_times", core::ShortestNumber(breakpoints_[k]),
-                              "step times must be > 0 and strictly increasing");
+                              "step times must be >= 1e-9 s (closer to the start no solver can "
+                              "step to them) and strictly increasing");
     }
   }
 }
@@ -82,19 +84,24 @@ TableMassProfile::TableMassProfile(std::vector<double> t, std::vector<Masses> m,
                            std::to_string(t_.size()));
   }
   for (std::size_t k = 0; k < t_.size(); ++k) {
-    if (!(t_[k] >= 0.0)) {
+    if (!(t_[k] == 0.0 || t_[k] >= kMinBreakTime)) {
       throw core::InputError("mass table '" + source_ + "' row " + std::to_string(k + 1) +
-                             ": t = " + std::to_string(t_[k]) + " must be >= 0");
+                             ": t = " + core::ShortestNumber(t_[k]) +
+                             " must be 0 or >= 1e-9 s (closer to the start no solver can step "
+                             "to it)");
     }
     if (k > 0 && !(t_[k] > t_[k - 1])) {
       throw core::InputError("mass table '" + source_ + "' row " + std::to_string(k + 1) +
-                             ": t = " + std::to_string(t_[k]) +
+                             ": t = " + core::ShortestNumber(t_[k]) +
                              " must be greater than the row before (times strictly increasing)");
     }
-    if (!(m_[k].m1 > 0.0) || !(m_[k].m2 > 0.0)) {
+    if (!(m_[k].m1 > 0.0 && m_[k].m1 <= kMaxMass) || !(m_[k].m2 > 0.0 && m_[k].m2 <= kMaxMass)) {
       throw core::InputError("mass table '" + source_ + "' row " + std::to_string(k + 1) +
-                             ": masses must be > 0 kg, got m1 = " + std::to_string(m_[k].m1) +
-                             ", m2 = " + std::to_string(m_[k].m2));
+                             ": masses must be in (0, 1e4] kg, got " +
+                             (m_[k].m1 == m_[k].m2
+                                  ? core::ShortestNumber(m_[k].m1)
+                                  : "m1 = " + core::ShortestNumber(m_[k].m1) +
+                                        ", m2 = " + core::ShortestNumber(m_[k].m2)));
     }
   }
   // Pieces: 0 before t_[0], k between rows k-1 and k, n after the last row. Rows at t = 0 are

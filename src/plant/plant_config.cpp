@@ -16,6 +16,10 @@ namespace smclab::plant {
 using core::ConfigError;
 using core::Range;
 
+/// Masses (links, payload) in (0, 1e4] kg and breakpoints from 1e-9 s: MassProfile's limits.
+const Range kMassRange{0.0, MassProfile::kMaxMass, true, false};
+const Range kBreakRange{MassProfile::kMinBreakTime, 1e6, false, false};
+
 void RegisterPlantParams(core::ParamRegistry* r) {
   r->Add({"plant.model", "paper", "-",
           "the arm: paper (the paper's two-link arm, plant.a1 ... plant.Fc) or a model file, "
@@ -122,8 +126,7 @@ constexpr core::NameTable<ReferenceKind, 5> kReferenceNames{{{ReferenceKind::kPa
 std::shared_ptr<const MassProfile> MassesFromConfig(const core::Config& c) {
   const MassProfileKind kind =
       core::ParseName(kMassProfileNames, "mass.profile", c.GetString("mass.profile"));
-  const Masses base{c.GetDouble("mass.m1", Range::Positive()),
-                    c.GetDouble("mass.m2", Range::Positive())};
+  const Masses base{c.GetDouble("mass.m1", kMassRange), c.GetDouble("mass.m2", kMassRange)};
   if (kind == MassProfileKind::kTable) {
     const std::string& path = c.GetString("mass.table");
     if (path.empty()) throw ConfigError("mass.table", path, "must name a CSV file 't,m1,m2'");
@@ -131,7 +134,7 @@ std::shared_ptr<const MassProfile> MassesFromConfig(const core::Config& c) {
   }
   if (kind == MassProfileKind::kConstant) return std::make_shared<ConstantMassProfile>(base);
   if (kind == MassProfileKind::kSinusoid) {
-    const Vec2 amp = c.GetVec2("mass.sin_amp", Range::NonNegative());
+    const Vec2 amp = c.GetVec2("mass.sin_amp", Range::Closed(0.0, MassProfile::kMaxMass));
     const double f = c.GetDouble("mass.sin_freq", Range::Positive());
     auto p = std::make_shared<SinusoidalMassProfile>(base, amp[0], amp[1], f);
     if (!(p->MinMass() > 0.0)) {
@@ -141,9 +144,9 @@ std::shared_ptr<const MassProfile> MassesFromConfig(const core::Config& c) {
     return p;
   }
   // MassProfileKind::kSteps
-  const auto times = c.GetList("mass.step_times", Range::Positive());
-  const auto m1 = c.GetList("mass.step_m1", Range::Positive());
-  const auto m2 = c.GetList("mass.step_m2", Range::Positive());
+  const auto times = c.GetList("mass.step_times", kBreakRange);
+  const auto m1 = c.GetList("mass.step_m1", kMassRange);
+  const auto m2 = c.GetList("mass.step_m2", kMassRange);
   if (m1.size() != times.size() || m2.size() != times.size()) {
     throw ConfigError("mass.step_m1", c.GetString("mass.step_m1"),
                       "mass.step_m1 and mass.step_m2 must have one value per step time (" +
@@ -233,7 +236,7 @@ std::shared_ptr<const Reference> ReferenceFromConfig(const core::Config& c, int 
 std::shared_ptr<const MassProfile> PayloadFromConfig(const core::Config& c) {
   const std::string& kind = c.GetString("payload.profile");
   if (kind == "none") return std::make_shared<ConstantMassProfile>(Masses{});
-  const double mp = c.GetDouble("payload.mass", Range::Positive());
+  const double mp = c.GetDouble("payload.mass", kMassRange);
   std::shared_ptr<const MassProfile> p;
   if (kind == "constant") {
     p = std::make_shared<ConstantMassProfile>(Masses{mp, mp});
@@ -246,8 +249,8 @@ std::shared_ptr<const MassProfile> PayloadFromConfig(const core::Config& c) {
     p = std::make_shared<SinusoidalMassProfile>(Masses{mp, mp}, a, a,
                                                 c.GetDouble("payload.sin_freq", Range::Positive()));
   } else if (kind == "steps") {
-    const auto times = c.GetList("payload.step_times", Range::Positive());
-    const auto masses = c.GetList("payload.step_masses", Range::Positive());
+    const auto times = c.GetList("payload.step_times", kBreakRange);
+    const auto masses = c.GetList("payload.step_masses", kMassRange);
     if (masses.size() != times.size()) {
       throw ConfigError("payload.step_masses", c.GetString("payload.step_masses"),
                         "must have one value per step time (" + std::to_string(times.size()) + ")");

@@ -122,12 +122,25 @@ INSTANTIATE_TEST_SUITE_P(
                 "'mass.sin_amp' = '5e-1,0.1': must be smaller than mass.m1"},
         BadCase{std::string(kSim) + "--set mass.profile=steps --set mass.step_times=1,2 "
                                     "--set mass.step_m1=1,0 --set mass.step_m2=1,1",
-                "'mass.step_m1' = '1,0': must be a comma-separated list, each a number > 0 "
-                "('0' is not)"},
+                "'mass.step_m1' = '1,0': must be a comma-separated list, each a number in (0, "
+                "10000] ('0' is not)"},
+        BadCase{std::string(kSim) + "--set mass.profile=steps --set mass.step_times=1e-300 "
+                                    "--set mass.step_m1=1 --set mass.step_m2=1",
+                "'mass.step_times' = '1e-300': must be a comma-separated list, each a number in "
+                "[1e-09, 1e+06]"},
+        BadCase{std::string(kSim) + "--set solver.rtol=1e-16",
+                "'solver.rtol' = '1e-16': must be a number in [1e-14, 1)"},
+        BadCase{"workprec --ref-rtol 1e-30", "'--ref-rtol' = '1e-30': must be in [1e-14, 1e-6)"},
+        BadCase{"workprec --repeats 1000000000",
+                "'--repeats' = '1000000000': must be in [1, 1000]"},
+        BadCase{std::string(kSim) + "--set mass.m1=1e300",
+                "'mass.m1' = '1e300': must be a "
+                "number in (0, 10000]"},
         // mass tables
         BadCase{std::string(kSim) + "--set mass.table=@one_row.csv", "needs at least 2 rows"},
         BadCase{std::string(kSim) + "--set mass.table=@unsorted.csv", "strictly increasing"},
-        BadCase{std::string(kSim) + "--set mass.table=@negative.csv", "masses must be > 0"},
+        BadCase{std::string(kSim) + "--set mass.table=@negative.csv",
+                "masses must be in (0, 1e4] kg"},
         BadCase{std::string(kSim) + "--set mass.table=@nan.csv", "'nan' is not a finite"},
         BadCase{std::string(kSim) + "--set mass.table=@header.csv", "header must be 't,m1,m2'"},
         BadCase{std::string(kSim) + "--set mass.table=@empty.csv", "empty"},
@@ -140,7 +153,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"tune --controller nnbsmc --population -4 --generations 1", "--population -4"},
         BadCase{std::string(kTune) + "--seed -1", "--seed"},
         BadCase{std::string(kTune) + "--verdict-factor 0.5", "--verdict-factor 0.5: must be"},
-        BadCase{"bench --set mass.table=@negative.csv --configs pd-gravity", "masses must be > 0"},
+        BadCase{"bench --set mass.table=@negative.csv --configs pd-gravity",
+                "masses must be in (0, 1e4] kg"},
         BadCase{"bench --set solver.rtol=nan", "'solver.rtol' = 'nan'"},
         BadCase{"bench --seeds 99999999999999999999", "--seeds"},
         BadCase{"reproduce --set mass.table=@one_row.csv", "needs at least 2 rows"},
@@ -400,14 +414,16 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         // a relay without hysteresis or dwell: ideal sliding, Zeno
         FaultCase{"--set switch.mode=hysteresis --set switch.hysteresis=0", "zeno"},
-        // tolerances the solver cannot meet
-        FaultCase{"--set solver.rtol=1e-16 --set solver.atol=1e-300", "solver-failure"},
-        FaultCase{"--set solver.method=erk --set solver.rtol=1e-300 --set solver.atol=1e-300",
+        // tolerances the solver cannot meet (rtol at its floor, 1e-14, and no absolute floor;
+        // below 1e-14 the tolerance is refused before the run, a BadInput case)
+        FaultCase{"--set solver.rtol=1e-14 --set solver.atol=1e-300", "solver-failure"},
+        FaultCase{"--set solver.method=erk --set solver.rtol=1e-14 --set solver.atol=1e-300",
                   "solver-failure"},
-        FaultCase{"--set solver.method=dopri5 --set solver.rtol=1e-300 --set solver.atol=1e-300",
+        FaultCase{"--set solver.method=dopri5 --set solver.rtol=1e-14 --set solver.atol=1e-300 "
+                  "--set solver.max_steps=20000",
                   "solver-failure"},
-        FaultCase{"--set solver.method=rosenbrock4 --set solver.rtol=1e-300 "
-                  "--set solver.atol=1e-300",
+        FaultCase{"--set solver.method=rosenbrock4 --set solver.rtol=1e-14 "
+                  "--set solver.atol=1e-300 --set solver.max_steps=20000",
                   "solver-failure"},
         // a step limit no solver can take a step within
         FaultCase{"--set solver.method=dopri5 --set solver.max_step=1e-300", "solver-failure"},

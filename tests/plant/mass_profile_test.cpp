@@ -50,8 +50,11 @@ TEST(TableMassProfile, RejectsBadTables) {
   expect("t,m1,m2\n0,1,1\n", "at least 2 rows");
   expect("t,m1,m2\n0,1,1\n2,1,1\n1,1,1\n", "strictly increasing");
   expect("t,m1,m2\n0,1,1\n0,1,1\n", "strictly increasing");
-  expect("t,m1,m2\n0,1,1\n1,-1,1\n", "masses must be > 0");
-  expect("t,m1,m2\n-1,1,1\n1,1,1\n", "must be >= 0");
+  expect("t,m1,m2\n0,1,1\n1,-1,1\n", "masses must be in (0, 1e4] kg, got m1 = -1, m2 = 1");
+  expect("t,m1,m2\n0,1,1\n1,1e300,1e300\n", "masses must be in (0, 1e4] kg, got 1e+300");
+  expect("t,m1,m2\n-1,1,1\n1,1,1\n", "t = -1 must be 0 or >= 1e-9 s");
+  // A breakpoint closer to the start than any solver can step to (ARKODE: "tstop behind t").
+  expect("t,m1,m2\n0,1,1\n1e-300,1,1\n1,1,1\n", "t = 1e-300 must be 0 or >= 1e-9 s");
   expect("t,m1,m2\n0,1,nan\n1,1,1\n", "not a finite number");
   expect("t,m1\n0,1\n1,1\n", "header");
 }

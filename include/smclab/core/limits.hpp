@@ -12,9 +12,24 @@ namespace smclab::core {
 /// minutes; --max-runs raises it for a user who means it.
 inline constexpr long kDefaultMaxRuns = 1'000'000;
 
+/// What one planned run holds while its plan is in memory (its task and its result, no
+/// trajectory): measured at about 1 KB; 4 KB keeps the estimate on the safe side.
+inline constexpr double kBytesPerPlannedRun = 4096.0;
+
+/// MemAvailable of /proc/meminfo in bytes (what can be allocated without swapping), or a
+/// negative number where it cannot be read.
+double AvailableMemoryBytes();
+
 /// Throws ConfigError(option, typed, ...) when `planned` (what `typed` makes the command plan,
-/// described by `what`, e.g. "rows × seeds") exceeds `cap`.
+/// described by `what`, e.g. "rows × seeds") exceeds `cap`, or when the plan would not fit in
+/// the memory this machine has available (a raised --max-runs is then still refused, exit 2,
+/// instead of ending in bad_alloc).
 void CheckPlannedRuns(double planned, long cap, const std::string& option, const std::string& typed,
                       const std::string& what);
+
+/// Throws ConfigError(key, typed, ...) when `bytes` of `what` would not fit in the memory this
+/// machine has available.
+void CheckFitsInMemory(double bytes, const std::string& key, const std::string& typed,
+                       const std::string& what, const std::string& remedy);
 
 }  // namespace smclab::core

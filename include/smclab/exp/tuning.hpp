@@ -7,6 +7,7 @@
 
 #include "smclab/control/controller_spec.hpp"
 #include "smclab/core/config.hpp"
+#include "smclab/core/limits.hpp"
 #include "smclab/metrics/metrics.hpp"
 #include "smclab/sim/options.hpp"
 #include "smclab/tune/ga.hpp"
@@ -31,7 +32,7 @@ struct ScenarioSpec {
 struct ScenarioSets {
   std::vector<ScenarioSpec> train, holdout;
 };
-ScenarioSets LoadScenarioSets(const std::string& path);
+ScenarioSets LoadScenarioSets(const std::string& path, long max_runs = core::kDefaultMaxRuns);
 
 /// How a candidate's costs over its training scenarios become one (--aggregate).
 enum class Aggregate { kMean, kWorst };

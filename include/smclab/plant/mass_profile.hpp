@@ -16,6 +16,12 @@ namespace smclab::plant {
 /// started on, so a jump is never smeared into a step of the integrator.
 class MassProfile {
  public:
+  /// The earliest breakpoint a profile may have: closer to t = 0 no solver can step to it (its
+  /// time resolution is 1e-10 s there; ARKODE refused 1e-300 as "behind" t = 0).
+  static constexpr double kMinBreakTime = 1e-9;
+  /// The heaviest mass a profile may hold, link or payload: heavier is a typo, not an arm (a
+  /// mass of 1e300 kg ran "ok").
+  static constexpr double kMaxMass = 1e4;
   virtual ~MassProfile() = default;
   /// Masses on piece `piece` at time t (t may lie slightly outside the piece: extrapolated).
   virtual Masses At(double t, int piece) const = 0;

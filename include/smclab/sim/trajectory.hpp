@@ -76,6 +76,12 @@ struct Trajectory {
   /// payload, or neither.
   void Reset(int joints, bool link_masses, bool payload);
   void Reserve(std::size_t n);
+  /// The bytes one output row takes in memory for `joints` joints (time, eight per-joint
+  /// series, the masses).
+  static double RowBytes(int joints) {
+    return static_cast<double>(sizeof(double) * (1 + 8 * static_cast<std::size_t>(joints)) +
+                               sizeof(plant::Masses));
+  }
   bool has_masses() const { return masses_ == MassColumns::kLinks; }
   bool has_payload() const { return masses_ == MassColumns::kPayload; }
   VecN e(std::size_t k) const { return q_ref[k] - q[k]; }

@@ -536,7 +536,7 @@ TunePlan PlanTune(const TuneRequest& r) {
                                 : seeds_given        ? std::string()
                                                      : std::string(kDefaultScenarios);
   if (!scenarios.empty()) {
-    const ScenarioSets sets = LoadScenarioSets(plant::ResolveDataPath(scenarios));
+    const ScenarioSets sets = LoadScenarioSets(plant::ResolveDataPath(scenarios), r.max_runs);
     spec.scenarios_file = scenarios;
     spec.train_scenarios = sets.train;
     spec.holdout_scenarios = sets.holdout;

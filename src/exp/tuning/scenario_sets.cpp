@@ -6,11 +6,12 @@
 
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/core/limits.hpp"
 #include "smclab/exp/tuning.hpp"
 
 namespace smclab::exp {
 
-ScenarioSets LoadScenarioSets(const std::string& path) {
+ScenarioSets LoadScenarioSets(const std::string& path, long max_runs) {
   // One way in (core::ReadTextFile): a regular text file up to 16 MiB without NUL bytes; CRLF
   // line ends read as LF, as the suite reader does.
   std::istringstream in(core::ReadTextFile(path, "scenarios"));
@@ -66,6 +67,11 @@ ScenarioSets LoadScenarioSets(const std::string& path) {
     if (profiles.empty()) profiles.push_back("");
     std::vector<std::string> files;
     for (const std::string& f : words(cells[4])) files.push_back(plant::ResolveDataPath(f));
+    // Limits before work: each set's scenarios against --max-runs, before they are made.
+    core::CheckPlannedRuns(static_cast<double>(target->size()) +
+                               static_cast<double>(count) * static_cast<double>(profiles.size()),
+                           max_runs, "--scenarios", path + " line " + std::to_string(n),
+                           cells[0] + " scenarios: seeds × profiles summed over the lines");
     for (const std::string& p : profiles) {
       for (int k = 0; k < count; ++k) {
         target->push_back({first + static_cast<std::uint64_t>(k), p, files});
