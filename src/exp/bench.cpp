@@ -146,6 +146,14 @@ std::vector<BenchTask> PlanBench(const BenchSpec& spec, const std::vector<RowSpe
                               "must be one of " + names + core::DidYouMean(n, row_names));
     }
   }
+  if (std::find(spec.switching.begin(), spec.switching.end(), "sampled") == spec.switching.end() &&
+      spec.ts != std::vector<double>{1e-3}) {
+    std::string typed;
+    for (double t : spec.ts) typed += (typed.empty() ? "" : ",") + core::ShortestNumber(t);
+    throw core::ConfigError("--ts", typed,
+                            "has no effect without 'sampled' in --switching (the sample-time "
+                            "axis of the sampled option)");
+  }
   {  // Limits before work: the matrix is planned whole (an upper bound: options collapse).
     const double kept = spec.only.empty() ? static_cast<double>(rows.size())
                                           : static_cast<double>(spec.only.size());

@@ -49,6 +49,11 @@ const fs::path& Fixtures() {
     put("header.csv", "time,m1,m2\n0,0.8,2.3\n10,1,3\n");
     put("empty.csv", "");
     put("short_row.csv", "t,m1,m2\n0,0.8,2.3\n10,1\n");
+    // 100 lines of 100000 seeds: 10^7 training scenarios, past the default --max-runs (10^6)
+    std::string huge = "set,first_seed,seeds,profiles,configs\n";
+    for (int k = 0; k < 100; ++k)
+      huge += "train," + std::to_string(k * 100000 + 1) + ",100000,-,-\n";
+    put("scen_huge.csv", huge);
     put("binary.csv", std::string("t,m1,m2\n0,0.8\0\x7f", 15));
     std::mt19937 rng(7);  // seeded: the same "random" file every run
     std::string noise(4096, '\0');
@@ -152,6 +157,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{std::string(kTune) + "--set mass.table=@unsorted.csv", "strictly increasing"},
         BadCase{"tune --controller nnbsmc --population -4 --generations 1", "--population -4"},
         BadCase{std::string(kTune) + "--seed -1", "--seed"},
+        // options with no effect: refused, not ignored
+        BadCase{std::string(kTune) + "--algorithm nsga2 --objectives rms,chatter --refine sbplx",
+                "--refine sbplx: has no effect with --algorithm nsga2"},
+        BadCase{std::string(kTune) + "--algorithm nsga2 --objectives rms,chatter --w-chatter 1",
+                "--w-chatter 1: has no effect with --algorithm nsga2"},
+        BadCase{std::string(kTune) + "--bound Kv=1:10 --bound Kv1=2:3",
+                "--bound 'Kv1=2:3': Kv1 is bounded already by --bound 'Kv=1:10'"},
+        BadCase{"bench --switching exact --ts 0.002",
+                "'--ts' = '0.002': has no effect without 'sampled'"},
+        BadCase{std::string(kTune) + "--scenarios @scen_huge.csv",
+                "train scenarios: seeds × profiles summed over the lines), past --max-runs"},
         BadCase{std::string(kTune) + "--verdict-factor 0.5", "--verdict-factor 0.5: must be"},
         BadCase{"bench --set mass.table=@negative.csv --configs pd-gravity",
                 "masses must be in (0, 1e4] kg"},

@@ -5,11 +5,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "small_tune.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/exp/checkpoint.hpp"
 #include "smclab/exp/tune.hpp"
 
 namespace smclab::exp {
@@ -102,6 +104,8 @@ TEST(TuneRequest, RetuningAGainsFileGivesItsBytes) {
   TuneRequest n = Small(dir / "n.ini");
   n.algorithm = TuneAlgorithm::kNsga2;
   n.objectives = {Objective::kRms, Objective::kChatter};
+  n.refine = TuneRequest{}.refine;  // the GA's refinement is refused with NSGA-II
+  n.refine_evals = TuneRequest{}.refine_evals;
   n.plots = false;
   ASSERT_TRUE(Tune(n).written);
   Retune((dir / "n.ini").string(), (dir / "m.ini").string(), 1, false);
@@ -225,6 +229,61 @@ TEST(TuneRequest, AGainsFileThatRecordsNothingIsRefused) {
   EXPECT_THROW(RecordedRequest((dir / "g.ini").string()), core::InputError);
   std::ofstream(dir / "h.ini") << "# command: smclab tune --controller nnbsmc --bogus 3\n";
   EXPECT_THROW(RecordedRequest((dir / "h.ini").string()), core::InputError);
+  fs::remove_all(dir);
+}
+
+// A checkpoint cannot lie: one whose stored scores were edited and re-sealed (the seal is a
+// checksum anyone can recompute) is refused on --resume, because its best (the GA) or its front
+// (NSGA-II) is scored again and does not match. The untouched one resumes.
+TEST(TuneRequest, AResealedCheckpointIsScoredAgainAndRefused) {
+  const fs::path dir = fs::temp_directory_path() / "smclab_resealed";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto reseal = [](const fs::path& path,
+                         const std::function<void(nlohmann::ordered_json&)>& edit) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(Slurp(path));
+    j.erase("checksum");
+    edit(j);
+    const std::string fingerprint = j["fingerprint"].get<std::string>();
+    std::ofstream(path) << SealedJson(j, fingerprint);
+  };
+  TuneRequest ga = Small(dir / "g.ini");
+  ga.refine = tune::RefineMethod::kNone;
+  ga.holdout_seeds = 0;
+  ASSERT_TRUE(Tune(ga).written);
+  ga.resume = true;
+  EXPECT_NO_THROW(Tuning{ga});  // as written: its best scores what it says
+  reseal(dir / "g.checkpoint.json", [](nlohmann::ordered_json& j) { j["best_cost"] = 1e-4; });
+  try {
+    Tuning{ga};
+    ADD_FAILURE() << "a re-sealed best cost was trusted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("stored best cost (1e-04) is not what its genes score"),
+              std::string::npos)
+        << e.what();
+  }
+
+  TuneRequest ns = Small(dir / "n.ini");
+  ns.algorithm = TuneAlgorithm::kNsga2;
+  ns.objectives = {Objective::kRms, Objective::kChatter};
+  ns.refine = TuneRequest{}.refine;  // the GA's refinement is refused with NSGA-II
+  ns.refine_evals = TuneRequest{}.refine_evals;
+  ns.holdout_seeds = 0;
+  ns.plots = false;
+  ASSERT_TRUE(Tune(ns).written);
+  ns.resume = true;
+  EXPECT_NO_THROW(Tuning{ns});
+  reseal(dir / "n.checkpoint.json", [](nlohmann::ordered_json& j) {
+    for (auto& e : j["evaluated"]) e["objectives"][0] = 1e-9;  // "rms 1e-9" for every member
+  });
+  try {
+    Tuning{ns};
+    ADD_FAILURE() << "a re-sealed front was trusted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("objective 1 (1e-09) is not what its genes score"),
+              std::string::npos)
+        << e.what();
+  }
   fs::remove_all(dir);
 }
 

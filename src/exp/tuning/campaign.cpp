@@ -3,6 +3,7 @@
 #include "campaign.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -59,6 +60,18 @@ void CheckOutputs(const TuneRequest& request) {
 }
 
 }  // namespace
+
+void CheckStoredScore(const std::string& path, const std::string& what, double stored, double now) {
+  const bool same = std::isfinite(stored) && std::isfinite(now)
+                        ? std::abs(stored - now) <= 1e-9 * std::max(1.0, std::abs(now))
+                        : (std::isfinite(stored) == std::isfinite(now));
+  if (same) return;
+  throw core::InputError("checkpoint '" + path + "': its stored " + what + " (" +
+                         core::ShortestNumber(stored) + ") is not what its genes score now (" +
+                         core::ShortestNumber(now) +
+                         "): the file was edited or written for other inputs; refused (remove "
+                         "it to start afresh)");
+}
 
 std::string TrainingWhat(const TuneSpec& spec) {
   if (!spec.scenarios_file.empty()) {

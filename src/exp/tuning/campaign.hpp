@@ -67,6 +67,11 @@ class Campaign {
   mutable std::atomic<bool> collective_stop_{false};
 };
 
+/// A checkpoint cannot lie (docs/formats.md): its stored `what` (the GA's best cost, a front
+/// member's objective), re-evaluated on resume, must be what the genes score now — to 1e-9
+/// relative, both non-finite alike. Throws core::InputError naming the checkpoint otherwise.
+void CheckStoredScore(const std::string& path, const std::string& what, double stored, double now);
+
 /// A search a campaign runs: the GA (with its refinement) or NSGA-II.
 class Tuning::Strategy {
  public:

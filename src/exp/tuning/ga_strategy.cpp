@@ -85,6 +85,9 @@ class GaStrategy final : public Tuning::Strategy {
     const tune::GaOptions& ga = tuning_.plan().ga;
     resume_ = ReadCheckpoint(path, Fingerprint(),
                              {tuning_.problem().genes().size(), ga.population, ga.generations});
+    // The seal shows the file is whole, not that it is true: its best is scored again.
+    CheckStoredScore(path, "best cost", resume_->best_cost,
+                     tuning_.problem().EvaluateParallel(resume_->best_x, ga.threads).cost);
   }
 
   void Run(const Campaign& c, TuneReport* o) const override {

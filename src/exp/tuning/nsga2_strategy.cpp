@@ -198,6 +198,23 @@ class Nsga2Strategy final : public Tuning::Strategy {
         path, Fingerprint(),
         {tuning_.problem().genes().size(), tuning_.problem().spec().objectives.size(), n.population,
          n.generations});
+    // The seal shows the file is whole, not that it is true: the front is scored again.
+    const tune::Nsga2Result& r = resume_->result;
+    const std::vector<std::vector<int>> ranks = tune::NonDominatedSort(r.evaluations);
+    const std::vector<int> front = ranks.empty() ? std::vector<int>{} : ranks.front();
+    std::vector<tune::MultiEvaluation> now(front.size());
+    core::ParallelFor(static_cast<int>(front.size()), n.threads, [&](int i) {
+      now[i] = tuning_.problem().EvaluateObjectives(r.population[front[i]]);
+    });
+    for (std::size_t i = 0; i < front.size(); ++i) {
+      const tune::MultiEvaluation& stored = r.evaluations[front[i]];
+      const std::string member = "front member " + std::to_string(i) + "'s ";
+      for (std::size_t k = 0; k < stored.objectives.size(); ++k) {
+        CheckStoredScore(path, member + "objective " + std::to_string(k + 1), stored.objectives[k],
+                         now[i].objectives[k]);
+      }
+      CheckStoredScore(path, member + "violation", stored.violation, now[i].violation);
+    }
   }
 
   void Run(const Campaign& c, TuneReport* o) const override {

@@ -20,7 +20,8 @@ namespace smclab::exp {
 
 namespace {
 
-void ApplyBound(const std::string& text, std::vector<control::Gene>* genes) {
+/// Applies one --bound; returns the indices of the genes it bounds.
+std::vector<std::size_t> ApplyBound(const std::string& text, std::vector<control::Gene>* genes) {
   const auto eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
   if (eq == std::string::npos || colon == std::string::npos) {
     throw std::invalid_argument("--bound '" + text + "': must be name=lo:hi, e.g. Kv=1:400");
@@ -34,9 +35,10 @@ void ApplyBound(const std::string& text, std::vector<control::Gene>* genes) {
   if (!(*lo < *hi)) {
     throw std::invalid_argument("--bound '" + text + "': lo must be below hi");
   }
-  bool matched = false;
+  std::vector<std::size_t> matched;
   std::string names;
-  for (control::Gene& g : *genes) {
+  for (std::size_t i = 0; i < genes->size(); ++i) {
+    control::Gene& g = (*genes)[i];
     names += (names.empty() ? "" : ", ") + g.name;
     // A per-joint gene's name is its base and the joint's number (Kv1, Kv12; a registered
     // law's k1_1): the base alone bounds every joint.
@@ -45,7 +47,7 @@ void ApplyBound(const std::string& text, std::vector<control::Gene>* genes) {
     if (!base.empty() && base.back() == '_') base.pop_back();
     const bool base_match = g.component >= 0 && base == name;
     if (g.name != name && !base_match) continue;
-    matched = true;
+    matched.push_back(i);
     if (!g.domain.Contains(*lo) || !g.domain.Contains(*hi)) {
       throw std::invalid_argument("--bound '" + text + "': " + g.name + " (" + g.key +
                                   ") must be " + g.domain.Describe());
@@ -57,10 +59,11 @@ void ApplyBound(const std::string& text, std::vector<control::Gene>* genes) {
     g.lo = *lo;
     g.hi = *hi;
   }
-  if (!matched) {
+  if (matched.empty()) {
     throw std::invalid_argument("--bound '" + text + "': unknown gene '" + name +
                                 "' for this controller (genes: " + names + ")");
   }
+  return matched;
 }
 
 /// A per-joint metric summed (the objectives of RMS and chattering: RMS1 + RMS2 + ... in joint
@@ -82,7 +85,17 @@ TuningProblem::TuningProblem(TuneSpec spec)
     : spec_(std::move(spec)), base_(ResolveConfig(spec_.preset, spec_.config_files, spec_.sets)) {
   base_spec_ = control::ControllerSpecFromConfig(base_);
   genes_ = control::DeclareGenes(base_spec_);
-  for (const auto& b : spec_.bounds) ApplyBound(b, &genes_);
+  std::vector<std::string> bounded_by(genes_.size());  // a gene bounded twice: refused
+  for (const auto& b : spec_.bounds) {
+    for (std::size_t i : ApplyBound(b, &genes_)) {
+      if (!bounded_by[i].empty()) {
+        throw std::invalid_argument("--bound '" + b + "': " + genes_[i].name +
+                                    " is bounded already by --bound '" + bounded_by[i] +
+                                    "'; give each gene one bound");
+      }
+      bounded_by[i] = b;
+    }
+  }
   if (spec_.train_seeds.empty()) throw std::invalid_argument("tuning needs a training seed");
   // Bounded, so that a weighted score stays finite (a checkpoint holds it as a number) and a
   // failed run's penalty keeps its meaning: worse than any run that finishes.

@@ -348,6 +348,18 @@ void PlanNsga2(const TuneRequest& r, TunePlan* p) {
   auto bad = [](const std::string& msg) { throw std::invalid_argument(msg); };
   if (r.objectives.empty()) bad("--algorithm nsga2 needs --objectives, e.g. rms,chatter");
   if (r.objectives.size() > 3) bad("--objectives: at most 3 (the hypervolume is exact up to 3)");
+  // The GA's own options change nothing NSGA-II does: refused, not ignored.
+  for (const char* name :
+       {"stall", "selection", "crossover", "mutation", "mutation_prob", "mutation_scale", "elitism",
+        "refine", "refine_evals", "w_chatter", "w_effort"}) {
+    const TuneField* f = FindTuneField(name);
+    if (f != nullptr && !f->IsDefault(r)) {
+      const std::vector<std::string> v = f->text(r);
+      bad("--" + f->cli + " " + (v.empty() ? "" : v.front()) +
+          ": has no effect with --algorithm nsga2 (a GA option; NSGA-II minimises the "
+          "--objectives as they are, without refinement)");
+    }
+  }
   p->nsga2.population = r.population.value_or(64);
   p->nsga2.generations = r.generations.value_or(60);
   p->nsga2.seed = r.seed;
