@@ -27,7 +27,7 @@ target_link_options(smclab_alloc_tests PRIVATE -Wl,--wrap=malloc -Wl,--wrap=call
 gtest_discover_tests(smclab_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The command line, end to end: exit codes, messages, files written or not.
-add_executable(smclab_cli_tests cli/cli_test.cpp cli/reliability_test.cpp)
+add_executable(smclab_cli_tests cli/cli_test.cpp cli/reliability_test.cpp cli/hostile_matrix_test.cpp)
 target_link_libraries(smclab_cli_tests PRIVATE GTest::gtest_main)
 target_compile_definitions(smclab_cli_tests PRIVATE
   SMCLAB_BINARY="$<TARGET_FILE:smclab_cli>" SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
