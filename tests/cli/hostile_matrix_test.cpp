@@ -183,6 +183,7 @@ std::vector<InputCase> InputCases() {
   for (const Input& in : Inputs()) {
     for (Hostile h : {Hostile::kFolder, Hostile::kFifo, Hostile::kDevZero, Hostile::kOversize,
                       Hostile::kCrlf, Hostile::kNul, Hostile::kNotUtf8, Hostile::kOutput}) {
+      if (h == Hostile::kOutput && in.output.empty()) continue;  // writes nothing (robot)
       out.push_back({in, h});
     }
   }
