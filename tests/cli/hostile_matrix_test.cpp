@@ -302,6 +302,53 @@ TEST(HostileMatrix, EveryCsvIsRectangularAndNothingIsLeftBeside) {
   }
 }
 
+// What an earlier or a killed writer left: a killed tune's temporaries and stage are removed when
+// the next writer takes the lock; a rerun with a smaller front leaves no member of the larger
+// one; `--out gdir/` (a folder's name) is refused before anything is created; a stopped command
+// removes the output folder it created.
+TEST(HostileMatrix, WhatEarlierAndKilledWritersLeftIsCleared) {
+  const fs::path dir = FreshDir("left_behind");
+  fs::create_directories(dir / ".smclab-stage.99999");
+  std::ofstream(dir / ".smclab-stage.99999" / "g.ini") << "half";
+  std::ofstream(dir / "g.ini.tmp.99999") << "half";
+  std::ofstream(dir / "g.checkpoint.json.tmp.99998") << "half";
+  const std::string nsga2 =
+      "tune --controller nnbsmc --algorithm nsga2 --objectives rms,chatter --generations 2 "
+      "--holdout-seeds 0 --set sim.T=0.3 --set metrics.window_start=0.1 --no-plots --quiet "
+      "--out " +
+      (dir / "g.ini").string();
+  ASSERT_EQ(RunSmclab(nsga2 + " --population 12").code, 0);
+  for (const char* f : {".smclab-stage.99999", "g.ini.tmp.99999", "g.checkpoint.json.tmp.99998"}) {
+    EXPECT_FALSE(fs::exists(dir / f)) << f;
+  }
+  const auto members = [&] {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir / "g.pareto")) n += e.is_regular_file();
+    return n;
+  };
+  const auto front_rows = [&] {
+    return Lines(Slurp(dir / "g.pareto.csv")) - 1;  // the header
+  };
+  EXPECT_EQ(members(), front_rows());
+  std::ofstream(dir / "g.pareto" / "member_99.ini") << "[controller]\n";
+  ASSERT_EQ(RunSmclab(nsga2 + " --population 4 --seed 3").code, 0);
+  EXPECT_EQ(members(), front_rows()) << "members of the earlier front were left";
+  EXPECT_FALSE(fs::exists(dir / "g.pareto" / "member_99.ini"));
+
+  const Outcome slash = RunSmclab(std::string(kTuneArgs) + "--out " + (dir / "gdir/").string());
+  EXPECT_EQ(slash.code, 2) << slash.err;
+  EXPECT_NE(slash.err.find("is a folder"), std::string::npos) << slash.err;
+  EXPECT_FALSE(fs::exists(dir / "gdir"));
+
+  const fs::path out = dir / "stopped";
+  const pid_t pid = Spawn({"bench", "--seeds", "3", "--quiet", "--out", out.string()});
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(Wait(pid), 143);
+  EXPECT_FALSE(fs::exists(out)) << "a stopped bench left the folder it created";
+  fs::remove_all(dir);
+}
+
 /// The pid of a running `python3 .../experiments/SCRIPT` whose arguments name `dir`, or 0.
 pid_t FindPlotChild(const std::string& script, const std::string& dir) {
   for (const auto& e : fs::directory_iterator("/proc")) {
