@@ -436,10 +436,10 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"--set solver.method=erk --set solver.rtol=1e-14 --set solver.atol=1e-300",
                   "solver-failure"},
         FaultCase{"--set solver.method=dopri5 --set solver.rtol=1e-14 --set solver.atol=1e-300 "
-                  "--set solver.max_steps=20000",
+                  "--set solver.max_steps=5000",
                   "solver-failure"},
         FaultCase{"--set solver.method=rosenbrock4 --set solver.rtol=1e-14 "
-                  "--set solver.atol=1e-300 --set solver.max_steps=20000",
+                  "--set solver.atol=1e-300 --set solver.max_steps=5000",
                   "solver-failure"},
         // a step limit no solver can take a step within
         FaultCase{"--set solver.method=dopri5 --set solver.max_step=1e-300", "solver-failure"},

@@ -179,8 +179,12 @@ tune::GaState ParseCheckpoint(const std::string& text, const std::string& path,
     bad("population", "holds " + std::to_string(s.population.size()) + " members (--population " +
                           std::to_string(P) + ")");
   }
-  if (s.cost.size() != P) bad("cost", "holds " + std::to_string(s.cost.size()) + " costs");
-  if (s.failed.size() != P) bad("failed", "holds " + std::to_string(s.failed.size()) + " flags");
+  if (s.cost.size() != P)
+    bad("cost", "holds " + std::to_string(s.cost.size()) +
+                    " costs (one per member: " + std::to_string(P) + ")");
+  if (s.failed.size() != P)
+    bad("failed", "holds " + std::to_string(s.failed.size()) +
+                      " flags (one per member: " + std::to_string(P) + ")");
   auto in_cube = [&](const std::vector<double>& x, const std::string& field) {
     if (x.size() != shape.genes) {
       bad(field, "has a member of " + std::to_string(x.size()) + " genes (the controller has " +
@@ -194,18 +198,21 @@ tune::GaState ParseCheckpoint(const std::string& text, const std::string& path,
   in_cube(s.best_x, "best_x");
   for (double c : s.cost) {
     if (std::isnan(c) || c < 0.0 || (std::isinf(c) && c < 0.0)) {
-      bad("cost", "holds a cost that is negative or not a number");
+      bad("cost", "holds a cost that is negative or not a number (a cost >= 0, or null)");
     }
   }
   if (std::none_of(s.cost.begin(), s.cost.end(), [](double c) { return std::isfinite(c); })) {
     bad("cost", "holds no ranked member (every cost null)");
   }
-  if (!std::isfinite(s.best_cost) || s.best_cost < 0.0) bad("best_cost", "is not a finite cost");
+  if (!std::isfinite(s.best_cost) || s.best_cost < 0.0)
+    bad("best_cost", "is not a finite cost (a number >= 0)");
   if (s.stall_count < 0 || s.stall_count > s.generation + 1) {
-    bad("stall_count", "is " + std::to_string(s.stall_count));
+    bad("stall_count", "is " + std::to_string(s.stall_count) +
+                           " (0 to generation + 1 = " + std::to_string(s.generation + 1) + ")");
   }
   if (s.evaluations < static_cast<long>(P)) {
-    bad("evaluations", "is " + std::to_string(s.evaluations));
+    bad("evaluations", "is " + std::to_string(s.evaluations) + " (at least the population, " +
+                           std::to_string(P) + ")");
   }
   if (s.history.size() != static_cast<std::size_t>(s.generation) + 1) {
     bad("history", "holds " + std::to_string(s.history.size()) + " generations (generation " +
@@ -256,7 +263,8 @@ void CheckNsga2Fields(const Nsga2Checkpoint& c, const Nsga2Shape& shape,
         std::to_string(r.population.size()) + " members");
   }
   if (r.evaluations_count < static_cast<long>(r.population.size())) {
-    bad("field 'evaluations' is " + std::to_string(r.evaluations_count));
+    bad("field 'evaluations' is " + std::to_string(r.evaluations_count) +
+        " (at least the population, " + std::to_string(r.population.size()) + ")");
   }
   for (const auto& x : r.population) {
     if (x.size() != d) {
@@ -273,7 +281,7 @@ void CheckNsga2Fields(const Nsga2Checkpoint& c, const Nsga2Shape& shape,
           std::to_string(m) + " in --objectives)");
     }
     if (!(e.violation >= 0.0) || !std::isfinite(e.violation)) {
-      bad("field 'evaluated' has a violation that is negative or not finite");
+      bad("field 'evaluated' has a violation that is negative or not finite (a number >= 0)");
     }
     for (double v : e.objectives) {
       if (!std::isfinite(v)) bad("field 'evaluated' has a non-finite objective");
