@@ -349,6 +349,21 @@ TEST(HostileMatrix, WhatEarlierAndKilledWritersLeftIsCleared) {
   fs::remove_all(dir);
 }
 
+// A stop inside one of workprec's points: the run in flight ends at its next output point (a
+// rosenbrock4 run at a tight tolerance took minutes and did not react), and nothing is written.
+TEST(HostileMatrix, AStopInsideAWorkPrecisionPointEndsItAtOnce) {
+  const fs::path out = FreshDir("stop_in_point");
+  const pid_t pid =
+      Spawn({"workprec", "--cases", "smooth", "--methods", "rosenbrock4", "--rtols", "1e-10",
+             "--repeats", "1", "--no-plots", "--quiet", "--out", out.string()});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const auto t0 = std::chrono::steady_clock::now();
+  ::kill(pid, SIGINT);
+  EXPECT_EQ(Wait(pid), 130);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_FALSE(fs::exists(out)) << "a stopped workprec left the folder it created";
+}
+
 /// The pid of a running `python3 .../experiments/SCRIPT` whose arguments name `dir`, or 0.
 pid_t FindPlotChild(const std::string& script, const std::string& dir) {
   for (const auto& e : fs::directory_iterator("/proc")) {
