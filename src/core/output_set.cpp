@@ -73,40 +73,36 @@ void RemoveStaleStages(const std::string& dir) {
   }
 }
 
-OutputSet OutputSet::Folder(const std::string& dir) {
-  OutputSet set;
-  set.name_ = dir;
-  set.created_ = PrepareOutputDir(dir);
-  set.dir_ = Resolved(dir);
-  try {
-    set.lock_ = OutputLock::Folder(dir);
-  } catch (...) {
-    set.Release();
-    throw;
-  }
-  RemoveStaleStages(dir);
-  return set;
-}
-
-OutputSet OutputSet::Beside(const std::string& dir, const std::string& lock_file,
-                            const std::string& name) {
+OutputSet OutputSet::Open(const std::string& dir, const std::string& name,
+                          const std::function<OutputLock()>& lock) {
   OutputSet set;
   set.name_ = name;
   set.created_ = PrepareOutputDir(dir);
   set.dir_ = Resolved(dir);
+  set.created_dir_ = dir;
   try {
-    set.lock_ = OutputLock::File(lock_file, name);
+    set.lock_ = lock();
   } catch (...) {
-    set.Release();
+    set.Release();  // a folder we created goes again
     throw;
   }
-  RemoveStaleStages(dir);
+  RemoveStaleStages(dir);  // the lock is ours: no one else is staging here
   return set;
+}
+
+OutputSet OutputSet::Folder(const std::string& dir) {
+  return Open(dir, dir, [&] { return OutputLock::Folder(dir); });
+}
+
+OutputSet OutputSet::Beside(const std::string& dir, const std::string& lock_file,
+                            const std::string& name) {
+  return Open(dir, name, [&] { return OutputLock::File(lock_file, name); });
 }
 
 OutputSet::OutputSet(OutputSet&& o) noexcept
     : dir_(std::move(o.dir_)),
       name_(std::move(o.name_)),
+      created_dir_(std::move(o.created_dir_)),
       created_(o.created_),
       keep_(o.keep_),
       lock_(std::move(o.lock_)),
@@ -121,6 +117,7 @@ OutputSet& OutputSet::operator=(OutputSet&& o) noexcept {
     Release();
     dir_ = std::move(o.dir_);
     name_ = std::move(o.name_);
+    created_dir_ = std::move(o.created_dir_);
     created_ = o.created_;
     keep_ = o.keep_;
     lock_ = std::move(o.lock_);
@@ -142,7 +139,7 @@ void OutputSet::Release() {
   targets_.clear();
   lock_ = OutputLock();
   std::error_code ec;
-  if (created_ && !keep_) fs::remove(name_, ec);  // only when still empty
+  if (created_ && !keep_) fs::remove(created_dir_, ec);  // only when still empty
   created_ = false;
 }
 

@@ -83,12 +83,15 @@ class OutputSet {
     std::string dir, prefix, suffix;
     bool exact{false};  ///< prefix is the whole name
   };
+  static OutputSet Open(const std::string& dir, const std::string& name,
+                        const std::function<OutputLock()>& lock);
   bool Declared(const std::string& path) const;
   std::string StagedPath(const std::string& stage, const std::string& target) const;
   void Release();
 
-  std::string dir_;   ///< The folder every target is in (or below).
-  std::string name_;  ///< The output as the user named it, for messages.
+  std::string dir_;          ///< The folder every target is in (or below).
+  std::string name_;         ///< The output as the user named it, for messages.
+  std::string created_dir_;  ///< The folder as given, removed again when we created it.
   bool created_{false}, keep_{false};
   OutputLock lock_;
   std::vector<std::string> targets_;  ///< Resolved.
