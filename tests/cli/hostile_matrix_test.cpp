@@ -346,6 +346,13 @@ TEST(HostileMatrix, WhatEarlierAndKilledWritersLeftIsCleared) {
   ::kill(pid, SIGTERM);
   EXPECT_EQ(Wait(pid), 143);
   EXPECT_FALSE(fs::exists(out)) << "a stopped bench left the folder it created";
+  // A tuning stopped in its first generation: nothing to write, and its gains' new folder goes.
+  const pid_t tune = Spawn({"tune", "--controller", "nnbsmc", "--population", "40", "--quiet",
+                            "--out", (dir / "newdir" / "g.ini").string()});
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ::kill(tune, SIGINT);
+  EXPECT_EQ(Wait(tune), 130);
+  EXPECT_FALSE(fs::exists(dir / "newdir")) << "a stopped tune left the folder it created";
   fs::remove_all(dir);
 }
 
