@@ -77,62 +77,13 @@ class FileSink final : public OutputSink {
   std::vector<char> buf_;
 };
 
-std::string TempName(const std::string& path) {
-  return path + ".tmp." + std::to_string(::getpid());
-}
-
 }  // namespace
-
-void WriteFileAtomic(const std::string& path, const std::string& contents) {
-  WriteFilesAtomic({{path, contents}});
-}
-
-void WriteFilesAtomic(const std::vector<std::pair<std::string, std::string>>& files) {
-  std::vector<StreamedFile> streams;
-  streams.reserve(files.size());
-  for (const auto& f : files) {
-    const std::string* contents = &f.second;
-    streams.push_back({f.first, [contents](OutputSink& out) { out.Write(*contents); }});
-  }
-  WriteStreamsAtomic(streams);
-}
 
 void StageStream(const std::string& staged, const std::string& shown,
                  const std::function<void(OutputSink&)>& produce) {
   FileSink sink(staged, shown);
   produce(sink);
   sink.Finish();
-}
-
-void WriteStreamsAtomic(const std::vector<StreamedFile>& files) {
-  // A target that is a folder (or a device) cannot be renamed over: found before anything is
-  // staged, so no file of the new result is written.
-  for (const StreamedFile& f : files) {
-    std::error_code ec;
-    const auto st = std::filesystem::status(f.path, ec);
-    if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
-      throw WriteError("cannot write '" + f.path + "': exists and is not a regular file");
-    }
-  }
-  std::vector<std::string> staged;
-  try {
-    for (const StreamedFile& f : files) {
-      FileSink sink(TempName(f.path), f.path);
-      f.produce(sink);
-      sink.Finish();
-      staged.push_back(TempName(f.path));
-    }
-  } catch (...) {
-    for (const std::string& t : staged) ::unlink(t.c_str());
-    throw;
-  }
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    if (::rename(staged[i].c_str(), files[i].path.c_str()) != 0) {
-      const int err = errno;
-      for (std::size_t j = i; j < staged.size(); ++j) ::unlink(staged[j].c_str());
-      throw WriteError("cannot write '" + files[i].path + "': " + std::strerror(err));
-    }
-  }
 }
 
 std::string ReadTextFile(const std::string& path, const std::string& what, std::size_t max_bytes,

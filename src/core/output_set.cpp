@@ -38,6 +38,14 @@ std::string Resolved(const std::string& path) {
 
 constexpr const char* kStagePrefix = ".smclab-stage.";
 
+/// Removes what a stopped or failed writer of `dir` left (`.smclab-stage.*`): with the lock held.
+void RemoveStaleStages(const std::string& dir) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().filename().string().rfind(kStagePrefix, 0) == 0) fs::remove_all(it->path(), ec);
+  }
+}
+
 }  // namespace
 
 RunFilesScope::RunFilesScope() {
@@ -64,13 +72,6 @@ void NoteInputFile(const std::string& path, const std::string& what) {
                      "(choose another output)");
   }
   f.inputs.insert(r);
-}
-
-void RemoveStaleStages(const std::string& dir) {
-  std::error_code ec;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    if (it->path().filename().string().rfind(kStagePrefix, 0) == 0) fs::remove_all(it->path(), ec);
-  }
 }
 
 OutputSet OutputSet::Open(const std::string& dir, const std::string& name,

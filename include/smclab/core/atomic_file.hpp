@@ -17,16 +17,6 @@ class WriteError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Writes `contents` to `path` atomically: a temporary file in the same folder is written,
-/// flushed to disk and renamed over `path`, so a reader sees the old file or the new one, never
-/// a half-written one. Throws WriteError naming the path and the OS error.
-void WriteFileAtomic(const std::string& path, const std::string& contents);
-
-/// Several files that belong together (a run's time series and its metrics): every file is
-/// staged as a temporary first, and only when all are on disk are they renamed into place, so a
-/// failure (e.g. a full disk) leaves every earlier file as it was and no temporary behind.
-void WriteFilesAtomic(const std::vector<std::pair<std::string, std::string>>& files);
-
 /// Where a staged file's bytes go: Write appends them (buffered, written in 64 KiB chunks).
 /// Throws WriteError when the disk refuses them.
 class OutputSink {
@@ -42,11 +32,6 @@ struct StreamedFile {
   std::string path;
   std::function<void(OutputSink&)> produce;
 };
-
-/// WriteFilesAtomic for produced files: each is streamed into its temporary, and all are
-/// renamed into place only when every one is on disk. An exception from a producer or the disk
-/// removes every temporary and leaves the earlier files as they were.
-void WriteStreamsAtomic(const std::vector<StreamedFile>& files);
 
 /// Writes one produced file at `staged` in full and flushes it to disk (a stage of a result,
 /// renamed into place later: OutputSet::Commit); errors name `shown`, the file's final path.

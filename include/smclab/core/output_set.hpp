@@ -75,7 +75,6 @@ class OutputSet {
   /// The result stands (written, or an interrupted run's partial result): a folder this set
   /// created is kept.
   void Keep() { keep_ = true; }
-  const std::string& dir() const { return dir_; }    ///< Resolved.
   const std::string& name() const { return name_; }  ///< As given.
 
  private:
@@ -97,9 +96,5 @@ class OutputSet {
   std::vector<std::string> targets_;  ///< Resolved.
   std::vector<Family> families_;
 };
-
-/// Removes what a stopped or failed writer of `dir` left (`.smclab-stage.*` folders): called
-/// with the lock held.
-void RemoveStaleStages(const std::string& dir);
 
 }  // namespace smclab::core
