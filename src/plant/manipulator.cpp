@@ -1,6 +1,5 @@
 #include "smclab/plant/manipulator.hpp"
 
-#include <Eigen/Cholesky>
 #include <cmath>
 
 #include "smclab/plant/robot_model.hpp"
@@ -15,7 +14,7 @@ VecN Manipulator::InverseDynamics(const VecN& q, const VecN& qdot, const VecN& q
 VecN Manipulator::CalcAcceleration(const VecN& q, const VecN& qdot, const Masses& m,
                                    const VecN& tau, const VecN& friction, const VecN& tau_d) const {
   const VecN r = tau - Coriolis(q, qdot, m) - Gravity(q, m) - friction - tau_d;
-  return Eigen::LLT<MatN>(MassMatrix(q, m)).solve(r);
+  return SolveSpd(MassMatrix(q, m), r);
 }
 
 VecN Manipulator::CalcAccelerationStickSlip(const VecN& q, const VecN& qdot, const Masses& m,
@@ -48,7 +47,7 @@ VecN Manipulator::CalcAccelerationStickSlip(const VecN& q, const VecN& qdot, con
         Mff(a, b) = M(free[static_cast<std::size_t>(a)], free[static_cast<std::size_t>(b)]);
       }
     }
-    const VecN qf = Eigen::LLT<MatN>(Mff).solve(rf);
+    const VecN qf = SolveSpd(Mff, rf);
     for (int a = 0; a < free_count; ++a) qdd[free[static_cast<std::size_t>(a)]] = qf[a];
   }
   if (stick_torque != nullptr) {
@@ -101,7 +100,7 @@ class ChainArm final : public Manipulator {
     MatN M;
     VecN h;  // C q̇ + g
     model_->MassAndBias(q, qd, &M, &h, m.payload);
-    return Eigen::LLT<MatN>(M).solve(tau - h - friction - tau_d);
+    return SolveSpd(M, tau - h - friction - tau_d);
   }
   double KineticEnergy(const VecN& q, const VecN& qd, const Masses& m) const override {
     return model_->KineticEnergy(q, qd, m.payload);

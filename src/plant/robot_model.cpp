@@ -59,10 +59,15 @@ struct Inertia {
   }
   /// The same body in the parent's coordinates (at the parent's origin):
   /// Io' = R Io Rᵀ − [Rh]×[p]× − [p]×[Rh]× − m[p]×², h' = R h + m p.
+  /// With [a]×[b]× = b aᵀ − (a·b) I the cross terms are rank-one updates:
+  /// Io' = R Io Rᵀ + (2 p·Rh + m p·p) I − p Rhᵀ − Rh pᵀ − m p pᵀ.
   Inertia InParent(const Placement& X) const {
     const Vec3 Rh = X.R * h;
-    const Mat3 px = Skew(X.p), Rhx = Skew(Rh);
-    return {m, Rh + m * X.p, X.R * Io * X.R.transpose() - Rhx * px - px * Rhx - m * px * px};
+    const Vec3& p = X.p;
+    Mat3 Io_p = X.R * Io * X.R.transpose();
+    Io_p.diagonal().array() += 2.0 * p.dot(Rh) + m * p.squaredNorm();
+    Io_p.noalias() -= p * (Rh + m * p).transpose() + Rh * p.transpose();
+    return {m, Rh + m * p, Io_p};
   }
   void operator+=(const Inertia& o) {
     m += o.m;
@@ -90,29 +95,10 @@ Eigen::Isometry3d JointPose(const RobotBody& b, double q) {
   return b.before * Eigen::AngleAxisd(q, b.axis) * b.after;
 }
 
-/// The body frame relative to its parent at q: before · Rot(axis, q) · after, with the rotation
-/// as a cosine and a sine when the axis is z.
-Placement PlacementAt(const RobotBody& b, double q, bool z_axis) {
-  Mat3 Rq;
-  if (z_axis) {
-    const double c = std::cos(q), s = std::sin(q);
-    Rq << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
-  } else {
-    Rq = Eigen::AngleAxisd(q, b.axis).toRotationMatrix();
-  }
-  const Mat3& B = b.before.linear();
-  return {B * (Rq * b.after.linear()), B * (Rq * b.after.translation()) + b.before.translation()};
-}
-
-/// The joint's motion subspace in body coordinates: rotation about the axis through the joint
-/// frame's origin.
-Vec6 MotionSubspace(const RobotBody& b) {
-  const Mat3 Rt = b.after.linear().transpose();
-  const Vec3 z = Rt * b.axis;
-  const Vec3 r = -Rt * b.after.translation();
-  Vec6 s;
-  s << z, r.cross(z);
-  return s;
+/// A rotation taking the z axis to `axis` (unit): every joint turns about z in its own frame.
+Mat3 AxisToZ(const Vec3& axis) {
+  if (axis == Vec3::UnitZ()) return Mat3::Identity();
+  return Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), axis).toRotationMatrix();
 }
 
 void Check(bool ok, const RobotDescription& d, int i, const std::string& what) {
@@ -161,17 +147,33 @@ void Validate(const RobotDescription& d) {
 
 RobotModel::RobotModel(RobotDescription description) : d_(std::move(description)) {
   Validate(d_);
-  for (const RobotBody& b : d_.bodies) {
-    const Mat3 cx = Skew(b.com);
-    k_.push_back({MotionSubspace(b), b.mass, b.mass * b.com, b.inertia - b.mass * cx * cx,
-                  b.axis == Vec3::UnitZ()});
-  }
   if (!d_.payload_com.allFinite()) {
     throw core::InputError("robot model '" + d_.source +
                            "': the payload's position must be finite");
   }
-  const Mat3 px = Skew(d_.payload_com);
-  payload_h_ = d_.payload_com;
+  // The recursions run in joint frames J_i, in which every joint turns about z, so that the
+  // motion subspace is e_z and a projection S·f is one component. With Q the rotation taking z
+  // to the axis, Rot(axis, q) = Q Rz(q) Qᵀ, so body i's frame is B_i = J_i E_i, E_i = Qᵀ·after,
+  // and J_i = J_{i−1} T_i Rz(q_i) with T_i = E_{i−1}·before·Q (E_{−1} = I: the base).
+  Eigen::Isometry3d E_prev = Eigen::Isometry3d::Identity();
+  for (const RobotBody& b : d_.bodies) {
+    const Mat3 Q = AxisToZ(b.axis);
+    Eigen::Isometry3d T = E_prev * b.before;
+    T.linear() = T.linear() * Q;
+    Eigen::Isometry3d E = Eigen::Isometry3d::Identity();
+    E.linear() = Q.transpose();
+    E = E * b.after;
+    const Vec3 c = E * b.com;  // the centre of mass and the inertia in J_i
+    const Mat3 Ic = E.linear() * b.inertia * E.linear().transpose();
+    const Mat3 cx = Skew(c);
+    k_.push_back({T.linear(), T.translation(), b.mass, b.mass * c, Ic - b.mass * cx * cx,
+                  b.G * b.G * b.Jm, b.G * b.G * b.B, std::abs(b.G) * b.Tc_pos,
+                  std::abs(b.G) * -b.Tc_neg});
+    E_prev = E;
+  }
+  const Vec3 c = E_prev * d_.payload_com;
+  const Mat3 px = Skew(c);
+  payload_h_ = c;
   payload_Io_ = -px * px;
   // M must be positive definite where the arm is: a chain whose last bodies have no inertia
   // about their axes and no rotor (a massless wrist) has a singular M and no dynamics.
@@ -190,8 +192,13 @@ struct RobotModel::Frames {
 
 void RobotModel::Place(const VecN& q, Frames* frames) const {
   for (int i = 0; i < num_joints(); ++i) {
-    frames->X[static_cast<std::size_t>(i)] = PlacementAt(
-        d_.bodies[static_cast<std::size_t>(i)], q[i], k_[static_cast<std::size_t>(i)].z_axis);
+    const BodyConstants& k = k_[static_cast<std::size_t>(i)];
+    Placement& X = frames->X[static_cast<std::size_t>(i)];
+    const double c = std::cos(q[i]), s = std::sin(q[i]);
+    X.R.col(0) = c * k.A.col(0) + s * k.A.col(1);  // A Rz(q)
+    X.R.col(1) = c * k.A.col(1) - s * k.A.col(0);
+    X.R.col(2) = k.A.col(2);
+    X.p = k.p;
   }
 }
 
@@ -211,9 +218,15 @@ VecN RobotModel::Rnea(const Frames& frames, const VecN& qd, const VecN& qdd, dou
   ap.tail<3>() = -gravity * d_.gravity;  // the base accelerates up: gravity on every body
   for (int i = 0; i < n; ++i) {
     const BodyConstants& k = k_[static_cast<std::size_t>(i)];
-    const Vec6 vJ = k.S * qd[i];
-    const Vec6 v = X[i].Motion(vp) + vJ;
-    const Vec6 a = X[i].Motion(ap) + k.S * qdd[i] + CrossMotion(v, vJ);
+    // v = X v_parent + e_z q̇, a = X a_parent + e_z q̈ + v ×ₘ e_z q̇ (the joint turns about z).
+    Vec6 v = X[i].Motion(vp);
+    v[2] += qd[i];
+    Vec6 a = X[i].Motion(ap);
+    a[2] += qdd[i];
+    a[0] += v[1] * qd[i];
+    a[1] -= v[0] * qd[i];
+    a[3] += v[4] * qd[i];
+    a[4] -= v[3] * qd[i];
     Inertia I{k.m, k.h, k.Io};
     if (i == n - 1 && payload != 0.0) I += {payload, payload * payload_h_, payload * payload_Io_};
     f[i] = I * a + CrossForce(v, I * v);
@@ -222,7 +235,7 @@ VecN RobotModel::Rnea(const Frames& frames, const VecN& qd, const VecN& qdd, dou
   }
   VecN tau(n);
   for (int i = n - 1; i >= 0; --i) {
-    tau[i] = k_[static_cast<std::size_t>(i)].S.dot(f[i]);
+    tau[i] = f[i][2];
     if (i > 0) f[i - 1] += X[i].ForceToParent(f[i]);
   }
   return tau;
@@ -254,12 +267,13 @@ MatN RobotModel::Crba(const Frames& frames, double payload) const {
   for (int i = n - 1; i > 0; --i) Ic[i - 1] += Ic[i].InParent(X[i]);
   MatN M(n, n);
   for (int i = 0; i < n; ++i) {
-    const RobotBody& b = d_.bodies[static_cast<std::size_t>(i)];
-    Vec6 F = Ic[i] * k_[static_cast<std::size_t>(i)].S;
-    M(i, i) = k_[static_cast<std::size_t>(i)].S.dot(F) + b.G * b.G * b.Jm;
+    // F = Ic e_z = [Io e_z; −h × e_z]; M_ij = e_zᵀ F carried to joint j's frame.
+    Vec6 F;
+    F << Ic[i].Io.col(2), -Ic[i].h.y(), Ic[i].h.x(), 0.0;
+    M(i, i) = F[2] + k_[static_cast<std::size_t>(i)].armature;
     for (int j = i; j > 0; --j) {
       F = X[j].ForceToParent(F);
-      M(i, j - 1) = M(j - 1, i) = k_[static_cast<std::size_t>(j - 1)].S.dot(F);
+      M(i, j - 1) = M(j - 1, i) = F[2];
     }
   }
   return M;
@@ -283,9 +297,8 @@ VecN RobotModel::Friction(const VecN& qd) const {
 VecN RobotModel::Friction(const VecN& qd, const VecN& c) const {
   VecN F(num_joints());
   for (int i = 0; i < num_joints(); ++i) {
-    const RobotBody& b = d_.bodies[static_cast<std::size_t>(i)];
-    const double level = c[i] >= 0.0 ? b.Tc_pos : -b.Tc_neg;  // Tc− <= 0, as the toolbox
-    F[i] = b.G * b.G * b.B * qd[i] + std::abs(b.G) * level * c[i];
+    const BodyConstants& k = k_[static_cast<std::size_t>(i)];
+    F[i] = k.viscous * qd[i] + (c[i] >= 0.0 ? k.coulomb_pos : k.coulomb_neg) * c[i];
   }
   return F;
 }
@@ -294,8 +307,7 @@ VecN RobotModel::InverseDynamics(const VecN& q, const VecN& qd, const VecN& qdd,
                                  double payload) const {
   VecN tau = Rnea(q, qd, qdd, 1.0, payload);
   for (int i = 0; i < num_joints(); ++i) {
-    const RobotBody& b = d_.bodies[static_cast<std::size_t>(i)];
-    tau[i] += b.G * b.G * b.Jm * qdd[i];
+    tau[i] += k_[static_cast<std::size_t>(i)].armature * qdd[i];
   }
   return tau;
 }
@@ -305,8 +317,34 @@ VecN RobotModel::ForwardDynamics(const VecN& q, const VecN& qd, const VecN& tau,
   MatN M;
   VecN bias;
   MassAndBias(q, qd, &M, &bias, payload);
-  const VecN h = bias + Friction(qd);
-  return Eigen::LLT<MatN>(M).solve(tau - h);
+  return SolveSpd(M, tau - bias - Friction(qd));
+}
+
+VecN SolveSpd(MatN A, VecN b) {
+  // Aᵀ = A = Uᵀ U, U upper triangular, computed over A's upper triangle column by column (each
+  // sum runs down contiguous columns), then Uᵀ y = b and U x = y.
+  const int n = static_cast<int>(A.rows());
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < j; ++i) {
+      double x = A(i, j);
+      for (int k = 0; k < i; ++k) x -= A(k, i) * A(k, j);
+      A(i, j) = x / A(i, i);
+    }
+    double d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= A(k, j) * A(k, j);
+    A(j, j) = std::sqrt(d);  // NaN when A is not positive definite
+  }
+  for (int i = 0; i < n; ++i) {
+    double x = b[i];
+    for (int k = 0; k < i; ++k) x -= A(k, i) * b[k];
+    b[i] = x / A(i, i);
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    double x = b[i];
+    for (int k = i + 1; k < n; ++k) x -= A(i, k) * b[k];
+    b[i] = x / A(i, i);
+  }
+  return b;
 }
 
 double RobotModel::KineticEnergy(const VecN& q, const VecN& qd, double payload) const {

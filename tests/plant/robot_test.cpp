@@ -38,6 +38,24 @@ RobotModel Panda() { return RobotModel(ReadRobotFile("data/robots/panda.ini")); 
 
 RobotDescription Synthetic(int n, unsigned seed) { return SyntheticChain(n, seed); }
 
+// A chain as a URDF can give it: every joint placed by a general `before` and turning about a
+// tilted axis (one about −z, where the rotation to z is a half turn), a payload off the axis.
+RobotDescription Tilted(int n, unsigned seed) {
+  RobotDescription d = SyntheticChain(n, seed);
+  std::mt19937 rng(seed + 100);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (std::size_t i = 0; i < d.bodies.size(); ++i) {
+    RobotBody& b = d.bodies[i];
+    b.before = Eigen::Translation3d(0.1 * u(rng), 0.1 * u(rng), 0.2 * u(rng)) *
+               Eigen::AngleAxisd(2.0 * u(rng), Eigen::Vector3d(u(rng), u(rng), 1.0).normalized());
+    b.axis = i == 1 ? Eigen::Vector3d(0.0, 0.0, -1.0)
+                    : Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+  }
+  d.source = "tilted(" + std::to_string(n) + ")";
+  d.payload_com = Eigen::Vector3d(0.05, -0.02, 0.1);
+  return d;
+}
+
 // Robotics Toolbox (mdl_puma560): p560.gravload(qz) = [0 37.4837 0.2489 0 0 0] and
 // p560.gravload(qn) = [0 31.6399 6.0351 0 0.0283 0] N·m, printed to four decimals.
 TEST(Robot, PumaGravityIsTheToolboxs) {
@@ -68,7 +86,8 @@ TEST(Robot, PumaInertiaIsTheToolboxs) {
 // chain, at random states.
 TEST(Robot, TheRecursionsEqualKdl) {
   std::vector<RobotDescription> arms = {ReadRobotFile("data/robots/puma560.ini"),
-                                        ReadRobotFile("data/robots/panda.ini"), Synthetic(12, 3)};
+                                        ReadRobotFile("data/robots/panda.ini"), Synthetic(12, 3),
+                                        Tilted(7, 4)};
   std::mt19937 rng(11);
   for (RobotDescription& d : arms) {
     for (RobotBody& b : d.bodies) b.B = b.Tc_pos = b.Tc_neg = 0.0;
@@ -105,7 +124,8 @@ TEST(Robot, TheRecursionsEqualKdl) {
 // g the gradient of the potential energy.
 TEST(Robot, PropertiesEveryModelHas) {
   std::mt19937 rng(5);
-  for (const RobotModel& m : {Puma(), Panda(), RobotModel(Synthetic(12, 8))}) {
+  for (const RobotModel& m :
+       {Puma(), Panda(), RobotModel(Synthetic(12, 8)), RobotModel(Tilted(7, 5))}) {
     const int n = m.num_joints();
     for (int k = 0; k < 10; ++k) {
       const VecN q = Random(n, &rng, M_PI), qd = Random(n, &rng, 1.5);
@@ -131,7 +151,8 @@ TEST(Robot, PropertiesEveryModelHas) {
 // one, inertia about it by the parallel-axis theorem); its potential's gradient is still g.
 TEST(Robot, APayloadIsAPointMassAtTheFlange) {
   std::mt19937 rng(11);
-  for (RobotDescription d : {ReadRobotFile("data/robots/puma560.ini"), Synthetic(7, 3)}) {
+  for (RobotDescription d :
+       {ReadRobotFile("data/robots/puma560.ini"), Synthetic(7, 3), Tilted(6, 9)}) {
     const double mp = 2.5;
     const Eigen::Vector3d c(0.01, -0.02, 0.05);
     d.payload_com = c;

@@ -101,21 +101,31 @@ class RobotModel {
   MatN Crba(const Frames& frames, double payload) const;
 
   RobotDescription d_;
-  /// Per body, what does not depend on q: the joint's motion subspace in body coordinates,
-  /// the body's inertia at its origin (mass, first moment m c, rotational inertia about the
-  /// origin), whether the axis is z (a DH row: the rotation is a cosine and a sine).
+  /// Per body, what does not depend on q, in the joint's frame J_i (the frame the joint turns,
+  /// its axis taken to z; robot_model.cpp): J_i relative to J_{i−1} is (A, p) · Rz(q_i), and
+  /// the body's inertia at J_i's origin (mass, first moment m c, rotational inertia about the
+  /// origin).
   struct BodyConstants {
-    Eigen::Matrix<double, 6, 1> S;
+    Eigen::Matrix3d A;
+    Eigen::Vector3d p;
     double m;
     Eigen::Vector3d h;
     Eigen::Matrix3d Io;
-    bool z_axis;
+    /// The drive reflected to the joint: G²Jm, G²B, |G|·Tc+ and |G|·(−Tc−) (both >= 0).
+    double armature, viscous, coulomb_pos, coulomb_neg;
   };
   std::vector<BodyConstants> k_;
   /// The payload per kilogram, added to the last body: first moment c and inertia about the
-  /// body's origin (c·c) I − c cᵀ (a point mass at c = description().payload_com).
+  /// joint frame's origin (c·c) I − c cᵀ (a point mass at description().payload_com, which is c
+  /// in that frame).
   Eigen::Vector3d payload_h_{Eigen::Vector3d::Zero()};
   Eigen::Matrix3d payload_Io_{Eigen::Matrix3d::Zero()};
 };
+
+/// x = A⁻¹ b for a symmetric positive definite A of at most kMaxJoints rows, by an unblocked
+/// Cholesky factorisation of A's upper triangle (NaN when A is not positive definite). Eigen's
+/// LLT on a fixed-maximum-size matrix spent more in its blocking logic than in the arithmetic at
+/// these sizes: a fifth of a Panda forward-dynamics call (docs/robots.md).
+VecN SolveSpd(MatN A, VecN b);
 
 }  // namespace smclab::plant
