@@ -57,6 +57,7 @@ if(SMCLAB_LTO AND NOT SMCLAB_SANITIZE AND NOT SMCLAB_FUZZ AND CMAKE_BUILD_TYPE M
   check_ipo_supported(RESULT smclab_ipo_ok OUTPUT smclab_ipo_log LANGUAGES CXX)
   if(smclab_ipo_ok)
     set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+    set(SMCLAB_IPO ON)
   else()
     message(WARNING "smclab: link-time optimisation not supported here: ${smclab_ipo_log}")
   endif()

@@ -10,4 +10,22 @@ function(smclab_module name)
   # than in the executable (bench/python_sweep.py). Nothing interposes smclab's functions.
   set_target_properties(smclab_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(smclab_${name} PRIVATE -fno-semantic-interposition)
+  # Fat LTO objects: machine code beside the LTO bytecode, so that a test binary can link the
+  # modules without link-time optimisation (smclab_link_without_lto) while the command, the
+  # Python module and the benchmarks get it.
+  if(SMCLAB_IPO)
+    target_compile_options(smclab_${name} PRIVATE -ffat-lto-objects)
+  endif()
+endfunction()
+
+# smclab_link_without_lto(<target>): an executable that links the modules' machine code as
+# compiled, without link-time optimisation. For the test binaries: a whole-library LTO link of
+# smclab_tests took 2 of CI's 8 build minutes on 2 cores; the outputs are the same bytes
+# either way (no -ffast-math, no FMA contraction without -march: CMakeLists.txt), and the
+# timings that LTO is for are measured by bench/, which keeps it.
+function(smclab_link_without_lto target)
+  if(SMCLAB_IPO)
+    set_target_properties(${target} PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
+    target_link_options(${target} PRIVATE -fno-lto)
+  endif()
 endfunction()

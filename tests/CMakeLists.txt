@@ -15,6 +15,7 @@ add_executable(smclab_tests
   exp/run_test.cpp exp/tuning_test.cpp exp/reproduction_test.cpp exp/workprec_test.cpp
   exp/bench_test.cpp exp/pareto_test.cpp exp/tune_request_test.cpp)
 target_link_libraries(smclab_tests PRIVATE smclab GTest::gtest_main)
+smclab_link_without_lto(smclab_tests)
 target_compile_definitions(smclab_tests PRIVATE SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(smclab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
@@ -22,6 +23,7 @@ gtest_discover_tests(smclab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # replaced in the test, malloc/calloc/realloc wrapped at link time).
 add_executable(smclab_alloc_tests sim/allocation_test.cpp)
 target_link_libraries(smclab_alloc_tests PRIVATE smclab GTest::gtest_main)
+smclab_link_without_lto(smclab_alloc_tests)
 target_link_options(smclab_alloc_tests PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc
                     -Wl,--wrap=realloc)
 gtest_discover_tests(smclab_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -29,6 +31,7 @@ gtest_discover_tests(smclab_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 
 # The command line, end to end: exit codes, messages, files written or not.
 add_executable(smclab_cli_tests cli/cli_test.cpp cli/reliability_test.cpp cli/hostile_matrix_test.cpp)
 target_link_libraries(smclab_cli_tests PRIVATE GTest::gtest_main)
+smclab_link_without_lto(smclab_cli_tests)
 target_compile_definitions(smclab_cli_tests PRIVATE
   SMCLAB_BINARY="$<TARGET_FILE:smclab_cli>" SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(smclab_cli_tests smclab_cli)
@@ -42,6 +45,7 @@ add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
 if(SMCLAB_HAVE_MPI AND MPIEXEC_EXECUTABLE)
   add_executable(smclab_mpi_tests mpi/mpi_test.cpp)
   target_link_libraries(smclab_mpi_tests PRIVATE GTest::gtest_main)
+  smclab_link_without_lto(smclab_mpi_tests)
   target_compile_definitions(smclab_mpi_tests PRIVATE
     SMCLAB_BINARY="$<TARGET_FILE:smclab_cli>" SMCLAB_MPIRUN="${MPIEXEC_EXECUTABLE}")
   add_dependencies(smclab_mpi_tests smclab_cli)
