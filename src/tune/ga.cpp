@@ -53,8 +53,7 @@ namespace {
 using detail::kUnranked;
 using detail::Relevance;
 using detail::Stream;
-
-constexpr std::uint64_t kInit = 1, kCross = 3, kMutate = 4;  // kSelect = 2: relevance.cpp
+namespace purpose = detail::purpose;
 
 using detail::Reflect;
 
@@ -128,7 +127,7 @@ std::vector<std::vector<double>> Breed(const GaOptions& o, const GaState& s, int
     next.push_back(s.population[order[e]]);
     priority->push_back(s.cost[order[e]]);
   }
-  Stream cross(o.seed, generation, kCross), mut(o.seed, generation, kMutate);
+  Stream cross(o.seed, generation, purpose::kGaCross), mut(o.seed, generation, purpose::kGaMutate);
   std::size_t p = 0;
   auto pick = [&]() -> int {
     const std::vector<int>& draws = sel.picks()[p++];
@@ -276,7 +275,7 @@ GaResult RunGa(const Objective& objective, int dims, const GaOptions& o, const G
   int g = s.generation + 1;
   std::vector<double> priority;  // the order in which to evaluate (Breed)
   if (g == 0) {
-    Stream init(o.seed, 0, kInit);
+    Stream init(o.seed, 0, purpose::kGaInit);
     pop.assign(o.population, std::vector<double>(dims));
     for (auto& x : pop) {
       for (double& u : x) u = init.Uniform();

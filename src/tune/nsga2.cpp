@@ -15,10 +15,10 @@ namespace smclab::tune {
 
 using detail::Reflect;
 using detail::Stream;
+namespace purpose = detail::purpose;
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr std::uint64_t kInit = 5, kSelect = 6, kCross = 7, kMutate = 8;
 }  // namespace
 
 void Nsga2Options::Validate() const {
@@ -192,8 +192,8 @@ std::vector<std::vector<double>> Offspring(const Nsga2Options& o,
   const int n = static_cast<int>(pop.size());
   const std::size_t d = pop[0].size();
   const double pm = o.mutation_prob < 0.0 ? 1.0 / static_cast<double>(d) : o.mutation_prob;
-  Stream sel(o.seed, generation, kSelect), cross(o.seed, generation, kCross),
-      mut(o.seed, generation, kMutate);
+  Stream sel(o.seed, generation, purpose::kNsgaSelect),
+      cross(o.seed, generation, purpose::kNsgaCross), mut(o.seed, generation, purpose::kNsgaMutate);
   auto tournament = [&] {
     const int a = sel.Index(n), b = sel.Index(n);
     if (r.rank[a] != r.rank[b]) return r.rank[a] < r.rank[b] ? a : b;
@@ -279,7 +279,7 @@ Nsga2Result RunNsga2(const MultiObjective& objective, int dims, const Nsga2Optio
     return Continue(objective, o, stop, on_generation, r);
   }
   Nsga2Result r;
-  Stream init(o.seed, 0, kInit);
+  Stream init(o.seed, 0, purpose::kNsgaInit);
   std::vector<std::vector<double>> pop(o.population, std::vector<double>(dims));
   for (auto& x : pop) {
     for (double& u : x) u = init.Uniform();

@@ -8,14 +8,10 @@
 
 namespace smclab::tune::detail {
 
-namespace {
-constexpr std::uint64_t kSelect = 2;  // ga.cpp's purpose key of the selection draws
-}
-
 Relevance::Relevance(const GaOptions& o, int generation) : o_(o) {
   const int n = o.population;
   const int picks = 2 * ((n - o.elitism + 1) / 2);  // Breed: two picks per pair of children
-  Stream sel(o.seed, generation, kSelect);
+  Stream sel(o.seed, generation, purpose::kGaSelect);
   picks_of_.resize(static_cast<std::size_t>(n));
   const int pool = std::max(2, static_cast<int>(std::ceil(o.threshold_fraction * n)));
   for (int p = 0; p < picks; ++p) {

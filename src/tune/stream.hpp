@@ -27,6 +27,13 @@ class Stream {
   std::uint64_t seed_, stream_, counter_{0};
 };
 
+/// The purposes of the draws (Stream's third key), one list so that no two share a key: a
+/// generation's draws for each purpose are independent of the others' (< 16: Stream's stride).
+namespace purpose {
+inline constexpr std::uint64_t kGaInit = 1, kGaSelect = 2, kGaCross = 3, kGaMutate = 4;
+inline constexpr std::uint64_t kNsgaInit = 5, kNsgaSelect = 6, kNsgaCross = 7, kNsgaMutate = 8;
+}  // namespace purpose
+
 /// Keeps a coordinate in [0, 1] by reflection at the walls (then clamping for far jumps).
 inline double Reflect(double u) {
   if (u < 0.0) u = -u;
