@@ -8,6 +8,7 @@
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/suggest.hpp"
+#include "test_files.hpp"
 
 namespace smclab::core {
 namespace {
@@ -21,11 +22,7 @@ ParamRegistry MakeRegistry() {
   return r;
 }
 
-std::string WriteTemp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / name;
-  std::ofstream(path) << text;
-  return path.string();
-}
+using smclab::testing::WriteTemp;
 
 TEST(Config, DefaultsThenFilesInOrderThenSetWins) {
   const ParamRegistry reg = MakeRegistry();

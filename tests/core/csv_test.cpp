@@ -7,15 +7,12 @@
 #include <fstream>
 
 #include "smclab/core/error.hpp"
+#include "test_files.hpp"
 
 namespace smclab::core {
 namespace {
 
-std::string WriteTemp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / name;
-  std::ofstream(path, std::ios::binary) << text;
-  return path.string();
-}
+using smclab::testing::WriteTemp;
 
 TEST(Csv, ReadsHeaderCommentsAndRows) {
   const auto p = WriteTemp("smclab_csv1.csv", "# c\nt,m1,m2\n0,1,2\n\n1.5, 3 ,4\n");

@@ -11,18 +11,14 @@
 #include <sstream>
 
 #include "smclab/exp/reproduce.hpp"
+#include "test_files.hpp"
 
 namespace smclab::exp {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using smclab::testing::Slurp;
 
 /// table3.csv as row → column → text.
 std::map<std::string, std::map<std::string, std::string>> ReadTable(const std::string& text) {

@@ -13,18 +13,14 @@
 #include "smclab/core/error.hpp"
 #include "smclab/exp/checkpoint.hpp"
 #include "smclab/exp/tune.hpp"
+#include "test_files.hpp"
 
 namespace smclab::exp {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using smclab::testing::Slurp;
 
 /// A gains file without its header: the values that were tuned.
 std::string Body(const std::string& ini) {

@@ -6,15 +6,12 @@
 #include <fstream>
 
 #include "smclab/core/error.hpp"
+#include "test_files.hpp"
 
 namespace smclab::plant {
 namespace {
 
-std::string WriteTemp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / name;
-  std::ofstream(path) << text;
-  return path.string();
-}
+using smclab::testing::WriteTemp;
 
 TEST(TableMassProfile, DefaultTableInterpolatesAndHolds) {
   const auto p = TableMassProfile::FromCsv(SMCLAB_SOURCE_DIR "/data/mass_profile_default.csv");

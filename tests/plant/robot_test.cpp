@@ -13,6 +13,7 @@
 #include "smclab/plant/robot_file.hpp"
 #include "smclab/plant/robot_kdl.hpp"
 #include "smclab/plant/robot_model.hpp"
+#include "test_files.hpp"
 
 namespace smclab::plant {
 namespace {
@@ -250,26 +251,20 @@ std::string PandaUrdf(const RobotDescription& d, const std::string& tool_joint) 
   return u.str();
 }
 
-fs::path WriteTemp(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / name;
-  std::ofstream(p) << text;
-  return p;
-}
+using smclab::testing::WriteTemp;
 
 // A URDF of the same arm is the same model; a tool on a fixed joint is the same as the tool on a
 // joint of its own held at 0 (the leading block of M, the leading entries of g).
 TEST(Robot, AUrdfOfTheSameArmIsTheSameModel) {
   const RobotDescription dh = ReadRobotFile("data/robots/panda.ini");
-  const RobotModel a(dh),
-      b(ReadRobotFile(WriteTemp("smclab_panda.urdf", PandaUrdf(dh, "")).string()));
+  const RobotModel a(dh), b(ReadRobotFile(WriteTemp("smclab_panda.urdf", PandaUrdf(dh, ""))));
   ASSERT_EQ(b.num_joints(), 7);
   EXPECT_EQ(b.description().bodies[3].tau_max, 87.0);
   EXPECT_DOUBLE_EQ(b.description().bodies[5].q_max, 3.7525);
   std::mt19937 rng(2);
-  const RobotModel fixed(
-      ReadRobotFile(WriteTemp("smclab_fixed.urdf", PandaUrdf(dh, "fixed")).string()));
+  const RobotModel fixed(ReadRobotFile(WriteTemp("smclab_fixed.urdf", PandaUrdf(dh, "fixed"))));
   const RobotModel moving(
-      ReadRobotFile(WriteTemp("smclab_moving.urdf", PandaUrdf(dh, "continuous")).string()));
+      ReadRobotFile(WriteTemp("smclab_moving.urdf", PandaUrdf(dh, "continuous"))));
   ASSERT_EQ(fixed.num_joints(), 7);
   ASSERT_EQ(moving.num_joints(), 8);
   for (int k = 0; k < 5; ++k) {
@@ -292,7 +287,7 @@ TEST(Robot, AUrdfOfTheSameArmIsTheSameModel) {
 
 std::string Refusal(const std::string& name, const std::string& text) {
   try {
-    RobotModel m(ReadRobotFile(WriteTemp(name, text).string()));
+    RobotModel m(ReadRobotFile(WriteTemp(name, text)));
   } catch (const core::InputError& e) {
     return e.what();
   }
