@@ -25,6 +25,11 @@ Mat3 Skew(const Vec3& v) {
   return s;
 }
 
+}  // namespace
+
+// Named, not anonymous: RobotModel::Frames holds placements.
+namespace detail {
+
 /// A body frame relative to its parent: p_parent = R p_body + p. Motion vectors go from the
 /// parent's coordinates to the body's as ω_b = Rᵀω, v_b = Rᵀ(v − p × ω); forces back as
 /// n_p = R n + p × (R f), f_p = R f (Featherstone's X and X*ᵀ, kept as R and p).
@@ -44,6 +49,12 @@ struct Placement {
     return out;
   }
 };
+
+}  // namespace detail
+
+using detail::Placement;
+
+namespace {
 
 /// A rigid-body inertia at a frame's origin: mass m, first moment h = m c, rotational inertia
 /// Io about the origin. I·[ω; v] = [Io ω + h × v; m v − h × ω].
@@ -76,13 +87,7 @@ struct Inertia {
   }
 };
 
-/// v ×ₘ m (motion cross product) and v ×* f (force cross product).
-Vec6 CrossMotion(const Vec6& v, const Vec6& m) {
-  Vec6 out;
-  out.head<3>() = v.head<3>().cross(m.head<3>());
-  out.tail<3>() = v.head<3>().cross(m.tail<3>()) + v.tail<3>().cross(m.head<3>());
-  return out;
-}
+/// v ×* f (the force cross product).
 Vec6 CrossForce(const Vec6& v, const Vec6& f) {
   Vec6 out;
   out.head<3>() = v.head<3>().cross(f.head<3>()) + v.tail<3>().cross(f.tail<3>());
@@ -214,14 +219,21 @@ VecN RobotModel::Rnea(const Frames& frames, const VecN& qd, const VecN& qdd, dou
   const int n = num_joints();
   const std::array<Placement, kMaxJoints>& X = frames.X;
   std::array<Vec6, kMaxJoints> f;
-  Vec6 vp = Vec6::Zero(), ap = Vec6::Zero();
-  ap.tail<3>() = -gravity * d_.gravity;  // the base accelerates up: gravity on every body
+  const Vec3 a_base = -gravity * d_.gravity;  // the base accelerates up: gravity on every body
+  Vec6 vp, ap;
   for (int i = 0; i < n; ++i) {
     const BodyConstants& k = k_[static_cast<std::size_t>(i)];
-    // v = X v_parent + e_z q̇, a = X a_parent + e_z q̈ + v ×ₘ e_z q̇ (the joint turns about z).
-    Vec6 v = X[i].Motion(vp);
+    // v = X v_parent + e_z q̇, a = X a_parent + e_z q̈ + v ×ₘ e_z q̇ (the joint turns about z);
+    // the base is still, so the first body's X v_parent is 0 and X a_parent is [0; Rᵀ a_base].
+    Vec6 v, a;
+    if (i == 0) {
+      v.setZero();
+      a << Vec3::Zero(), X[0].R.transpose() * a_base;
+    } else {
+      v = X[i].Motion(vp);
+      a = X[i].Motion(ap);
+    }
     v[2] += qd[i];
-    Vec6 a = X[i].Motion(ap);
     a[2] += qdd[i];
     a[0] += v[1] * qd[i];
     a[1] -= v[0] * qd[i];
@@ -321,28 +333,30 @@ VecN RobotModel::ForwardDynamics(const VecN& q, const VecN& qd, const VecN& tau,
 }
 
 VecN SolveSpd(MatN A, VecN b) {
-  // Aᵀ = A = Uᵀ U, U upper triangular, computed over A's upper triangle column by column (each
-  // sum runs down contiguous columns), then Uᵀ y = b and U x = y.
+  // A = Uᵀ U, U upper triangular, computed over A's upper triangle column by column (each sum
+  // runs down contiguous columns), then Uᵀ y = b and U x = y. The diagonal's reciprocals are
+  // kept: n divisions instead of n(n + 1)/2 + 2n, on the critical path of a 7-joint call.
   const int n = static_cast<int>(A.rows());
+  std::array<double, kMaxJoints> inv;
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < j; ++i) {
       double x = A(i, j);
       for (int k = 0; k < i; ++k) x -= A(k, i) * A(k, j);
-      A(i, j) = x / A(i, i);
+      A(i, j) = x * inv[static_cast<std::size_t>(i)];
     }
     double d = A(j, j);
     for (int k = 0; k < j; ++k) d -= A(k, j) * A(k, j);
-    A(j, j) = std::sqrt(d);  // NaN when A is not positive definite
+    inv[static_cast<std::size_t>(j)] = 1.0 / std::sqrt(d);  // NaN when A is not positive definite
   }
   for (int i = 0; i < n; ++i) {
     double x = b[i];
     for (int k = 0; k < i; ++k) x -= A(k, i) * b[k];
-    b[i] = x / A(i, i);
+    b[i] = x * inv[static_cast<std::size_t>(i)];
   }
   for (int i = n - 1; i >= 0; --i) {
     double x = b[i];
     for (int k = i + 1; k < n; ++k) x -= A(i, k) * b[k];
-    b[i] = x / A(i, i);
+    b[i] = x * inv[static_cast<std::size_t>(i)];
   }
   return b;
 }
