@@ -64,8 +64,11 @@ if(SMCLAB_LTO AND NOT SMCLAB_SANITIZE AND NOT SMCLAB_FUZZ AND CMAKE_BUILD_TYPE M
 endif()
 if(SMCLAB_SANITIZE OR SMCLAB_FUZZ)
   # Undefined behaviour is an error, not a warning that scrolls by (.ci/sanitize, .ci/fuzz).
-  set(SMCLAB_SAN_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
-                       -fno-omit-frame-pointer)
+  # UBSan's alignment, null and object-size checks are left out: they instrument every load and
+  # store, which doubled the compile time of Eigen-heavy files, and what they find AddressSanitizer
+  # reports too (a null or out-of-object access) or the CPU faults on (a misaligned SSE load).
+  set(SMCLAB_SAN_FLAGS -fsanitize=address,undefined -fno-sanitize=alignment,null,object-size
+                       -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   if(SMCLAB_FUZZ)
     if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
       message(FATAL_ERROR "SMCLAB_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
@@ -204,8 +207,9 @@ if(SMCLAB_PYTHON AND NOT SMCLAB_FUZZ AND NOT SMCLAB_SANITIZE)
   endif()
 endif()
 
-
-if(SMCLAB_FUZZ)
+# The fuzz targets: under libFuzzer with SMCLAB_FUZZ (clang), or replayed over their corpus and
+# seeded mutations of it in the sanitizer build (fuzz/replay.cpp, run by ctest).
+if(SMCLAB_FUZZ OR (SMCLAB_SANITIZE AND SMCLAB_BUILD_TESTS))
   add_subdirectory(fuzz)
 endif()
 if(SMCLAB_BUILD_BENCH)

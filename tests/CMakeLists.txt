@@ -16,8 +16,17 @@ add_executable(smclab_tests
   exp/bench_test.cpp exp/pareto_test.cpp exp/tune_request_test.cpp)
 target_link_libraries(smclab_tests PRIVATE smclab GTest::gtest_main)
 smclab_link_without_lto(smclab_tests)
+target_include_directories(smclab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(smclab_tests PRIVATE SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(smclab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The test binaries as unity builds (16 test files per compilation, Eigen's and GoogleTest's
+# templates instantiated once per batch): their 35 files were a third of a clean build's
+# compile time. Off for quicker rebuilds of one edited test: -DSMCLAB_UNITY_TESTS=OFF.
+option(SMCLAB_UNITY_TESTS "Compile the test binaries as unity builds" ON)
+if(SMCLAB_UNITY_TESTS)
+  set_target_properties(smclab_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
+endif()
 
 # No allocation in the RHS or per step: every allocation of this binary is counted (operator new
 # replaced in the test, malloc/calloc/realloc wrapped at link time).
@@ -35,6 +44,9 @@ smclab_link_without_lto(smclab_cli_tests)
 target_compile_definitions(smclab_cli_tests PRIVATE
   SMCLAB_BINARY="$<TARGET_FILE:smclab_cli>" SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(smclab_cli_tests smclab_cli)
+if(SMCLAB_UNITY_TESTS)
+  set_target_properties(smclab_cli_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
+endif()
 gtest_discover_tests(smclab_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Modules depend one way; an include that points backwards fails this test.
