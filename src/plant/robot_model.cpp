@@ -42,6 +42,11 @@ struct Placement {
     out.tail<3>() = R.transpose() * (m.tail<3>() - p.cross(m.head<3>()));
     return out;
   }
+  /// The z moment of ForceToParent(f) alone: (R n + p × R f)_z.
+  double MomentZToParent(const Vec6& f) const {
+    const double fx = R.row(0).dot(f.tail<3>()), fy = R.row(1).dot(f.tail<3>());
+    return R.row(2).dot(f.head<3>()) + p.x() * fy - p.y() * fx;
+  }
   Vec6 ForceToParent(const Vec6& f) const {
     Vec6 out;
     out.tail<3>() = R * f.tail<3>();
@@ -72,13 +77,22 @@ struct Inertia {
   /// Io' = R Io Rᵀ − [Rh]×[p]× − [p]×[Rh]× − m[p]×², h' = R h + m p.
   /// With [a]×[b]× = b aᵀ − (a·b) I the cross terms are rank-one updates:
   /// Io' = R Io Rᵀ + (2 p·Rh + m p·p) I − p Rhᵀ − Rh pᵀ − m p pᵀ.
+  /// Io' is symmetric: its upper triangle is computed and mirrored.
   Inertia InParent(const Placement& X) const {
-    const Vec3 Rh = X.R * h;
+    const Mat3& R = X.R;
     const Vec3& p = X.p;
-    Mat3 Io_p = X.R * Io * X.R.transpose();
-    Io_p.diagonal().array() += 2.0 * p.dot(Rh) + m * p.squaredNorm();
-    Io_p.noalias() -= p * (Rh + m * p).transpose() + Rh * p.transpose();
-    return {m, Rh + m * p, Io_p};
+    const Vec3 Rh = R * h;
+    const Vec3 h_p = Rh + m * p;
+    const Mat3 RIo = R * Io;
+    const double diag = 2.0 * p.dot(Rh) + m * p.squaredNorm();
+    Mat3 Io_p;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = r; c < 3; ++c) {
+        const double x = RIo.row(r).dot(R.row(c)) - p[r] * h_p[c] - Rh[r] * p[c];
+        Io_p(r, c) = Io_p(c, r) = r == c ? x + diag : x;
+      }
+    }
+    return {m, h_p, Io_p};
   }
   void operator+=(const Inertia& o) {
     m += o.m;
@@ -283,10 +297,11 @@ MatN RobotModel::Crba(const Frames& frames, double payload) const {
     Vec6 F;
     F << Ic[i].Io.col(2), -Ic[i].h.y(), Ic[i].h.x(), 0.0;
     M(i, i) = F[2] + k_[static_cast<std::size_t>(i)].armature;
-    for (int j = i; j > 0; --j) {
+    for (int j = i; j > 1; --j) {
       F = X[j].ForceToParent(F);
       M(i, j - 1) = M(j - 1, i) = F[2];
     }
+    if (i > 0) M(i, 0) = M(0, i) = X[1].MomentZToParent(F);  // the last step needs F_z only
   }
   return M;
 }
@@ -332,13 +347,16 @@ VecN RobotModel::ForwardDynamics(const VecN& q, const VecN& qd, const VecN& tau,
   return SolveSpd(M, tau - bias - Friction(qd));
 }
 
-VecN SolveSpd(MatN A, VecN b) {
-  // A = Uᵀ U, U upper triangular, computed over A's upper triangle column by column (each sum
-  // runs down contiguous columns), then Uᵀ y = b and U x = y. The diagonal's reciprocals are
-  // kept: n divisions instead of n(n + 1)/2 + 2n, on the critical path of a 7-joint call.
-  const int n = static_cast<int>(A.rows());
-  std::array<double, kMaxJoints> inv;
-  for (int j = 0; j < n; ++j) {
+namespace {
+
+/// SolveSpd's factorisation and substitutions for n = N: with the size a constant the compiler
+/// unrolls the triangular loops, whose bookkeeping was most of the solve's instructions.
+template <int N>
+void SolveSpdFixed(MatN& A_in, VecN& b_in) {
+  Eigen::Matrix<double, N, N> A = A_in.template topLeftCorner<N, N>();
+  Eigen::Matrix<double, N, 1> b = b_in.template head<N>();
+  std::array<double, N> inv;
+  for (int j = 0; j < N; ++j) {
     for (int i = 0; i < j; ++i) {
       double x = A(i, j);
       for (int k = 0; k < i; ++k) x -= A(k, i) * A(k, j);
@@ -348,16 +366,36 @@ VecN SolveSpd(MatN A, VecN b) {
     for (int k = 0; k < j; ++k) d -= A(k, j) * A(k, j);
     inv[static_cast<std::size_t>(j)] = 1.0 / std::sqrt(d);  // NaN when A is not positive definite
   }
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < N; ++i) {
     double x = b[i];
     for (int k = 0; k < i; ++k) x -= A(k, i) * b[k];
     b[i] = x * inv[static_cast<std::size_t>(i)];
   }
-  for (int i = n - 1; i >= 0; --i) {
+  for (int i = N - 1; i >= 0; --i) {
     double x = b[i];
-    for (int k = i + 1; k < n; ++k) x -= A(i, k) * b[k];
+    for (int k = i + 1; k < N; ++k) x -= A(i, k) * b[k];
     b[i] = x * inv[static_cast<std::size_t>(i)];
   }
+  b_in.template head<N>() = b;
+}
+
+template <std::size_t... I>
+constexpr std::array<void (*)(MatN&, VecN&), sizeof...(I)> SolveSpdTable(
+    std::index_sequence<I...>) {
+  return {&SolveSpdFixed<static_cast<int>(I) + 1>...};
+}
+
+constexpr auto kSolveSpd = SolveSpdTable(std::make_index_sequence<kMaxJoints>{});
+
+}  // namespace
+
+VecN SolveSpd(MatN A, VecN b) {
+  // A = Uᵀ U, U upper triangular, computed over A's upper triangle column by column (each sum
+  // runs down contiguous columns), then Uᵀ y = b and U x = y. The diagonal's reciprocals are
+  // kept: n divisions instead of n(n + 1)/2 + 2n.
+  const auto n = static_cast<std::size_t>(A.rows());
+  if (n == 0) return b;
+  kSolveSpd[n - 1](A, b);
   return b;
 }
 

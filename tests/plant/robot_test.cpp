@@ -2,6 +2,7 @@
 // in-house recursions against Orocos KDL, the properties every model must have, and the files.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <filesystem>
@@ -118,6 +119,24 @@ TEST(Robot, TheRecursionsEqualKdl) {
                 1e-9)
           << d.source;
     }
+  }
+}
+
+// SolveSpd, one instantiation per size: every size 1 to kMaxJoints against Eigen's LLT on a
+// random SPD matrix, and a matrix that is not positive definite gives NaN, not a number.
+TEST(Robot, SolveSpdSolvesEverySize) {
+  std::mt19937 rng(5);
+  for (int n = 1; n <= kMaxJoints; ++n) {
+    MatN B(n, n);
+    for (int i = 0; i < n; ++i) B.col(i) = Random(n, &rng, 1.0);
+    const MatN A = B * B.transpose() + 0.1 * MatN::Identity(n, n);
+    const VecN b = Random(n, &rng, 3.0);
+    const VecN x = SolveSpd(A, b), ref = Eigen::LLT<MatN>(A).solve(b);
+    EXPECT_LT((x - ref).cwiseAbs().maxCoeff(), 1e-10 * std::max(1.0, ref.cwiseAbs().maxCoeff()))
+        << "n = " << n;
+    MatN bad = A;
+    bad(n - 1, n - 1) = -1.0;
+    EXPECT_TRUE(SolveSpd(bad, b).hasNaN()) << "n = " << n;
   }
 }
 
