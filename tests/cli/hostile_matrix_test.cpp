@@ -297,7 +297,9 @@ TEST(HostileMatrix, EveryCsvIsRectangularAndNothingIsLeftBeside) {
         EXPECT_EQ(n, fields) << e.path() << " row " << row << ": " << line;
       }
     }
-    if (o.name != "tune") EXPECT_GT(csvs, 0) << o.name;  // the GA writes INI and JSON
+    if (o.name != "tune") {  // the GA writes INI and JSON
+      EXPECT_GT(csvs, 0) << o.name;
+    }
     fs::remove_all(out);
   }
 }
