@@ -115,7 +115,7 @@ Eigen::Isometry3d JointPose(const RobotBody& b, double q) {
 }
 
 /// A rotation taking the z axis to `axis` (unit): every joint turns about z in its own frame.
-Mat3 AxisToZ(const Vec3& axis) {
+Mat3 ZToAxis(const Vec3& axis) {
   if (axis == Vec3::UnitZ()) return Mat3::Identity();
   return Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), axis).toRotationMatrix();
 }
@@ -176,7 +176,7 @@ RobotModel::RobotModel(RobotDescription description) : d_(std::move(description)
   // and J_i = J_{i−1} T_i Rz(q_i) with T_i = E_{i−1}·before·Q (E_{−1} = I: the base).
   Eigen::Isometry3d E_prev = Eigen::Isometry3d::Identity();
   for (const RobotBody& b : d_.bodies) {
-    const Mat3 Q = AxisToZ(b.axis);
+    const Mat3 Q = ZToAxis(b.axis);
     Eigen::Isometry3d T = E_prev * b.before;
     T.linear() = T.linear() * Q;
     Eigen::Isometry3d E = Eigen::Isometry3d::Identity();
