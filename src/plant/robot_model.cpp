@@ -349,10 +349,12 @@ VecN RobotModel::ForwardDynamics(const VecN& q, const VecN& qd, const VecN& tau,
 
 namespace {
 
-/// SolveSpd's factorisation and substitutions for n = N: with the size a constant the compiler
-/// unrolls the triangular loops, whose bookkeeping was most of the solve's instructions.
+/// SolveSpd for n = N: A = Uᵀ U, U upper triangular, computed over A's upper triangle column by
+/// column (each sum runs down contiguous columns), then Uᵀ y = b and U x = y, with the
+/// diagonal's reciprocals kept (n divisions instead of n(n + 1)/2 + 2n). With the size a
+/// constant the compiler unrolls the triangular loops, whose bookkeeping was most of the solve.
 template <int N>
-void SolveSpdFixed(MatN& A_in, VecN& b_in) {
+void SolveSpdFixed(const MatN& A_in, VecN& b_in) {
   Eigen::Matrix<double, N, N> A = A_in.template topLeftCorner<N, N>();
   Eigen::Matrix<double, N, 1> b = b_in.template head<N>();
   std::array<double, N> inv;
@@ -380,7 +382,7 @@ void SolveSpdFixed(MatN& A_in, VecN& b_in) {
 }
 
 template <std::size_t... I>
-constexpr std::array<void (*)(MatN&, VecN&), sizeof...(I)> SolveSpdTable(
+constexpr std::array<void (*)(const MatN&, VecN&), sizeof...(I)> SolveSpdTable(
     std::index_sequence<I...>) {
   return {&SolveSpdFixed<static_cast<int>(I) + 1>...};
 }
@@ -389,10 +391,7 @@ constexpr auto kSolveSpd = SolveSpdTable(std::make_index_sequence<kMaxJoints>{})
 
 }  // namespace
 
-VecN SolveSpd(MatN A, VecN b) {
-  // A = Uᵀ U, U upper triangular, computed over A's upper triangle column by column (each sum
-  // runs down contiguous columns), then Uᵀ y = b and U x = y. The diagonal's reciprocals are
-  // kept: n divisions instead of n(n + 1)/2 + 2n.
+VecN SolveSpd(const MatN& A, VecN b) {
   const auto n = static_cast<std::size_t>(A.rows());
   if (n == 0) return b;
   kSolveSpd[n - 1](A, b);

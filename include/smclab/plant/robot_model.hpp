@@ -126,6 +126,6 @@ class RobotModel {
 /// Cholesky factorisation of A's upper triangle (NaN when A is not positive definite). Eigen's
 /// LLT on a fixed-maximum-size matrix spent more in its blocking logic than in the arithmetic at
 /// these sizes: a fifth of a Panda forward-dynamics call (docs/robots.md).
-VecN SolveSpd(MatN A, VecN b);
+VecN SolveSpd(const MatN& A, VecN b);
 
 }  // namespace smclab::plant
