@@ -349,37 +349,44 @@ VecN RobotModel::ForwardDynamics(const VecN& q, const VecN& qd, const VecN& tau,
 
 namespace {
 
-/// SolveSpd for n = N: A = Uᵀ U, U upper triangular, computed over A's upper triangle column by
-/// column (each sum runs down contiguous columns), then Uᵀ y = b and U x = y, with the
-/// diagonal's reciprocals kept (n divisions instead of n(n + 1)/2 + 2n). With the size a
-/// constant the compiler unrolls the triangular loops, whose bookkeeping was most of the solve.
+/// SolveSpd for n = N: A = L Lᵀ over A's lower triangle, right-looking (after column k is
+/// scaled, every entry of the trailing triangle takes its own independent update, column by
+/// contiguous column), then L y = b and Lᵀ x = y in the same column order, with the diagonal's
+/// reciprocals kept (n divisions instead of n(n + 1)/2 + 2n). The left-looking form's dot
+/// products were one chain of dependent multiply-adds, so the solve waited on their latency
+/// (a third of a 12-joint forward-dynamics call); here the chain is n steps long. With the
+/// size a constant the compiler unrolls the loops, whose bookkeeping was most of the solve.
+// Every loop below has a compile-time trip count; unrolled, the solve is straight-line code.
+#define SMCLAB_UNROLL _Pragma("GCC unroll 16")
+
 template <int N>
 void SolveSpdFixed(const MatN& A_in, VecN& b_in) {
-  Eigen::Matrix<double, N, N> A = A_in.template topLeftCorner<N, N>();
+  Eigen::Matrix<double, N, N> L = A_in.template topLeftCorner<N, N>();
   Eigen::Matrix<double, N, 1> b = b_in.template head<N>();
   std::array<double, N> inv;
-  for (int j = 0; j < N; ++j) {
-    for (int i = 0; i < j; ++i) {
-      double x = A(i, j);
-      for (int k = 0; k < i; ++k) x -= A(k, i) * A(k, j);
-      A(i, j) = x * inv[static_cast<std::size_t>(i)];
+  SMCLAB_UNROLL for (int k = 0; k < N; ++k) {
+    const double r = 1.0 / std::sqrt(L(k, k));  // NaN when A is not positive definite
+    inv[static_cast<std::size_t>(k)] = r;
+    SMCLAB_UNROLL for (int i = k + 1; i < N; ++i) L(i, k) *= r;
+    SMCLAB_UNROLL for (int j = k + 1; j < N; ++j) {
+      const double ljk = L(j, k);
+      SMCLAB_UNROLL for (int i = j; i < N; ++i) L(i, j) -= L(i, k) * ljk;
     }
-    double d = A(j, j);
-    for (int k = 0; k < j; ++k) d -= A(k, j) * A(k, j);
-    inv[static_cast<std::size_t>(j)] = 1.0 / std::sqrt(d);  // NaN when A is not positive definite
   }
-  for (int i = 0; i < N; ++i) {
-    double x = b[i];
-    for (int k = 0; k < i; ++k) x -= A(k, i) * b[k];
-    b[i] = x * inv[static_cast<std::size_t>(i)];
+  SMCLAB_UNROLL for (int k = 0; k < N; ++k) {
+    const double y = b[k] * inv[static_cast<std::size_t>(k)];
+    b[k] = y;
+    SMCLAB_UNROLL for (int i = k + 1; i < N; ++i) b[i] -= L(i, k) * y;
   }
-  for (int i = N - 1; i >= 0; --i) {
-    double x = b[i];
-    for (int k = i + 1; k < N; ++k) x -= A(i, k) * b[k];
-    b[i] = x * inv[static_cast<std::size_t>(i)];
+  SMCLAB_UNROLL for (int k = N - 1; k >= 0; --k) {
+    const double x = b[k] * inv[static_cast<std::size_t>(k)];
+    b[k] = x;
+    SMCLAB_UNROLL for (int i = 0; i < k; ++i) b[i] -= L(k, i) * x;
   }
   b_in.template head<N>() = b;
 }
+
+#undef SMCLAB_UNROLL
 
 template <std::size_t... I>
 constexpr std::array<void (*)(const MatN&, VecN&), sizeof...(I)> SolveSpdTable(

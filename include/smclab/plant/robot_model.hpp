@@ -123,7 +123,7 @@ class RobotModel {
 };
 
 /// x = A⁻¹ b for a symmetric positive definite A of at most kMaxJoints rows, by an unblocked
-/// Cholesky factorisation of A's upper triangle (NaN when A is not positive definite). Eigen's
+/// Cholesky factorisation of A's lower triangle (NaN when A is not positive definite). Eigen's
 /// LLT on a fixed-maximum-size matrix spent more in its blocking logic than in the arithmetic at
 /// these sizes: a fifth of a Panda forward-dynamics call (docs/robots.md).
 VecN SolveSpd(const MatN& A, VecN b);
