@@ -11,10 +11,18 @@ VecN Manipulator::InverseDynamics(const VecN& q, const VecN& qdot, const VecN& q
   return MassMatrix(q, m) * qdd + Coriolis(q, qdot, m) + Gravity(q, m);
 }
 
+void Manipulator::MassAndBias(const VecN& q, const VecN& qdot, const Masses& m, MatN* M,
+                              VecN* bias) const {
+  *M = MassMatrix(q, m);
+  *bias = Coriolis(q, qdot, m) + Gravity(q, m);
+}
+
 VecN Manipulator::CalcAcceleration(const VecN& q, const VecN& qdot, const Masses& m,
                                    const VecN& tau, const VecN& friction, const VecN& tau_d) const {
-  const VecN r = tau - Coriolis(q, qdot, m) - Gravity(q, m) - friction - tau_d;
-  return SolveSpd(MassMatrix(q, m), r);
+  MatN M;
+  VecN h;
+  MassAndBias(q, qdot, m, &M, &h);
+  return SolveSpd(M, tau - h - friction - tau_d);
 }
 
 VecN Manipulator::CalcAccelerationStickSlip(const VecN& q, const VecN& qdot, const Masses& m,
@@ -35,8 +43,10 @@ VecN Manipulator::CalcAccelerationStickSlip(const VecN& q, const VecN& qdot, con
   // M q̈ = r + f with q̈_i = 0 and f_i the holding torque of each stuck joint i, f = 0 elsewhere:
   // the free rows give M_FF q̈_F = r_F, the stuck rows f_S = M_SF q̈_F − r_S. (With r as
   // τ − C q̇ − g − F − τ_d, f is the Coulomb torque the joint must supply, sign as in r.)
-  const MatN M = MassMatrix(q, m);
-  const VecN r = tau - Coriolis(q, qdot, m) - Gravity(q, m) - Friction(qdot, c) - tau_d;
+  MatN M;
+  VecN h;
+  MassAndBias(q, qdot, m, &M, &h);
+  const VecN r = tau - h - Friction(qdot, c) - tau_d;
   VecN qdd = VecN::Zero(n);
   if (free_count > 0) {
     MatN Mff(free_count, free_count);
@@ -95,12 +105,9 @@ class ChainArm final : public Manipulator {
                        const Masses& m) const override {
     return model_->InverseDynamics(q, qd, qdd, m.payload);
   }
-  VecN CalcAcceleration(const VecN& q, const VecN& qd, const Masses& m, const VecN& tau,
-                        const VecN& friction, const VecN& tau_d) const override {
-    MatN M;
-    VecN h;  // C q̇ + g
-    model_->MassAndBias(q, qd, &M, &h, m.payload);
-    return SolveSpd(M, tau - h - friction - tau_d);
+  void MassAndBias(const VecN& q, const VecN& qd, const Masses& m, MatN* M,
+                   VecN* bias) const override {
+    model_->MassAndBias(q, qd, M, bias, m.payload);
   }
   double KineticEnergy(const VecN& q, const VecN& qd, const Masses& m) const override {
     return model_->KineticEnergy(q, qd, m.payload);

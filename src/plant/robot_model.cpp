@@ -1,6 +1,7 @@
 // A serial arm's dynamics by spatial-vector recursions (Featherstone 2008): RNEA for the
-// inverse dynamics, CRBA for M(q). Spatial vectors are [angular; linear], motion vectors at the
-// body frame's origin, forces as [moment about the origin; force].
+// inverse dynamics, CRBA for M(q), both in one frame for all bodies (as Pinocchio's, but the
+// first joint's frame rather than the base's): spatial vectors are [angular; linear] at that
+// frame's origin, forces as [moment about the origin; force].
 #include "smclab/plant/robot_model.hpp"
 
 #include <Eigen/Cholesky>
@@ -27,39 +28,14 @@ Mat3 Skew(const Vec3& v) {
 
 }  // namespace
 
-// Named, not anonymous: RobotModel::Frames holds placements.
+// Named, not anonymous: RobotModel::Frames holds inertias.
 namespace detail {
 
-/// A body frame relative to its parent: p_parent = R p_body + p. Motion vectors go from the
-/// parent's coordinates to the body's as ω_b = Rᵀω, v_b = Rᵀ(v − p × ω); forces back as
-/// n_p = R n + p × (R f), f_p = R f (Featherstone's X and X*ᵀ, kept as R and p).
+/// A frame in another: p_other = R p_frame + p.
 struct Placement {
   Mat3 R;
   Vec3 p;
-  Vec6 Motion(const Vec6& m) const {
-    Vec6 out;
-    out.head<3>() = R.transpose() * m.head<3>();
-    out.tail<3>() = R.transpose() * (m.tail<3>() - p.cross(m.head<3>()));
-    return out;
-  }
-  /// The z moment of ForceToParent(f) alone: (R n + p × R f)_z.
-  double MomentZToParent(const Vec6& f) const {
-    const double fx = R.row(0).dot(f.tail<3>()), fy = R.row(1).dot(f.tail<3>());
-    return R.row(2).dot(f.head<3>()) + p.x() * fy - p.y() * fx;
-  }
-  Vec6 ForceToParent(const Vec6& f) const {
-    Vec6 out;
-    out.tail<3>() = R * f.tail<3>();
-    out.head<3>() = R * f.head<3>() + p.cross(out.tail<3>());
-    return out;
-  }
 };
-
-}  // namespace detail
-
-using detail::Placement;
-
-namespace {
 
 /// A rigid-body inertia at a frame's origin: mass m, first moment h = m c, rotational inertia
 /// Io about the origin. I·[ω; v] = [Io ω + h × v; m v − h × ω].
@@ -67,18 +43,25 @@ struct Inertia {
   double m{0.0};
   Vec3 h{Vec3::Zero()};
   Mat3 Io{Mat3::Zero()};
+  // Written out in scalars: Eigen's 3-vector expressions here compiled to stores of two lanes
+  // and one read back as a pair, which the CPU cannot forward (a stall on every product).
   Vec6 operator*(const Vec6& a) const {
+    const double w0 = a[0], w1 = a[1], w2 = a[2], v0 = a[3], v1 = a[4], v2 = a[5];
     Vec6 out;
-    out.head<3>() = Io * a.head<3>() + h.cross(a.tail<3>());
-    out.tail<3>() = m * a.tail<3>() - h.cross(a.head<3>());
+    out[0] = Io(0, 0) * w0 + Io(0, 1) * w1 + Io(0, 2) * w2 + (h[1] * v2 - h[2] * v1);
+    out[1] = Io(1, 0) * w0 + Io(1, 1) * w1 + Io(1, 2) * w2 + (h[2] * v0 - h[0] * v2);
+    out[2] = Io(2, 0) * w0 + Io(2, 1) * w1 + Io(2, 2) * w2 + (h[0] * v1 - h[1] * v0);
+    out[3] = m * v0 - (h[1] * w2 - h[2] * w1);
+    out[4] = m * v1 - (h[2] * w0 - h[0] * w2);
+    out[5] = m * v2 - (h[0] * w1 - h[1] * w0);
     return out;
   }
-  /// The same body in the parent's coordinates (at the parent's origin):
+  /// The same body in X's outer frame (at its origin):
   /// Io' = R Io Rᵀ − [Rh]×[p]× − [p]×[Rh]× − m[p]×², h' = R h + m p.
   /// With [a]×[b]× = b aᵀ − (a·b) I the cross terms are rank-one updates:
   /// Io' = R Io Rᵀ + (2 p·Rh + m p·p) I − p Rhᵀ − Rh pᵀ − m p pᵀ.
   /// Io' is symmetric: its upper triangle is computed and mirrored.
-  Inertia InParent(const Placement& X) const {
+  Inertia Moved(const Placement& X) const {
     const Mat3& R = X.R;
     const Vec3& p = X.p;
     const Vec3 Rh = R * h;
@@ -101,11 +84,36 @@ struct Inertia {
   }
 };
 
+}  // namespace detail
+
+using detail::Inertia;
+using detail::Placement;
+
+namespace {
+
+/// v ×ₘ m (the motion cross product), in scalars as Inertia's product is.
+Vec6 CrossMotion(const Vec6& v, const Vec6& m) {
+  const double w0 = v[0], w1 = v[1], w2 = v[2], u0 = v[3], u1 = v[4], u2 = v[5];
+  Vec6 out;
+  out[0] = w1 * m[2] - w2 * m[1];
+  out[1] = w2 * m[0] - w0 * m[2];
+  out[2] = w0 * m[1] - w1 * m[0];
+  out[3] = (w1 * m[5] - w2 * m[4]) + (u1 * m[2] - u2 * m[1]);
+  out[4] = (w2 * m[3] - w0 * m[5]) + (u2 * m[0] - u0 * m[2]);
+  out[5] = (w0 * m[4] - w1 * m[3]) + (u0 * m[1] - u1 * m[0]);
+  return out;
+}
+
 /// v ×* f (the force cross product).
 Vec6 CrossForce(const Vec6& v, const Vec6& f) {
+  const double w0 = v[0], w1 = v[1], w2 = v[2], u0 = v[3], u1 = v[4], u2 = v[5];
   Vec6 out;
-  out.head<3>() = v.head<3>().cross(f.head<3>()) + v.tail<3>().cross(f.tail<3>());
-  out.tail<3>() = v.head<3>().cross(f.tail<3>());
+  out[0] = (w1 * f[2] - w2 * f[1]) + (u1 * f[5] - u2 * f[4]);
+  out[1] = (w2 * f[0] - w0 * f[2]) + (u2 * f[3] - u0 * f[5]);
+  out[2] = (w0 * f[1] - w1 * f[0]) + (u0 * f[4] - u1 * f[3]);
+  out[3] = w1 * f[5] - w2 * f[4];
+  out[4] = w2 * f[3] - w0 * f[5];
+  out[5] = w0 * f[4] - w1 * f[3];
   return out;
 }
 
@@ -205,103 +213,97 @@ RobotModel::RobotModel(RobotDescription description) : d_(std::move(description)
   }
 }
 
+/// Per body at q, in the first joint's frame J_0 (any frame would do; in J_0 the first body's
+/// inertia and twist are constants): the joint's motion subspace S (its unit twist) and the
+/// body's inertia, the payload's included in the last; and the direction of gravity.
 struct RobotModel::Frames {
-  std::array<Placement, kMaxJoints> X;
+  std::array<Vec6, kMaxJoints> S;
+  std::array<Inertia, kMaxJoints> I;
+  Vec3 gravity;
 };
 
-void RobotModel::Place(const VecN& q, Frames* frames) const {
-  for (int i = 0; i < num_joints(); ++i) {
+void RobotModel::Place(const VecN& q, double payload, Frames* frames) const {
+  const int n = num_joints();
+  Placement J{Mat3::Identity(), Vec3::Zero()};  // the joint frame J_i in J_0
+  for (int i = 0; i < n; ++i) {
     const BodyConstants& k = k_[static_cast<std::size_t>(i)];
-    Placement& X = frames->X[static_cast<std::size_t>(i)];
     const double c = std::cos(q[i]), s = std::sin(q[i]);
-    X.R.col(0) = c * k.A.col(0) + s * k.A.col(1);  // A Rz(q)
-    X.R.col(1) = c * k.A.col(1) - s * k.A.col(0);
-    X.R.col(2) = k.A.col(2);
-    X.p = k.p;
+    Mat3 R;  // (A Rz(q_i)): J_i in J_{i−1}, or J_0 in the base
+    R.col(0) = c * k.A.col(0) + s * k.A.col(1);
+    R.col(1) = c * k.A.col(1) - s * k.A.col(0);
+    R.col(2) = k.A.col(2);
+    if (i == 0) {
+      frames->gravity = R.transpose() * d_.gravity;
+    } else {
+      J.p += J.R * k.p;
+      J.R = J.R * R;
+    }
+    // The joint turns about J_i's z axis through J_i's origin: S = [z; p × z].
+    Vec6& S = frames->S[static_cast<std::size_t>(i)];
+    S << J.R.col(2), J.p.cross(J.R.col(2));
+    Inertia body{k.m, k.h, k.Io};
+    if (i == n - 1 && payload != 0.0)
+      body += {payload, payload * payload_h_, payload * payload_Io_};
+    frames->I[static_cast<std::size_t>(i)] = i == 0 ? body : body.Moved(J);
   }
 }
 
 VecN RobotModel::Rnea(const VecN& q, const VecN& qd, const VecN& qdd, double gravity,
                       double payload) const {
   Frames frames;
-  Place(q, &frames);
-  return Rnea(frames, qd, qdd, gravity, payload);
+  Place(q, payload, &frames);
+  return Rnea(frames, qd, qdd, gravity);
 }
 
-VecN RobotModel::Rnea(const Frames& frames, const VecN& qd, const VecN& qdd, double gravity,
-                      double payload) const {
+VecN RobotModel::Rnea(const Frames& frames, const VecN& qd, const VecN& qdd, double gravity) const {
   const int n = num_joints();
-  const std::array<Placement, kMaxJoints>& X = frames.X;
   std::array<Vec6, kMaxJoints> f;
-  const Vec3 a_base = -gravity * d_.gravity;  // the base accelerates up: gravity on every body
-  Vec6 vp, ap;
+  // v_i = v_{i−1} + S_i q̇_i, a_i = a_{i−1} + S_i q̈_i + v_i ×ₘ S_i q̇_i (S_i is fixed in body
+  // i, so Ṡ_i = v_i ×ₘ S_i); the base accelerates up, which puts gravity on every body.
+  Vec6 v = Vec6::Zero(), a;
+  a << Vec3::Zero(), -gravity * frames.gravity;
   for (int i = 0; i < n; ++i) {
-    const BodyConstants& k = k_[static_cast<std::size_t>(i)];
-    // v = X v_parent + e_z q̇, a = X a_parent + e_z q̈ + v ×ₘ e_z q̇ (the joint turns about z);
-    // the base is still, so the first body's X v_parent is 0 and X a_parent is [0; Rᵀ a_base].
-    Vec6 v, a;
-    if (i == 0) {
-      v.setZero();
-      a << Vec3::Zero(), X[0].R.transpose() * a_base;
-    } else {
-      v = X[i].Motion(vp);
-      a = X[i].Motion(ap);
-    }
-    v[2] += qd[i];
-    a[2] += qdd[i];
-    a[0] += v[1] * qd[i];
-    a[1] -= v[0] * qd[i];
-    a[3] += v[4] * qd[i];
-    a[4] -= v[3] * qd[i];
-    Inertia I{k.m, k.h, k.Io};
-    if (i == n - 1 && payload != 0.0) I += {payload, payload * payload_h_, payload * payload_Io_};
-    f[i] = I * a + CrossForce(v, I * v);
-    vp = v;
-    ap = a;
+    const Vec6& S = frames.S[static_cast<std::size_t>(i)];
+    const Inertia& I = frames.I[static_cast<std::size_t>(i)];
+    const Vec6 Sqd = S * qd[i];
+    v += Sqd;
+    a += S * qdd[i] + CrossMotion(v, Sqd);
+    f[static_cast<std::size_t>(i)] = I * a + CrossForce(v, I * v);
   }
   VecN tau(n);
   for (int i = n - 1; i >= 0; --i) {
-    tau[i] = f[i][2];
-    if (i > 0) f[i - 1] += X[i].ForceToParent(f[i]);
+    tau[i] = f[static_cast<std::size_t>(i)].dot(frames.S[static_cast<std::size_t>(i)]);
+    if (i > 0) f[static_cast<std::size_t>(i - 1)] += f[static_cast<std::size_t>(i)];
   }
   return tau;
 }
 
 MatN RobotModel::MassMatrix(const VecN& q, double payload) const {
   Frames frames;
-  Place(q, &frames);
-  return Crba(frames, payload);
+  Place(q, payload, &frames);
+  return Crba(frames);
 }
 
 void RobotModel::MassAndBias(const VecN& q, const VecN& qd, MatN* M, VecN* bias,
                              double payload) const {
   Frames frames;
-  Place(q, &frames);
-  *M = Crba(frames, payload);
-  *bias = Rnea(frames, qd, VecN::Zero(num_joints()), 1.0, payload);
+  Place(q, payload, &frames);
+  *M = Crba(frames);
+  *bias = Rnea(frames, qd, VecN::Zero(num_joints()), 1.0);
 }
 
-MatN RobotModel::Crba(const Frames& frames, double payload) const {
+MatN RobotModel::Crba(const Frames& frames) const {
+  // The composite inertia of bodies i..n−1 is a sum in the base frame; M_ij = S_jᵀ Ic_i S_i
+  // for j <= i, a dot product of joint j's twist with the composite's force F_i = Ic_i S_i.
   const int n = num_joints();
-  const std::array<Placement, kMaxJoints>& X = frames.X;
-  std::array<Inertia, kMaxJoints> Ic;
-  for (int i = 0; i < n; ++i) {
-    const BodyConstants& k = k_[static_cast<std::size_t>(i)];
-    Ic[i] = {k.m, k.h, k.Io};
-  }
-  if (payload != 0.0) Ic[n - 1] += {payload, payload * payload_h_, payload * payload_Io_};
-  for (int i = n - 1; i > 0; --i) Ic[i - 1] += Ic[i].InParent(X[i]);
   MatN M(n, n);
-  for (int i = 0; i < n; ++i) {
-    // F = Ic e_z = [Io e_z; −h × e_z]; M_ij = e_zᵀ F carried to joint j's frame.
-    Vec6 F;
-    F << Ic[i].Io.col(2), -Ic[i].h.y(), Ic[i].h.x(), 0.0;
-    M(i, i) = F[2] + k_[static_cast<std::size_t>(i)].armature;
-    for (int j = i; j > 1; --j) {
-      F = X[j].ForceToParent(F);
-      M(i, j - 1) = M(j - 1, i) = F[2];
-    }
-    if (i > 0) M(i, 0) = M(0, i) = X[1].MomentZToParent(F);  // the last step needs F_z only
+  Inertia Ic;
+  for (int i = n - 1; i >= 0; --i) {
+    Ic += frames.I[static_cast<std::size_t>(i)];
+    const Vec6 F = Ic * frames.S[static_cast<std::size_t>(i)];
+    M(i, i) =
+        F.dot(frames.S[static_cast<std::size_t>(i)]) + k_[static_cast<std::size_t>(i)].armature;
+    for (int j = 0; j < i; ++j) M(i, j) = M(j, i) = F.dot(frames.S[static_cast<std::size_t>(j)]);
   }
   return M;
 }

@@ -53,6 +53,10 @@ class Manipulator {
   /// Does any joint have Coulomb friction (so that sgn(q̇) needs events)?
   virtual bool has_coulomb() const = 0;
 
+  /// M(q) and the bias C(q, q̇)q̇ + g(q) together (by default the three calls above; a model
+  /// whose recursions share their placements computes both in one pass).
+  virtual void MassAndBias(const VecN& q, const VecN& qdot, const Masses& m, MatN* M,
+                           VecN* bias) const;
   /// M(q)q̈ + C(q, q̇)q̇ + g(q), friction excluded (a nominal model's torque).
   virtual VecN InverseDynamics(const VecN& q, const VecN& qdot, const VecN& qdd,
                                const Masses& m) const;

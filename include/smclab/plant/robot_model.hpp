@@ -90,15 +90,14 @@ class RobotModel {
   std::vector<Eigen::Isometry3d> BodyPoses(const VecN& q) const;
 
  private:
-  /// Every body's placement relative to its parent at q (defined in the source file).
+  /// Every joint's twist and body's inertia in the base frame at q (defined in the source file).
   struct Frames;
-  void Place(const VecN& q, Frames* frames) const;
+  void Place(const VecN& q, double payload, Frames* frames) const;
   /// τ = RNEA(q, q̇, q̈) with gravity scaled by `gravity` (0 or 1), rotor terms excluded.
   VecN Rnea(const VecN& q, const VecN& qd, const VecN& qdd, double gravity, double payload) const;
-  VecN Rnea(const Frames& frames, const VecN& qd, const VecN& qdd, double gravity,
-            double payload) const;
-  /// M by the CRBA over the placements, rotors included.
-  MatN Crba(const Frames& frames, double payload) const;
+  VecN Rnea(const Frames& frames, const VecN& qd, const VecN& qdd, double gravity) const;
+  /// M by the CRBA over the frames, rotors included.
+  MatN Crba(const Frames& frames) const;
 
   RobotDescription d_;
   /// Per body, what does not depend on q, in the joint's frame J_i (the frame the joint turns,
