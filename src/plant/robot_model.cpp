@@ -222,7 +222,7 @@ struct RobotModel::Frames {
   Vec3 gravity;
 };
 
-void RobotModel::Place(const VecN& q, double payload, Frames* frames) const {
+void RobotModel::Place(const VecN& q, double payload, Frames* frames, bool still) const {
   const int n = num_joints();
   Placement J{Mat3::Identity(), Vec3::Zero()};  // the joint frame J_i in J_0
   for (int i = 0; i < n; ++i) {
@@ -244,7 +244,14 @@ void RobotModel::Place(const VecN& q, double payload, Frames* frames) const {
     Inertia body{k.m, k.h, k.Io};
     if (i == n - 1 && payload != 0.0)
       body += {payload, payload * payload_h_, payload * payload_Io_};
-    frames->I[static_cast<std::size_t>(i)] = i == 0 ? body : body.Moved(J);
+    Inertia& I = frames->I[static_cast<std::size_t>(i)];
+    if (i == 0) {
+      I = body;
+    } else if (still) {  // only the mass and the first moment act on a still arm
+      I = {body.m, J.R * body.h + body.m * J.p, Mat3::Zero()};
+    } else {
+      I = body.Moved(J);
+    }
   }
 }
 
@@ -313,8 +320,10 @@ VecN RobotModel::Coriolis(const VecN& q, const VecN& qd, double payload) const {
 }
 
 VecN RobotModel::Gravity(const VecN& q, double payload) const {
+  Frames frames;
+  Place(q, payload, &frames, /*still=*/true);
   const VecN z = VecN::Zero(num_joints());
-  return Rnea(q, z, z, 1.0, payload);
+  return Rnea(frames, z, z, 1.0);
 }
 
 VecN RobotModel::Friction(const VecN& qd) const {

@@ -90,9 +90,11 @@ class RobotModel {
   std::vector<Eigen::Isometry3d> BodyPoses(const VecN& q) const;
 
  private:
-  /// Every joint's twist and body's inertia in the base frame at q (defined in the source file).
+  /// Every joint's twist and body's inertia in one frame at q (defined in the source file).
+  /// `still`: for an arm at rest (q̇ = q̈ = 0), whose RNEA needs no rotational inertia, which
+  /// is left zero.
   struct Frames;
-  void Place(const VecN& q, double payload, Frames* frames) const;
+  void Place(const VecN& q, double payload, Frames* frames, bool still = false) const;
   /// τ = RNEA(q, q̇, q̈) with gravity scaled by `gravity` (0 or 1), rotor terms excluded.
   VecN Rnea(const VecN& q, const VecN& qd, const VecN& qdd, double gravity, double payload) const;
   VecN Rnea(const Frames& frames, const VecN& qd, const VecN& qdd, double gravity) const;
