@@ -178,10 +178,11 @@ RobotModel::RobotModel(RobotDescription description) : d_(std::move(description)
     throw core::InputError("robot model '" + d_.source +
                            "': the payload's position must be finite");
   }
-  // The recursions run in joint frames J_i, in which every joint turns about z, so that the
-  // motion subspace is e_z and a projection S·f is one component. With Q the rotation taking z
-  // to the axis, Rot(axis, q) = Q Rz(q) Qᵀ, so body i's frame is B_i = J_i E_i, E_i = Qᵀ·after,
-  // and J_i = J_{i−1} T_i Rz(q_i) with T_i = E_{i−1}·before·Q (E_{−1} = I: the base).
+  // Each body's constants are kept in its joint frame J_i, in which the joint turns about z:
+  // J_i's placement is then a constant times Rz(q_i) and the joint's twist is J_i's z axis
+  // through its origin (Place). With Q the rotation taking z to the axis, Rot(axis, q) = Q Rz(q)
+  // Qᵀ, so body i's frame is B_i = J_i E_i, E_i = Qᵀ·after, and J_i = J_{i−1} T_i Rz(q_i) with T_i
+  // = E_{i−1}·before·Q (E_{−1} = I: the base).
   Eigen::Isometry3d E_prev = Eigen::Isometry3d::Identity();
   for (const RobotBody& b : d_.bodies) {
     const Mat3 Q = ZToAxis(b.axis);
