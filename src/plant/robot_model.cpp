@@ -243,8 +243,9 @@ void RobotModel::Place(const VecN& q, double payload, Frames* frames, bool still
     Vec6& S = frames->S[static_cast<std::size_t>(i)];
     S << J.R.col(2), J.p.cross(J.R.col(2));
     Inertia body{k.m, k.h, k.Io};
-    if (i == n - 1 && payload != 0.0)
+    if (i == n - 1 && payload != 0.0) {
       body += {payload, payload * payload_h_, payload * payload_Io_};
+    }
     Inertia& I = frames->I[static_cast<std::size_t>(i)];
     if (i == 0) {
       I = body;
@@ -301,8 +302,9 @@ void RobotModel::MassAndBias(const VecN& q, const VecN& qd, MatN* M, VecN* bias,
 }
 
 MatN RobotModel::Crba(const Frames& frames) const {
-  // The composite inertia of bodies i..n−1 is a sum in the base frame; M_ij = S_jᵀ Ic_i S_i
-  // for j <= i, a dot product of joint j's twist with the composite's force F_i = Ic_i S_i.
+  // The composite inertia of bodies i..n−1 is a plain sum in the one frame of Frames;
+  // M_ij = S_jᵀ Ic_i S_i for j <= i, a dot product of joint j's twist with the composite's
+  // force F_i = Ic_i S_i.
   const int n = num_joints();
   MatN M(n, n);
   Inertia Ic;
