@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <map>
 
+#include "rhs_cost.hpp"
 #include "smclab/exp/run.hpp"
 #include "smclab/exp/workprec.hpp"
 #include "smclab/metrics/metrics.hpp"
@@ -30,32 +31,7 @@ exp::RunSetup Make(const std::string& preset, const std::vector<std::string>& se
   return exp::BuildRun(exp::ResolveConfig(preset, files, sets));
 }
 
-/// Nanoseconds per closed-loop RHS evaluation of `setup` (by default nnbtsmc, tanh, 7 neurons, the
-/// paper's arm): median of 7 batches.
-double MeasureRhsNs(const exp::RunSetup& setup) {
-  const sim::ClosedLoop loop(setup.scenario, *setup.controller, false);
-  std::vector<double> z(static_cast<std::size_t>(loop.num_states()), 0.1), zd(z.size());
-  sim::SegmentState seg;
-  std::vector<double> ns;
-  constexpr int kBatch = 100000;
-  // Three batches to warm up (the clock and the caches: the first ones at start-up ran ~30 %
-  // slower than BM_ClosedLoopRhs, which made every floor too high), then seven measured.
-  for (int b = 0; b < 10; ++b) {
-    double t = 0.0;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < kBatch; ++i) {
-      loop.CalcRhs(t, z.data(), seg, zd.data());
-      t += 1e-7;
-      benchmark::DoNotOptimize(zd.data());
-    }
-    ns.push_back(
-        std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() /
-        kBatch);
-  }
-  ns.erase(ns.begin(), ns.begin() + 3);
-  std::sort(ns.begin(), ns.end());
-  return ns[3];
-}
+using bench::MeasureRhsNs;
 
 double MeasureRhsNs() { return MeasureRhsNs(Make("nnbtsmc", {"controller.switching=tanh"})); }
 
