@@ -68,28 +68,50 @@ struct Timed {
   double time_ms{0.0};
 };
 
-/// The median of `repeats` timed runs. A stop signal ends the run in flight at its next output
-/// point (the integrators' stop flag) and throws core::Interrupted: nothing is written.
-Timed RunTimed(const RunSetup& setup, int repeats, const std::atomic<bool>* stop) {
+/// One timed run. A stop signal ends the run in flight at its next output point (the
+/// integrators' stop flag) and throws core::Interrupted: nothing is written.
+Timed RunTimed(const RunSetup& setup, const std::atomic<bool>* stop) {
   Timed out;
-  std::vector<double> times;
   sim::SimOptions opts = setup.sim;
   opts.stop = stop;
-  for (int r = 0; r < std::max(1, repeats); ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    sim::SimulationResult res = sim::Simulate(setup.scenario, *setup.controller, opts);
-    times.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    if (stop != nullptr && stop->load()) {
-      throw core::Interrupted(
-          "stopped during a run (t = " + core::FormatNumber("%.6g", res.summary.t_end) +
-          " s); nothing written");
-    }
-    if (r == 0) out.result = std::move(res);
+  const auto t0 = std::chrono::steady_clock::now();
+  out.result = sim::Simulate(setup.scenario, *setup.controller, opts);
+  out.time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (stop != nullptr && stop->load()) {
+    throw core::Interrupted(
+        "stopped during a run (t = " + core::FormatNumber("%.6g", out.result.summary.t_end) +
+        " s); nothing written");
   }
-  std::sort(times.begin(), times.end());
-  out.time_ms = times[times.size() / 2];
   return out;
+}
+
+/// A point of the study: its setup, kept to time it again, and its times so far.
+struct Point {
+  RunSetup setup;
+  std::vector<double> times;
+};
+
+/// The repeats after the first, interleaved: every point once per pass, so that each point's
+/// times span the whole study and a slow spell of a shared machine touches every method alike
+/// (consecutive repeats of one point would all fall in it). Then each row's median.
+void TimeAgain(const WorkPrecSpec& spec, std::vector<Point>* points, WorkPrecResult* out,
+               double* done, double total) {
+  for (int pass = 1; pass < spec.repeats; ++pass) {
+    for (Point& p : *points) {
+      p.times.push_back(RunTimed(p.setup, spec.stop).time_ms);
+      if (spec.progress) {
+        spec.progress(
+            {"run", ++*done, total,
+             "timing pass " + std::to_string(pass + 1) + " of " + std::to_string(spec.repeats)});
+      }
+    }
+  }
+  for (std::size_t i = 0; i < points->size(); ++i) {
+    std::vector<double>& t = (*points)[i].times;
+    std::sort(t.begin(), t.end());
+    out->rows[i].time_ms = t[t.size() / 2];
+  }
 }
 
 std::vector<std::string> Join(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -162,11 +184,12 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
   const std::vector<std::string> common = Join(spec.sets, {"solver.max_steps=1000000"});
 
   WorkPrecResult out;
+  std::vector<Point> points;       // in row order
   double total = 0.0, done = 0.0;  // runs, for the progress events
   for (const std::string& m : spec.methods) {
     total += static_cast<double>((m == "rk4" ? spec.steps : spec.rtols).size());
   }
-  total *= static_cast<double>(spec.cases.size());
+  total *= static_cast<double>(spec.cases.size() * static_cast<std::size_t>(spec.repeats));
   for (const std::string& c : spec.cases) {
     const std::vector<std::string> base = Join(CaseSets(c), common);
     auto setup_for = [&](const std::vector<std::string>& extra) {
@@ -184,13 +207,13 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
       throw core::Interrupted("stopped before case " + c + "; nothing written");
     }
     const RunSetup ref_setup = setup_for({"solver.method=bdf", rt, at});
-    const Timed ref = RunTimed(ref_setup, 1, spec.stop);
+    const Timed ref = RunTimed(ref_setup, spec.stop);
     if (!ref.result.summary.ok) {
       throw std::runtime_error("work-precision reference run (" + c +
                                ", bdf) failed: " + ref.result.summary.message);
     }
     const RunSetup chk_setup = setup_for({"solver.method=dopri5", rt, at});
-    const Timed chk = RunTimed(chk_setup, 1, spec.stop);
+    const Timed chk = RunTimed(chk_setup, spec.stop);
     const double floor =
         chk.result.summary.ok ? MaxJointError(chk.result.trajectory, ref.result.trajectory) : kInf;
     out.cases.push_back(c);
@@ -211,8 +234,8 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
           throw core::Interrupted("stopped after " + core::FormatNumber("%.0f", done) + " of " +
                                   core::FormatNumber("%.0f", total) + " runs; nothing written");
         }
-        const RunSetup setup = setup_for(extra);
-        const Timed run = RunTimed(setup, spec.repeats, spec.stop);
+        RunSetup setup = setup_for(extra);
+        const Timed run = RunTimed(setup, spec.stop);
         WorkPrecRow row;
         row.case_name = c;
         row.method = m;
@@ -234,10 +257,20 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
                              (s.ok ? "" : " (" + std::string(sim::ToString(s.status)) + ")")});
         }
         out.rows.push_back(row);
+        points.push_back({std::move(setup), {run.time_ms}});
       }
     }
   }
+  TimeAgain(spec, &points, &out, &done, total);
   return out;
+}
+
+bool ReachesReliably(const WorkPrecResult& r, const WorkPrecRow& row, double target) {
+  for (const WorkPrecRow& o : r.rows) {
+    if (o.case_name != row.case_name || o.method != row.method || o.tol > row.tol) continue;
+    if (!o.ok || !(o.err_q <= target)) return false;
+  }
+  return true;
 }
 
 std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult& r) {
@@ -248,7 +281,10 @@ std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult
      << Setting(spec.ref_rtol) << " (atol = rtol * " << Setting(spec.atol_ratio)
      << "). Cost: median wall time of " << spec.repeats
      << " runs (simulation only) and right-hand-side evaluations (Jacobian difference "
-        "quotients included). rk4's tolerance column is its fixed step h [s].\n\n";
+        "quotients included). rk4's tolerance column is its fixed step h [s]. A setting reaches "
+        "a target when it and every tighter setting of its method do (where events decide, the "
+        "error need not fall as the tolerance tightens: a lucky loose point is not one to "
+        "choose).\n\n";
   for (std::size_t ci = 0; ci < r.cases.size(); ++ci) {
     const std::string& c = r.cases[ci];
     md << "## " << c << "\n\n"
@@ -260,7 +296,7 @@ std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult
     for (double target : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6}) {
       const WorkPrecRow* best = nullptr;
       for (const WorkPrecRow& row : r.rows) {
-        if (row.case_name != c || !row.ok || !(row.err_q <= target)) continue;
+        if (row.case_name != c || !ReachesReliably(r, row, target)) continue;
         if (best == nullptr || row.time_ms < best->time_ms) best = &row;
       }
       md << "| " << Measured(target) << " | ";
@@ -280,7 +316,7 @@ std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult
       const WorkPrecRow* fixed = nullptr;
       const WorkPrecRow* autom = nullptr;
       for (const WorkPrecRow& row : r.rows) {
-        if (row.case_name != c || !row.ok || !(row.err_q <= target)) continue;
+        if (row.case_name != c || !ReachesReliably(r, row, target)) continue;
         const WorkPrecRow*& slot = row.method == "auto" ? autom : fixed;
         if (slot == nullptr || row.time_ms < slot->time_ms) slot = &row;
       }

@@ -50,6 +50,41 @@ TEST(WorkPrecision, ErrorFallsAsTheToleranceTightensForEveryMethod) {
   EXPECT_NE(md.find("Fastest setting per accuracy target"), std::string::npos);
 }
 
+// Where events decide, a loose setting can land close to the reference by luck while a tighter
+// one of the same method does not: the tables pick only settings whose tighter ones hold too.
+TEST(WorkPrecision, ALuckyLoosePointIsNotTheOneRecommended) {
+  auto row = [](const std::string& m, double tol, double err, double ms) {
+    WorkPrecRow w;
+    w.case_name = "events";
+    w.method = m;
+    w.tol = tol;
+    w.ok = true;
+    w.status = "ok";
+    w.err_q = err;
+    w.time_ms = ms;
+    w.rhs = static_cast<long>(ms * 1000);
+    return w;
+  };
+  WorkPrecResult r;
+  r.cases = {"events"};
+  r.floor = {1e-10};
+  // dopri5: 3e-5 at rtol 1e-4 (lucky), 1e-3 at 1e-6, 5e-7 at 1e-7.
+  r.rows = {row("dopri5", 1e-4, 3e-5, 16.0), row("dopri5", 1e-6, 1e-3, 26.0),
+            row("dopri5", 1e-7, 5e-7, 36.0), row("auto", 1e-6, 8e-5, 30.0),
+            row("auto", 1e-7, 9e-6, 39.0)};
+  EXPECT_FALSE(ReachesReliably(r, r.rows[0], 1e-4));  // its tighter 1e-6 misses
+  EXPECT_TRUE(ReachesReliably(r, r.rows[0], 1e-2));
+  EXPECT_TRUE(ReachesReliably(r, r.rows[2], 1e-6));
+  EXPECT_TRUE(ReachesReliably(r, r.rows[3], 1e-4));
+  WorkPrecSpec spec;
+  spec.cases = {"events"};
+  const std::string md = WorkPrecisionMarkdown(spec, r);
+  // Target 1e-4: dopri5 reaches it reliably only at 1e-7 (36 ms); auto at 1e-6 (30 ms).
+  EXPECT_NE(md.find("| 0.0001 | auto | 1e-06 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.0001 | dopri5 1e-07 | 0.833 |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("| 0.0001 | dopri5 | 0.0001 |"), std::string::npos) << md;
+}
+
 // The stiff cases build and run to the accuracy asked, and where the explicit method is
 // stability-limited auto needs far fewer RHS evaluations than erk alone at the same tolerance.
 TEST(WorkPrecision, StiffCasesRunAndAutoFollows) {

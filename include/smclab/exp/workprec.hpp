@@ -34,7 +34,7 @@ struct WorkPrecSpec {
   /// The reference: CVODE BDF at this rtol; dopri5 at the same rtol gives the floor (how far
   /// two independent references disagree), below which errors are not resolved.
   double ref_rtol{1e-11};
-  int repeats{3};                           ///< Timed runs per point; the median is reported.
+  int repeats{3};  ///< Timed runs per point, in interleaved passes; the median is reported.
   static constexpr int kMaxRepeats = 1000;  ///< More is a typo, not a measurement.
   core::ProgressCallback progress;          ///< one event per finished run; empty = silent
   /// Set (a stop signal) to end the study after the run in flight: RunWorkPrecision then throws
@@ -61,6 +61,12 @@ struct WorkPrecResult {
   std::vector<std::string> cases;
   std::vector<double> floor;  ///< Per case: MaxJointError(dopri5 reference, BDF reference).
 };
+
+/// Whether `row` reaches max error `target` reliably: it and every tighter setting (smaller
+/// rtol or step) of its method in its case finish with err_q <= target. Where events decide
+/// (stick or slip, which side of a surface), the error is not monotone in the tolerance, and
+/// the fastest point that merely happens to reach a target is not a setting to recommend.
+bool ReachesReliably(const WorkPrecResult& result, const WorkPrecRow& row, double target);
 
 /// Throws ConfigError/InputError for a bad controller, case, method, tolerance or key.
 void ValidateWorkPrecision(const WorkPrecSpec& spec);
