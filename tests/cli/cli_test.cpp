@@ -409,10 +409,15 @@ TEST(Cli, ProgressLinesInALogAndNoneWhenQuiet) {
   r = RunSmclab(common + " --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");
-  r = RunSmclab("workprec --cases smooth --methods erk --rtols 1e-4 --no-plots --out " +
+  r = RunSmclab("workprec --cases smooth --methods erk --rtols 1e-4 --repeats 1 --no-plots --out " +
                 (dir / "wp").string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("run 1/1  smooth erk rtol=0.0001: err "), std::string::npos) << r.err;
+  // Further repeats are passes over every point, counted with the first.
+  r = RunSmclab("workprec --cases smooth --methods erk --rtols 1e-4 --repeats 2 --no-plots --out " +
+                (dir / "wp2").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("run 2/2  timing pass 2 of 2"), std::string::npos) << r.err;
 }
 
 // Gains that fail on the held-out scenarios are written, marked as failing, and the command exits
