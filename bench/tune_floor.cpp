@@ -43,7 +43,7 @@ double CpuSeconds(clockid_t clock) {
 struct Required {
   std::vector<double> u;
   double cost{0};
-  const char* where{""};
+  enum class From { kGa, kRefinement, kHeldOut } from{From::kGa};
   std::vector<exp::ScenarioSpec> scenarios;
 };
 
@@ -64,7 +64,8 @@ std::vector<Required> RunAndCollect(const exp::Tuning& tuning, double* cpu, doub
     // The first `elitism` members of a later generation are copies, looked up, not run.
     const std::size_t first = s.generation > 0 ? static_cast<std::size_t>(plan.ga.elitism) : 0;
     for (std::size_t i = first; i < s.population.size(); ++i) {
-      if (std::isfinite(s.cost[i])) out.push_back({s.population[i], s.cost[i], "GA", train});
+      if (std::isfinite(s.cost[i]))
+        out.push_back({s.population[i], s.cost[i], Required::From::kGa, train});
     }
   };
   const auto objective = [&problem](const std::vector<double>& u) { return problem.Evaluate(u); };
@@ -72,7 +73,7 @@ std::vector<Required> RunAndCollect(const exp::Tuning& tuning, double* cpu, doub
                                         plan.ga, cb, {}, {problem.BaseGenes()});
   const auto refine_objective = [&](const std::vector<double>& u) {
     const tune::Evaluation e = problem.EvaluateParallel(u, plan.ga.threads);
-    out.push_back({u, e.cost, "refinement", train});
+    out.push_back({u, e.cost, Required::From::kRefinement, train});
     return e;
   };
   const tune::RefineResult r = tune::Refine(refine_objective, ga.state.best_x, ga.state.best_cost,
@@ -80,7 +81,7 @@ std::vector<Required> RunAndCollect(const exp::Tuning& tuning, double* cpu, doub
   const std::vector<exp::ScenarioSpec> held_out = problem.spec().HeldOut();
   const exp::Score h = problem.ScoreOnScenarios(r.x, held_out, plan.ga.threads);
   for (const exp::ScenarioSpec& sc : held_out) {
-    out.push_back({r.x, std::nan(""), "held-out", {sc}});
+    out.push_back({r.x, std::nan(""), Required::From::kHeldOut, {sc}});
   }
   *cpu = CpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - c0;
   *wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -92,9 +93,9 @@ std::vector<Required> RunAndCollect(const exp::Tuning& tuning, double* cpu, doub
   return out;
 }
 
-/// One run of `u` on `sc` as the tuning scores it (score only), through the configuration text.
-sim::SimulationResult RunOne(const exp::Tuning& tuning, const std::vector<double>& u,
-                             const exp::ScenarioSpec& sc) {
+/// The run of `u` on `sc` as the tuning scores it (score only), through the configuration text.
+exp::RunSetup SetupFor(const exp::Tuning& tuning, const std::vector<double>& u,
+                       const exp::ScenarioSpec& sc) {
   const exp::TuneSpec& spec = tuning.problem().spec();
   std::vector<std::string> files = spec.config_files, sets = spec.sets;
   files.insert(files.end(), sc.files.begin(), sc.files.end());
@@ -103,7 +104,7 @@ sim::SimulationResult RunOne(const exp::Tuning& tuning, const std::vector<double
   for (const std::string& a : tuning.problem().Assignments(u)) sets.push_back(a);
   exp::RunSetup s = exp::BuildRun(exp::ResolveConfig(spec.preset, files, sets));
   s.sim.record_trajectory = false;
-  return sim::Simulate(s.scenario, *s.controller, s.sim);
+  return s;
 }
 
 int Main(const std::string& controller, int threads) {
@@ -128,8 +129,9 @@ int Main(const std::string& controller, int threads) {
   core::ParallelFor(static_cast<int>(items.size()), threads, [&](int i) {
     const Item& it = items[static_cast<std::size_t>(i)];
     const double c0 = CpuSeconds(CLOCK_THREAD_CPUTIME_ID);
-    const sim::SimulationResult r =
-        RunOne(tuning, req[it.point].u, req[it.point].scenarios[it.scenario]);
+    const exp::RunSetup setup =
+        SetupFor(tuning, req[it.point].u, req[it.point].scenarios[it.scenario]);
+    const sim::SimulationResult r = sim::Simulate(setup.scenario, *setup.controller, setup.sim);
     cpu[i] = CpuSeconds(CLOCK_THREAD_CPUTIME_ID) - c0;
     rhs[i] = r.summary.stats.rhs_evals + r.summary.stats.jac_rhs_evals;
     ok[i] = r.summary.ok && r.tracking.n >= 1;
@@ -162,16 +164,13 @@ int Main(const std::string& controller, int threads) {
     total_rhs += static_cast<double>(rhs[k]);
   }
   // The RHS cost at the tuned point, on the first training scenario.
-  exp::RunSetup at_best = [&] {
-    const exp::TuneSpec& spec = tuning.problem().spec();
-    std::vector<std::string> sets = spec.sets;
-    for (const std::string& a : tuning.problem().Assignments(req[req.size() - 1].u))
-      sets.push_back(a);
-    return exp::BuildRun(exp::ResolveConfig(spec.preset, spec.config_files, sets));
-  }();
-  const double rhs_ns = bench::MeasureRhsNs(at_best);
+  const double rhs_ns = bench::MeasureRhsNs(
+      SetupFor(tuning, req.back().u, tuning.problem().spec().Training().front()));
   long ga = 0, refine = 0;
-  for (const Required& p : req) (std::string(p.where) == "GA" ? ga : refine) += p.where[0] != 'h';
+  for (const Required& p : req) {
+    ga += p.from == Required::From::kGa;
+    refine += p.from == Required::From::kRefinement;
+  }
   const double floor_cpu = total_rhs * rhs_ns * 1e-9;
   std::printf(
       "this tuning (GA, refinement, held-out; no files): %.1f s wall, %.1f s CPU on %d "
