@@ -103,10 +103,10 @@ set(SMCLAB_VERSION_DEFINES SMCLAB_VERSION="${PROJECT_VERSION}" SMCLAB_COMMIT="${
 set_source_files_properties(src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
                             "${SMCLAB_VERSION_DEFINES}")
 smclab_module(core
-  SOURCES src/core/config.cpp src/core/error.cpp src/core/switching.cpp src/core/csv.cpp
+  SOURCES src/core/data_path.cpp src/core/config.cpp src/core/error.cpp src/core/switching.cpp src/core/csv.cpp
           src/core/atomic_file.cpp src/core/output_set.cpp src/core/gene.cpp src/core/limits.cpp src/core/parallel.cpp
-          src/core/suggest.cpp src/core/version.cpp
-  DEPS Eigen3::Eigen Boost::program_options Threads::Threads)
+          src/core/suggest.cpp src/core/version.cpp src/core/fields.cpp
+  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 smclab_module(plant
   SOURCES src/plant/arm_params.cpp src/plant/two_link_arm.cpp src/plant/mass_profile.cpp
           src/plant/disturbance.cpp src/plant/reference.cpp src/plant/plant_config.cpp
@@ -154,6 +154,7 @@ else()
 endif()
 smclab_module(exp
   SOURCES src/exp/run.cpp src/exp/study_rows.cpp src/exp/plot_script.cpp src/exp/bench.cpp
+          src/exp/bench_study.cpp
           src/exp/workprec.cpp
           src/exp/tuning/problem.cpp src/exp/tuning/scenario_sets.cpp
           src/exp/tuning/fingerprint.cpp src/exp/tuning/checkpoint.cpp
@@ -165,23 +166,53 @@ smclab_module(exp
           src/exp/reproduce/reproduce.cpp
   DEPS smclab_tune nlohmann_json::nlohmann_json)
 
-# The library users link: every module.
+# The library users link: every module (smclab::smclab, here and installed).
 add_library(smclab INTERFACE)
 target_link_libraries(smclab INTERFACE smclab_exp)
+add_library(smclab::smclab ALIAS smclab)
 
 add_executable(smclab_cli src/cli/main.cpp src/cli/tune_args.cpp src/cli/tune_command.cpp
                           src/cli/reproduce_command.cpp src/cli/workprec_command.cpp
                           src/cli/bench_command.cpp src/cli/robot_command.cpp)
 set_target_properties(smclab_cli PROPERTIES OUTPUT_NAME smclab)
-target_link_libraries(smclab_cli PRIVATE smclab)
+target_link_libraries(smclab_cli PRIVATE smclab Boost::program_options)
 
 
-install(TARGETS smclab_cli RUNTIME DESTINATION bin)
-# The data a run names as data/... (gains, scenarios, robots, mass tables, suites), found there by
-# an installed smclab run from any folder (plant::ResolveDataPath).
+# Installed: the command, the library (its modules as static archives, exported as smclab::
+# targets with smclabConfig.cmake, so that `find_package(smclab)` and `smclab::smclab` work
+# from any CMake project: docs/architecture.md, "Linking smclab"), the public headers, and the
+# data and plotting scripts a run finds under <prefix>/share/smclab (core::DataFile).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+get_property(smclab_modules GLOBAL PROPERTY SMCLAB_MODULES)
+install(TARGETS smclab_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS smclab ${smclab_modules} EXPORT smclabTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/smclab DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(SMCLAB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/smclab)
+install(EXPORT smclabTargets NAMESPACE smclab:: DESTINATION ${SMCLAB_CMAKE_DIR})
+# The optimised SUNDIALS the archives were built against goes with them (3.8 MB of static
+# libraries with a relocatable config), so an installed smclab needs no source tree.
+if(SMCLAB_SUNDIALS_KIND STREQUAL "static")
+  install(DIRECTORY ${SMCLAB_SUNDIALS_PREFIX}/ DESTINATION ${CMAKE_INSTALL_LIBDIR}/smclab/sundials
+          PATTERN "smclab-build-stamp" EXCLUDE)
+endif()
+configure_package_config_file(cmake/smclabConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/smclabConfig.cmake
+                              INSTALL_DESTINATION ${SMCLAB_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/smclabConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/smclabConfig.cmake ${PROJECT_BINARY_DIR}/smclabConfigVersion.cmake
+        DESTINATION ${SMCLAB_CMAKE_DIR})
+# The data a run names as data/... (gains, scenarios, robots, mass tables, suites) and the
+# figure scripts, found there by an installed smclab run from any folder.
 install(DIRECTORY data DESTINATION share/smclab
         PATTERN "*.checkpoint.json" EXCLUDE PATTERN "*.lock" EXCLUDE
         PATTERN "reproduction" EXCLUDE PATTERN "benchmarks" EXCLUDE)
+install(FILES experiments/figio.py experiments/plot_bench.py experiments/plot_paper.py
+              experiments/plot_pareto.py experiments/plot_practical.py experiments/plot_run.py
+              experiments/plot_workprec.py
+        DESTINATION share/smclab/plots)
 
 if(SMCLAB_BUILD_TESTS)
   enable_testing()

@@ -1,8 +1,11 @@
-# smclab_module(<name> SOURCES ... DEPS ...): one static library per module, smclab_<name>.
+# smclab_module(<name> SOURCES ... DEPS ...): one static library per module, smclab_<name>,
+# installed and exported as smclab::smclab_<name> (SMCLAB_MODULES lists them, in order).
 function(smclab_module name)
+  set_property(GLOBAL APPEND PROPERTY SMCLAB_MODULES smclab_${name})
   cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
   add_library(smclab_${name} STATIC ${M_SOURCES})
-  target_include_directories(smclab_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_include_directories(smclab_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                   $<INSTALL_INTERFACE:include>)
   target_link_libraries(smclab_${name} PUBLIC ${M_DEPS})
   # Position-independent (the Python module links these into a shared object) without paying
   # for it: with -fPIC a global function may be interposed at load time, so GCC will not inline

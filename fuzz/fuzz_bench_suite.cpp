@@ -39,7 +39,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // only probe this machine's file system.
     rows[i].gains.clear();
   }
-  exp::BenchSpec spec;
+  exp::BenchRequest spec;
   spec.seeds = 1;
   spec.profiles = {"constant"};
   spec.switching = {"smooth"};
@@ -48,6 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (tasks.size() != rows.size()) std::abort();  // one run per row on a 1×1×1 matrix
   } catch (const core::InputError&) {
   } catch (const core::ConfigError&) {
+  } catch (const core::FieldError&) {
   }
   return 0;
 }

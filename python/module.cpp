@@ -1,7 +1,7 @@
 // smclab._core: the C++ library behind the Python package (python/smclab/__init__.py holds the
 // documented API and builds on these). Every entry point runs the same library code as the
 // command line — exp::ResolveConfig/BuildRun/Execute/MetricsJson for simulate, exp::Tuning for
-// tune, PlanBench/RunBench for bench, Reproduce for reproduce — so the numbers are the command
+// tune, exp::Bench for bench, Reproduce for reproduce — so the numbers are the command
 // line's, bit for bit (python/tests). Long calls go through the interruptible bridge
 // (bridge.hpp); results are views into the library's memory (views.hpp).
 #include <pybind11/functional.h>
@@ -219,10 +219,11 @@ py::dict TuneDict(const exp::TuneReport& o) {
   return out;
 }
 
-/// tune(request_json, progress): the request as the command's (exp::TuneRequestFromJson).
+/// tune(request_json, progress): the request as the command's (its fields, a bad one a
+/// FieldError in Python's words).
 py::dict Tune(const std::string& request_json, const py::object& progress) {
   const core::RunFilesScope scope;  // this call's inputs and outputs, checked against each other
-  const exp::TuneRequest request = exp::TuneRequestFromJson(request_json, "smclab.tune");
+  const exp::TuneRequest request = exp::TuneRequestFields().FromJson(request_json, "smclab.tune");
   const exp::Tuning tuning(request);
   exp::TuneReport o;
   const bool interrupted = RunInterruptible(
@@ -246,43 +247,49 @@ py::dict Tune(const std::string& request_json, const py::object& progress) {
   return TuneDict(o);
 }
 
+/// A study's fields as the Python face takes them: name, kind ("value", "list", "flag"), help and
+/// the default as JSON text (smclab.fields()).
+template <typename R>
+py::list FieldsOf(const core::FieldList<R>& fields) {
+  static const char* kinds[] = {"value", "list", "flag"};
+  const R defaults;
+  py::list out;
+  for (const core::Field<R>& f : fields) {
+    out.append(py::dict(py::arg("name") = f.name, py::arg("kind") = kinds[static_cast<int>(f.kind)],
+                        py::arg("help") = f.help,
+                        py::arg("default") = core::JsonText(f.json(defaults))));
+  }
+  return out;
+}
+
 void DefineBench(py::module_& m) {
-  py::class_<exp::BenchSpec>(m, "BenchSpec")
-      .def(py::init<>())
-      .def_readwrite("suite", &exp::BenchSpec::suite)
-      .def_readwrite("only", &exp::BenchSpec::only)
-      .def_readwrite("seeds", &exp::BenchSpec::seeds)
-      .def_readwrite("first_seed", &exp::BenchSpec::first_seed)
-      .def_readwrite("profiles", &exp::BenchSpec::profiles)
-      .def_readwrite("switching", &exp::BenchSpec::switching)
-      .def_readwrite("tau_max", &exp::BenchSpec::tau_max)
-      .def_readwrite("ts", &exp::BenchSpec::ts)
-      .def_readwrite("sets", &exp::BenchSpec::sets)
-      .def_readwrite("threads", &exp::BenchSpec::threads)
-      .def_readwrite("max_runs", &exp::BenchSpec::max_runs);
+  m.def(
+      "fields",
+      [](const std::string& study) {
+        if (study == "tune") return FieldsOf(exp::TuneRequestFields());
+        if (study == "bench") return FieldsOf(exp::BenchRequestFields());
+        throw std::invalid_argument("study '" + study + "': must be tune or bench");
+      },
+      py::arg("study"));
   m.def(
       "bench",
-      [](exp::BenchSpec spec, const std::string& out, bool plots, const py::object& progress) {
-        std::string table;
-        std::pair<std::string, std::string> csv;
+      [](const std::string& request_json, const py::object& progress) {
+        const exp::BenchRequest request =
+            exp::BenchRequestFields().FromJson(request_json, "smclab.bench");
+        exp::BenchReport report;
         const bool interrupted = RunInterruptible(
             [&](const std::atomic<bool>* stop, const core::ProgressCallback& cb) {
               const core::RunFilesScope scope;  // inputs and outputs checked against each other
-              spec.stop = stop;
-              spec.progress = cb;
-              const std::vector<exp::BenchTask> tasks = exp::PlanBench(spec);
-              core::OutputSet outputs;  // as the command's
-              if (!out.empty()) outputs = exp::BenchOutputs(out);
-              const exp::BenchResult r = exp::RunBench(spec, tasks);
-              table = exp::BenchMarkdown(spec, r);
-              csv = exp::BenchCsvTables(r);
-              if (!out.empty()) exp::WriteBench(spec, r, outputs, plots);
+              report = exp::Bench(request, {cb, stop});
             },
             progress);
         if (interrupted) RaiseInterrupted("bench stopped between runs; nothing written");
-        return py::make_tuple(table, csv.first, csv.second);
+        return py::dict(py::arg("markdown") = report.markdown,
+                        py::arg("runs_csv") = report.runs_csv,
+                        py::arg("summary_csv") = report.summary_csv,
+                        py::arg("written") = report.written);
       },
-      py::arg("spec"), py::arg("out"), py::arg("plots"), py::arg("progress"));
+      py::arg("request"), py::arg("progress"));
 }
 
 void DefineReproduce(py::module_& m) {
@@ -323,6 +330,15 @@ PYBIND11_MODULE(_core, m) {
   m.attr("VERSION") = smclab::core::Version();
   m.attr("COMMIT") = smclab::core::Commit();
   py::register_exception<smclab::core::WriteError>(m, "WriteError", PyExc_OSError);
+  // A bad field of a study's request, in Python's words: the keyword, its value, what is allowed.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const smclab::core::FieldError& e) {
+      const std::string words = e.field() + "='" + e.value() + "': " + e.allowed();
+      PyErr_SetString(PyExc_ValueError, words.c_str());
+    }
+  });
   DefineCatalogue(m);
   DefineRun(m);
   m.def("simulate", &Simulate, py::arg("controller"), py::arg("files"), py::arg("sets"),

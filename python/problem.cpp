@@ -138,7 +138,7 @@ void DefineProblem(py::module_& m) {
   m.def(
       "problem",
       [](const std::string& request_json) {
-        return Problem(exp::TuneRequestFromJson(request_json, "smclab.problem"));
+        return Problem(exp::TuneRequestFields().FromJson(request_json, "smclab.problem"));
       },
       py::arg("request"));
 }

@@ -29,7 +29,7 @@ from . import _core
 __version__ = _core.VERSION
 __commit__ = _core.COMMIT
 
-__all__ = ["presets", "keys", "genes", "simulate", "simulate_many", "tune", "tune_fields",
+__all__ = ["presets", "keys", "genes", "simulate", "simulate_many", "tune", "tune_fields", "fields",
            "bench", "reproduce", "robot", "Result", "COLUMNS", "Param", "Law", "register_law",
            "closed_loop", "Loop", "problem", "Problem", "table", "load",
            "data_path"]
@@ -456,27 +456,38 @@ def genes(controller, config=None, **overrides):
     return _core.genes(_preset(controller), files, sets)
 
 
-def _tune_request(controller, out, options):
-    """smclab tune's request (its fields are the command's options, ``-`` as ``_``:
-    ``smclab.tune_fields()``) as JSON: ``set``/``sets`` a dict or "key=value" strings,
-    ``config``, ``bound``, ``constraint``, ``train_profiles`` and ``objectives`` lists."""
-    request = {"controller": controller, "out": _os.fspath(out)}
-    lists = ("config", "bound", "constraint", "train_profiles", "objectives")
+def _request_json(study, options):
+    """A study's request as JSON from keywords named as its fields (``fields(study)``, the
+    command's options with ``-`` as ``_``): ``set``/``sets`` a dict or "key=value" strings; a
+    list field (``config``, ``bound``, ...) or a field of items (``profiles``, ``objectives``,
+    ...) a list or one value; paths as paths; None leaves a field at its default. The library
+    checks every value, as the command does."""
+    kinds = {f["name"]: f["kind"] for f in _core.fields(study)}
+    request = {}
+
+    def item(name, v):
+        if isinstance(v, _os.PathLike):
+            return _os.fspath(v)
+        return v if isinstance(v, str) else _value_text(name, v)
+
     for name, value in options.items():
         if name in ("set", "sets"):
             items = _sets_list(value if isinstance(value, (dict, list, tuple)) else [value])
             request["set"] = request.get("set", []) + items
-        elif name in lists:
-            items = value if isinstance(value, (list, tuple)) else [value]
-            request[name] = [_os.fspath(v) if isinstance(v, _os.PathLike) else
-                             (v if isinstance(v, str) else _value_text(name, v)) for v in items]
         elif isinstance(value, bool) or value is None:
             request[name] = value
-        elif isinstance(value, (str, _os.PathLike)):
-            request[name] = _os.fspath(value)
+        elif kinds.get(name) == "list" or isinstance(value, (list, tuple)):
+            items = value if isinstance(value, (list, tuple)) else [value]
+            request[name] = [item(name, v) for v in items]
         else:
-            request[name] = _value_text(name, value)
+            request[name] = item(name, value)
     return _json.dumps(request)
+
+
+def fields(study):
+    """The keywords ``tune`` or ``bench`` takes (``study``), as the command's options: each a
+    dict of ``name``, ``kind`` ("value", "list", "flag"), ``help`` and ``default`` (JSON)."""
+    return list(_core.fields(study))
 
 
 def tune_fields():
@@ -527,7 +538,8 @@ def tune(controller, out=None, progress=None, **options):
     options = dict(options)
     options.pop("quiet", None)  # the library prints nothing; progress goes to the callback
     try:
-        res = _core.tune(_tune_request(_preset(controller), out, options), progress)
+        options.update(controller=_preset(controller), out=out)
+        res = _core.tune(_request_json("tune", options), progress)
         if res["written"]:
             res["gains"], res["comments"] = _read_gains(res["gains_path"])
             res["values"] = _numeric_gains(res["gains"])
@@ -596,49 +608,32 @@ def problem(controller, **options):
     keywords: ``sets``, ``config``, ``bound``, ``train_seeds``, ``scenarios``, ``objectives``,
     ``w_chatter``, ``threads`` ...), as a ``Problem`` for scipy.optimize, pygmo or a loop of
     your own."""
-    request = _tune_request(_preset(controller), "problem.ini", dict(options))
+    request = _request_json("tune", dict(options, controller=_preset(controller), out="problem.ini"))
     return Problem(_core.problem(request))
 
 
 @_python_words
-def bench(out=None, configs=None, seeds=3, first_seed=3001, profiles=None, switching=None,
-          tau_max=None, ts=None, sets=None, threads=None, suite=None, plots=False,
-          max_runs=None, progress=None, result="markdown"):
+def bench(out=None, progress=None, result="markdown", **options):
     """The controller benchmark, as ``smclab bench`` (docs/bench.md).
 
-    Arguments are the command's options (lists for its comma lists; ``sets`` a dict or a list of
-    "key=value"). out: the folder for bench_runs.csv, bench.csv, bench.md (and pareto.png with
-    plots=True); None writes nothing. result: "markdown" (bench.md's text), "records"
-    (``{"runs": [...], "summary": [...], "markdown": ...}``: bench_runs.csv's and bench.csv's rows
-    as dicts, numbers as floats) or "pandas" (the same as DataFrames).
+    options: the command's options by name, ``-`` as ``_`` (``fields("bench")``; the defaults
+    are the command's): ``configs=["NNBSMC", "pd-gravity"], seeds=1, profiles=["constant"],
+    switching=["smooth", "exact"], tau_max=["-", "150,65"], ts=[1e-3, 2e-3], sets={"sim.T": 5},
+    config=["data/scenarios/puma560.ini"], threads=2, plots=False, ...``. out: the folder for
+    bench_runs.csv, bench.csv, bench.md (and pareto.png unless plots=False); None writes
+    nothing. result: "markdown" (bench.md's text), "records" (``{"runs": [...], "summary":
+    [...], "markdown": ...}``: bench_runs.csv's and bench.csv's rows as dicts, numbers as
+    floats) or "pandas" (the same as DataFrames).
     """
     if result not in ("markdown", "records", "pandas"):
         raise ValueError("result: 'markdown', 'records' or 'pandas', not %r" % (result,))
-    spec = _core.BenchSpec()
-    if suite is not None:
-        spec.suite = _os.fspath(suite)
-    if configs is not None:
-        spec.only = list(configs)
-    spec.seeds = int(seeds)
-    spec.first_seed = int(first_seed)
-    if profiles is not None:
-        spec.profiles = list(profiles)
-    if switching is not None:
-        spec.switching = list(switching)
-    if tau_max is not None:
-        spec.tau_max = ["" if v in ("-", None) else str(v) for v in tau_max]
-    if ts is not None:
-        spec.ts = [float(v) for v in ts]
-    if sets is not None:
-        spec.sets = _sets_list(sets)
-    spec.threads = int(threads) if threads else (_os.cpu_count() or 1)
-    if max_runs is not None:
-        spec.max_runs = int(max_runs)
-    md, runs_csv, summary_csv = _core.bench(spec, "" if out is None else _os.fspath(out),
-                                            bool(plots), progress)
+    options = dict(options, out="" if out is None else _os.fspath(out))
+    report = _core.bench(_request_json("bench", options), progress)
+    md = report["markdown"]
     if result == "markdown":
         return md
-    tables = {"runs": _records(runs_csv), "summary": _records(summary_csv), "markdown": md}
+    tables = {"runs": _records(report["runs_csv"]), "summary": _records(report["summary_csv"]),
+              "markdown": md}
     if result == "records":
         return tables
     pd = _pandas()

@@ -61,7 +61,7 @@ def test_a_gains_file_is_tunes_dict(tmp_path):
 
 
 def test_a_bench_folder_is_its_records(tmp_path):
-    kw = dict(configs=["NNBSMC", "pd-gravity"], seeds=1, profiles=["constant"],
+    kw = dict(configs=["NNBSMC", "pd-gravity"], seeds=1, profiles=["constant"], plots=False,
               switching=["smooth"], sets={"sim.T": 0.5}, threads=2)
     rec = smclab.bench(out=tmp_path / "b", result="records", **kw)
     back = smclab.load(tmp_path / "b")

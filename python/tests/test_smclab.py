@@ -183,7 +183,7 @@ def test_bench_and_reproduce_are_the_commands(tmp_path):
     args = ["--configs", "pd-gravity,NNBSMC", "--seeds", "1", "--profiles", "constant",
             "--switching", "smooth,exact", "--set", "sim.T=0.2", "--threads", "2", "--no-plots"]
     cli("bench", *args, "--quiet", "--out", str(tmp_path / "cli"))
-    md = smclab.bench(out=tmp_path / "py", configs=["pd-gravity", "NNBSMC"], seeds=1,
+    md = smclab.bench(out=tmp_path / "py", configs=["pd-gravity", "NNBSMC"], seeds=1, plots=False,
                       profiles=["constant"], switching=["smooth", "exact"], sets={"sim.T": 0.2},
                       threads=2)
     for f in ("bench.csv", "bench_runs.csv", "bench.md"):

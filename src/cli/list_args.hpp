@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "smclab/core/error.hpp"
-#include "smclab/core/program_options.hpp"
+#include "program_options.hpp"
 
 namespace smclab::cli {
 
@@ -36,7 +36,7 @@ inline bool ParseOptions(const std::string& command, int argc, char** argv,
     }
     po::notify(*vm);
   } catch (const po::error& e) {
-    std::cerr << "smclab " << command << ": error: " << e.what() << core::OptionSuggestion(e, opts)
+    std::cerr << "smclab " << command << ": error: " << e.what() << OptionSuggestion(e, opts)
               << " (smclab " << command << " --help)\n";
     return false;
   }
@@ -74,6 +74,6 @@ inline std::vector<double> ParseDoubles(const std::string& option, const std::st
   return out;
 }
 
-using core::U64;
+
 
 }  // namespace smclab::cli

@@ -25,4 +25,7 @@ TuneArgs ParseTuneArgs(const std::vector<std::string>& args);
 /// The option table --help prints.
 std::string TuneArgsHelp();
 
+/// A bad field of the request in the command's words ("--threads '-1': must be >= 0").
+std::string TuneWords(const core::FieldError& e);
+
 }  // namespace smclab::cli

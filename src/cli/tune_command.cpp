@@ -147,6 +147,8 @@ int TuneCommand(int argc, char** argv) {
     if (args.help) return PrintHelp();
     if (args.list_genes) return ListGenes(args.request);
     tuning = std::make_unique<exp::Tuning>(args.request);
+  } catch (const core::FieldError& e) {
+    return fail(TuneWords(e));
   } catch (const std::invalid_argument& e) {
     return fail(e.what());
   }

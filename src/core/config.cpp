@@ -1,8 +1,6 @@
 #include "smclab/core/config.hpp"
 
 #include <algorithm>
-#include <boost/program_options/options_description.hpp>
-#include <boost/program_options/parsers.hpp>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -133,42 +131,35 @@ std::vector<std::pair<std::string, std::string>> ParseIniText(const std::string&
   }
   // A UTF-8 byte-order mark (editors on some systems write one) is not part of the first line.
   const std::string body = text.rfind("\xEF\xBB\xBF", 0) == 0 ? text.substr(3) : text;
-  // The line syntax is checked here, before Boost sees the text: Boost 1.74 quotes a bad line
-  // in a message template and loops forever when the line holds a placeholder such as
-  // %invalid_line% (found by fuzz/fuzz_config; the input is kept in its corpus).
-  {
-    std::istringstream lines(body);
-    std::string line;
-    int n = 0;
-    while (std::getline(lines, line)) {
-      ++n;
-      const std::string t = Trim(line.substr(0, line.find('#')));
-      const bool ok = t.empty() || (t.front() == '[' && t.back() == ']' && t.size() > 2) ||
-                      (t.front() != '[' && t.find('=') != std::string::npos && t.front() != '=');
-      if (!ok) {
-        throw InputError("config file '" + source + "' line " + std::to_string(n) +
-                         ": expected '[section]' or 'name = value', got '" + t + "'");
-      }
-    }
-  }
-  namespace po = boost::program_options;
-  po::options_description none;
-  po::parsed_options parsed(&none);
-  try {
-    std::istringstream in(body);
-    parsed = po::parse_config_file(in, none, /*allow_unregistered=*/true);
-  } catch (const po::error& e) {
-    throw InputError("config file '" + source + "': " + e.what());
-  }
+  // One pass: a line is a comment from its first '#', then trimmed; "[section]" prefixes the
+  // keys after it with "section."; "name = value" is a key (the value may be empty). This is
+  // the INI dialect of Boost.Program_options' config-file parser, which the committed files
+  // were written for, read here without it (the library does not link Boost.Program_options).
+  std::istringstream lines(body);
+  std::string line, prefix;
   std::set<std::string> seen;
   std::vector<std::pair<std::string, std::string>> out;
-  for (const auto& opt : parsed.options) {
-    const std::string& key = opt.string_key;
-    std::string value = opt.value.empty() ? std::string() : opt.value.front();
+  int n = 0;
+  while (std::getline(lines, line)) {
+    ++n;
+    const std::string t = Trim(line.substr(0, line.find('#')));
+    if (t.empty()) continue;
+    if (t.front() == '[' && t.back() == ']' && t.size() > 2) {
+      prefix = t.substr(1, t.size() - 2);
+      if (prefix.back() != '.') prefix += '.';
+      continue;
+    }
+    const auto eq = t.find('=');
+    if (t.front() == '[' || eq == std::string::npos || eq == 0) {
+      throw InputError("config file '" + source + "' line " + std::to_string(n) +
+                       ": expected '[section]' or 'name = value', got '" + t + "'");
+    }
+    std::string key = prefix + Trim(t.substr(0, eq));
+    std::string value = Trim(t.substr(eq + 1));
     if (!seen.insert(key).second) {
       throw ConfigError(key, value, "given twice in config file '" + source + "'");
     }
-    out.emplace_back(key, std::move(value));
+    out.emplace_back(std::move(key), std::move(value));
   }
   return out;
 }

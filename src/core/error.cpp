@@ -10,4 +10,10 @@ ConfigError::ConfigError(std::string key, std::string value, std::string allowed
       value_(std::move(value)),
       allowed_(std::move(allowed)) {}
 
+FieldError::FieldError(std::string field, std::string value, std::string allowed)
+    : std::invalid_argument(field + " '" + value + "': " + allowed),
+      field_(std::move(field)),
+      value_(std::move(value)),
+      allowed_(std::move(allowed)) {}
+
 }  // namespace smclab::core

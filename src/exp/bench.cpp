@@ -8,7 +8,6 @@
 #include <map>
 #include <sstream>
 
-#include "plot_script.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/csv.hpp"
 #include "smclab/core/error.hpp"
@@ -32,8 +31,8 @@ std::vector<std::string> ProfileSets(const std::string& p) {
   if (p == "payload") return {"mass.profile=table", "mass.table=data/mass_profile_default.csv"};
   if (p == "heavy") return {"mass.profile=table", "mass.table=data/mass_profile_heavy.csv"};
   if (p == "sinusoid") return {"mass.profile=sinusoid"};
-  throw core::ConfigError("--profiles", p,
-                          "must be a list of constant, payload, heavy, sinusoid, configured");
+  throw core::FieldError("profiles", p,
+                         "must be a list of constant, payload, heavy, sinusoid, configured");
 }
 
 /// The switching axis, for a configuration whose robust term is `robust` (its own
@@ -64,8 +63,8 @@ std::pair<std::string, std::vector<std::string>> SwitchingSets(const std::string
     if (!none) s.insert(s.begin(), "controller.switching=sign");
     return {"sampled", s};
   }
-  throw core::ConfigError("--switching", option,
-                          "must be a list of exact, relay, smooth, sat, sampled");
+  throw core::FieldError("switching", option,
+                         "must be a list of exact, relay, smooth, sat, sampled");
 }
 
 std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -98,11 +97,11 @@ double Sd(const std::vector<double>& v) {
 namespace {
 /// The joints of a row's arm: one arm for the whole matrix, and the paper's mass profiles only
 /// for the paper's arm. Throws ConfigError.
-int CheckArm(const BenchSpec& spec, const RunSetup& run, const std::string& row,
+int CheckArm(const BenchRequest& spec, const RunSetup& run, const std::string& row,
              const std::vector<BenchTask>& planned) {
   const int n = run.scenario.num_joints();
   if (!planned.empty() && planned.front().joints != n) {
-    throw core::ConfigError("--configs", row,
+    throw core::FieldError("configs", row,
                             "drives an arm of " + std::to_string(n) + " joints, " +
                                 planned.front().config + " one of " +
                                 std::to_string(planned.front().joints) +
@@ -111,9 +110,9 @@ int CheckArm(const BenchSpec& spec, const RunSetup& run, const std::string& row,
   if (!run.scenario.arm->uses_masses()) {
     for (const std::string& p : spec.profiles) {
       if (p != "configured") {
-        throw core::ConfigError("--profiles", p,
-                                "sets the paper's link masses; an arm from a model file "
-                                "(plant.model) takes --profiles configured");
+        throw core::FieldError("profiles", p,
+                               "sets the paper's link masses; an arm from a model file "
+                               "(plant.model) takes the profile configured");
       }
     }
   }
@@ -122,16 +121,25 @@ int CheckArm(const BenchSpec& spec, const RunSetup& run, const std::string& row,
 
 }  // namespace
 
-std::vector<BenchTask> PlanBench(const BenchSpec& spec) {
+std::vector<BenchTask> PlanBench(const BenchRequest& spec) {
   return PlanBench(spec, LoadRows(plant::ResolveDataPath(spec.suite), ""));
 }
 
-std::vector<BenchTask> PlanBench(const BenchSpec& spec, const std::vector<RowSpec>& rows) {
-  RefuseRowDefiningSets(spec.sets, "bench", "the suite (--suite, data/bench_suite.csv)");
-  if (spec.seeds < 1)
-    throw core::ConfigError("--seeds", std::to_string(spec.seeds), "must be >= 1");
-  if (spec.profiles.empty()) throw core::ConfigError("--profiles", "", "must name a profile");
-  if (spec.switching.empty()) throw core::ConfigError("--switching", "", "must name an option");
+std::vector<BenchTask> PlanBench(const BenchRequest& spec, const std::vector<RowSpec>& rows) {
+  RefuseRowDefiningSets(spec.set, "bench", "the suite (--suite, data/bench_suite.csv)");
+  (void)core::ResolveThreads(spec.threads);
+  if (spec.seeds < 1) throw core::FieldError("seeds", std::to_string(spec.seeds), "must be >= 1");
+  if (spec.max_runs < 1) {
+    throw core::FieldError("max_runs", std::to_string(spec.max_runs), "must be >= 1");
+  }
+  if (spec.profiles.empty()) throw core::FieldError("profiles", "", "must name a profile");
+  if (spec.switching.empty()) throw core::FieldError("switching", "", "must name an option");
+  if (spec.tau_max.empty()) throw core::FieldError("tau_max", "", "must name a limit ('-': the configuration's own)");
+  for (double t : spec.ts) {
+    if (!(t > 0.0) || !std::isfinite(t)) {
+      throw core::FieldError("ts", core::ShortestNumber(t), "every sample time must be > 0");
+    }
+  }
   for (const std::string& p : spec.profiles) (void)ProfileSets(p);
   for (const std::string& s : spec.switching) (void)SwitchingSets(s, "sign");
   std::string names;
@@ -140,23 +148,23 @@ std::vector<BenchTask> PlanBench(const BenchSpec& spec, const std::vector<RowSpe
     names += (names.empty() ? "" : ", ") + r.name;
     row_names.push_back(r.name);
   }
-  for (const std::string& n : spec.only) {
+  for (const std::string& n : spec.configs) {
     if (std::none_of(rows.begin(), rows.end(), [&](const RowSpec& r) { return r.name == n; })) {
-      throw core::ConfigError("--configs", n,
-                              "must be one of " + names + core::DidYouMean(n, row_names));
+      throw core::FieldError("configs", n,
+                             "must be one of " + names + core::DidYouMean(n, row_names));
     }
   }
   if (std::find(spec.switching.begin(), spec.switching.end(), "sampled") == spec.switching.end() &&
       spec.ts != std::vector<double>{1e-3}) {
     std::string typed;
     for (double t : spec.ts) typed += (typed.empty() ? "" : ",") + core::ShortestNumber(t);
-    throw core::ConfigError("--ts", typed,
-                            "has no effect without 'sampled' in --switching (the sample-time "
-                            "axis of the sampled option)");
+    throw core::FieldError("ts", typed,
+                           "has no effect without 'sampled' in the switching options (the "
+                           "sample-time axis of the sampled option)");
   }
   {  // Limits before work: the matrix is planned whole (an upper bound: options collapse).
-    const double kept = spec.only.empty() ? static_cast<double>(rows.size())
-                                          : static_cast<double>(spec.only.size());
+    const double kept = spec.configs.empty() ? static_cast<double>(rows.size())
+                                          : static_cast<double>(spec.configs.size());
     const bool sampled =
         std::find(spec.switching.begin(), spec.switching.end(), "sampled") != spec.switching.end();
     const double options = static_cast<double>(spec.switching.size()) +
@@ -168,8 +176,8 @@ std::vector<BenchTask> PlanBench(const BenchSpec& spec, const std::vector<RowSpe
   }
   std::vector<BenchTask> tasks;
   for (const RowSpec& row : rows) {
-    if (!spec.only.empty() &&
-        std::find(spec.only.begin(), spec.only.end(), row.name) == spec.only.end()) {
+    if (!spec.configs.empty() &&
+        std::find(spec.configs.begin(), spec.configs.end(), row.name) == spec.configs.end()) {
       continue;
     }
     std::string gains;
@@ -180,8 +188,8 @@ std::vector<BenchTask> PlanBench(const BenchSpec& spec, const std::vector<RowSpe
                                " in " + spec.suite + " is missing");
       }
     }
-    const std::vector<std::string> base = Concat(row.sets, spec.sets);
-    BenchTask probe{row.name, row.preset, gains, "", "", row.what, 0, base, spec.config_files};
+    const std::vector<std::string> base = Concat(row.sets, spec.set);
+    BenchTask probe{row.name, row.preset, gains, "", "", row.what, 0, base, spec.config};
     // A controller without a robust term (the baselines, an NN-SMC with switching none) says so
     // through robust_switch(); the switching axis then has nothing to switch.
     const RunSetup probe_run = BuildRun(TaskConfig(probe));
@@ -400,30 +408,34 @@ BenchRun Unpack(const BenchTask& t, const double* r) {
 
 }  // namespace
 
-BenchResult RunBench(const BenchSpec& spec) { return RunBench(spec, PlanBench(spec)); }
+BenchResult RunBench(const BenchRequest& spec, const core::StudyHooks& hooks) {
+  return RunBench(spec, PlanBench(spec), hooks);
+}
 
-BenchResult RunBench(const BenchSpec& spec, const std::vector<BenchTask>& tasks) {
+BenchResult RunBench(const BenchRequest& spec, const std::vector<BenchTask>& tasks,
+                     const core::StudyHooks& hooks) {
+  const int threads = core::ResolveThreads(spec.threads);
   const int record = RecordSize(tasks.empty() ? 2 : tasks.front().joints);
   const tune::Cluster& cluster = tune::Cluster::Get();
   const double total = static_cast<double>(tasks.size());
   const std::string where = "on " + std::to_string(cluster.size()) + " rank(s) x " +
-                            std::to_string(spec.threads) + " thread(s)";
-  if (spec.progress) spec.progress({"run", 0.0, total, where});
+                            std::to_string(threads) + " thread(s)";
+  if (hooks.progress) hooks.progress({"run", 0.0, total, where});
   std::atomic<long> done{0};  // this rank's: under MPI each rank counts what it ran
   std::vector<double> all;
   const bool complete = cluster.MapAll(
-      static_cast<int>(tasks.size()), record, spec.threads,
+      static_cast<int>(tasks.size()), record, threads,
       [&](int i, double* rec) {
         const BenchTask& t = tasks[static_cast<std::size_t>(i)];
         Pack(RunBenchTask(t), rec);
         const long finished = ++done;
-        if (spec.progress) {
-          spec.progress(
+        if (hooks.progress) {
+          hooks.progress(
               {"run", static_cast<double>(finished), total,
                t.config + " " + t.switching + " " + t.profile + " seed " + std::to_string(t.seed)});
         }
       },
-      &all, spec.stop);
+      &all, hooks.stop);
   if (!complete) {
     throw core::Interrupted("stopped after " + std::to_string(done.load()) + " of " +
                             std::to_string(tasks.size()) +
@@ -438,7 +450,7 @@ BenchResult RunBench(const BenchSpec& spec, const std::vector<BenchTask>& tasks)
   return Summarize(tasks, std::move(runs));
 }
 
-std::string BenchMarkdown(const BenchSpec& spec, const BenchResult& r) {
+std::string BenchMarkdown(const BenchRequest& spec, const BenchResult& r) {
   std::ostringstream md;
   std::string profiles, options;
   for (const auto& p : spec.profiles) profiles += (profiles.empty() ? "" : ", ") + p;
@@ -446,9 +458,9 @@ std::string BenchMarkdown(const BenchSpec& spec, const BenchResult& r) {
   md << "# Controller benchmark\n\n"
      << "Matrix: " << spec.seeds << " noise seed(s) from " << spec.first_seed << " x profiles ("
      << profiles << ") x switching (" << options << ")";
-  if (!spec.sets.empty()) {
+  if (!spec.set.empty()) {
     md << "; settings:";
-    for (const auto& s : spec.sets) md << " " << s;
+    for (const auto& s : spec.set) md << " " << s;
   }
   const bool two = r.joints == 2;  // the paper's arm keeps its words: "links"
   md << ".\nMeans over the runs that completed (failures counted, left out). RMS: whole run "
@@ -517,26 +529,6 @@ std::pair<std::string, std::string> BenchCsvTables(const BenchResult& r) {
     sum.Integer(s.pareto ? 1 : 0);
   }
   return {runs.ToString(), sum.ToString()};
-}
-
-core::OutputSet BenchOutputs(const std::string& out) {
-  core::OutputSet set = core::OutputSet::Folder(out);
-  for (const char* f : {"/bench_runs.csv", "/bench.csv", "/bench.md"}) set.Declare(out + f);
-  set.DeclareReplaced(out + "/pareto.png");  // drawn from these tables, or gone
-  return set;
-}
-
-void WriteBench(const BenchSpec& spec, const BenchResult& r, core::OutputSet& outputs, bool plots) {
-  const std::string& out = outputs.name();
-  const auto [runs, sum] = BenchCsvTables(r);
-  core::OutputSet::Draw draw;
-  if (plots) {
-    draw = [&](const auto& staged) { RunPlotScript("plot_bench.py", staged(out), spec.stop); };
-  }
-  outputs.Commit({{out + "/bench_runs.csv", runs},
-                  {out + "/bench.csv", sum},
-                  {out + "/bench.md", BenchMarkdown(spec, r)}},
-                 draw);
 }
 
 }  // namespace smclab::exp

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "smclab/core/atomic_file.hpp"
+#include "smclab/core/data_path.hpp"
 #include "smclab/core/error.hpp"
 
 extern char** environ;
@@ -20,7 +21,12 @@ namespace smclab::exp {
 void RunPlotScript(const std::string& script, const std::string& arg,
                    const std::atomic<bool>* stop) {
   const std::string python = "/usr/bin/python3";
-  const std::string path = std::string(SMCLAB_SOURCE_DIR) + "/experiments/" + script;
+  // The installed script (<prefix>/share/smclab/plots), else the source tree's experiments/.
+  const std::string path = core::DataFile("plots/" + script, "experiments/" + script);
+  if (path.empty()) {
+    throw core::WriteError("plotting failed: no " + script + " under " + core::DataDirectory() +
+                           "/plots (is smclab installed? --no-plots skips the figures)");
+  }
   const std::string shown = python + " " + path + " " + arg;
   // Spawned directly, no shell: a quote or a space in a path is just a character.
   std::vector<std::string> args = {python, path, arg};

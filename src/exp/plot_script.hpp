@@ -5,7 +5,8 @@
 
 namespace smclab::exp {
 
-/// Runs experiments/<script> ARG with Debian's /usr/bin/python3 (matplotlib from
+/// Runs the figure script <script> ARG (installed under <prefix>/share/smclab/plots, or the
+/// source tree's experiments/: core::DataFile) with Debian's /usr/bin/python3 (matplotlib from
 /// python3-matplotlib, never PyPI). The script runs in its own process group, so a Ctrl-C at
 /// the terminal reaches smclab alone; when `stop` is set while it draws, it is ended and
 /// core::Interrupted is thrown (the figures are drawn on a staged result: nothing of it is in

@@ -51,16 +51,16 @@ std::vector<std::string> CaseSets(const std::string& c) {
 /// "tuned": the controller's committed gains file; an arm ("puma560", "panda"): its scenario
 /// and the controller's gains for it (data/gains/<arm>/, nnbsmc and nnbtsmc).
 std::vector<std::string> CaseFiles(const std::string& c, const std::string& controller) {
-  const std::string root = SMCLAB_SOURCE_DIR;
-  if (c == "tuned") return {root + "/data/gains/" + controller + ".ini"};
+  const auto shipped = [](const std::string& path) { return plant::ResolveDataPath(path); };
+  if (c == "tuned") return {shipped("data/gains/" + controller + ".ini")};
   if (c != "puma560" && c != "panda") return {};
-  const std::string gains = root + "/data/gains/" + c + "/" + controller + ".ini";
+  const std::string gains = shipped("data/gains/" + c + "/" + controller + ".ini");
   if (!std::filesystem::exists(gains)) {
     throw core::ConfigError("--cases", c,
                             "needs tuned gains for the arm (data/gains/" + c + "/" + controller +
                                 ".ini: committed for nnbsmc and nnbtsmc)");
   }
-  return {root + "/data/scenarios/" + c + ".ini", gains};
+  return {shipped("data/scenarios/" + c + ".ini"), gains};
 }
 
 struct Timed {

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "smclab/core/data_path.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/plant/robot_file.hpp"
 #include "smclab/plant/robot_model.hpp"
@@ -91,11 +92,8 @@ std::string ResolveDataPath(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::path(path).is_absolute() || fs::exists(path, ec)) return path;
-  const fs::path alt = fs::path(SMCLAB_SOURCE_DIR) / path;
-  if (fs::exists(alt, ec)) return alt.string();
-  const fs::path installed = fs::path(SMCLAB_DATA_INSTALL_DIR) / path;  // cmake --install
-  if (fs::exists(installed, ec)) return installed.string();
-  return path;
+  const std::string shipped = core::DataFile(path, path);  // installed, else the source tree
+  return shipped.empty() ? path : shipped;
 }
 
 namespace {

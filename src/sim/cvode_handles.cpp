@@ -1,4 +1,4 @@
-#include "smclab/sim/cvode_handles.hpp"
+#include "cvode_handles.hpp"
 
 #include <cvode/cvode_ls.h>
 #include <sunlinsol/sunlinsol_dense.h>

@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "integrator_factories.hpp"
-#include "smclab/sim/cvode_handles.hpp"
+#include "cvode_handles.hpp"
 #include "smclab/sim/integrator.hpp"
 
 namespace smclab::sim {

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "integrator_factories.hpp"
-#include "smclab/sim/cvode_handles.hpp"
+#include "cvode_handles.hpp"
 #include "smclab/sim/integrator.hpp"
 
 namespace smclab::sim {

@@ -3,7 +3,7 @@
 #include <limits>
 
 #include "integrator_factories.hpp"
-#include "smclab/sim/cvode_handles.hpp"
+#include "cvode_handles.hpp"
 #include "smclab/sim/integrator.hpp"
 
 namespace smclab::sim {

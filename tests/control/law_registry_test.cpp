@@ -164,12 +164,12 @@ TEST(LawRegistry, ARegisteredLawTunesAndBenchmarks) {
       << "name,preset,gains,sets,what\n"
       << "STA,super-twisting,-,-,test law\n"
       << "STAGA,super-twisting," << (dir / "g.ini").string() << ",-,test law tuned\n";
-  exp::BenchSpec b;
+  exp::BenchRequest b;
   b.suite = (dir / "suite.csv").string();
   b.seeds = 1;
   b.profiles = {"constant"};
   b.switching = {"smooth", "sampled"};
-  b.sets = {"sim.T=0.5"};
+  b.set = {"sim.T=0.5"};
   const exp::BenchResult res = exp::RunBench(b);
   ASSERT_EQ(res.summary.size(), 4u);  // no robust term of the simulator's: none + sampled each
   for (const exp::BenchRun& run : res.runs) EXPECT_TRUE(run.ok) << run.config << run.status;

@@ -15,13 +15,13 @@
 namespace smclab::exp {
 namespace {
 
-BenchSpec Tiny() {
-  BenchSpec s;
-  s.only = {"NNBSMC", "NNBBTSMCWGA", "pd-gravity"};
+BenchRequest Tiny() {
+  BenchRequest s;
+  s.configs = {"NNBSMC", "NNBBTSMCWGA", "pd-gravity"};
   s.seeds = 2;
   s.profiles = {"constant", "sinusoid"};
   s.switching = {"exact", "smooth", "sampled"};
-  s.sets = {"sim.T=1"};
+  s.set = {"sim.T=1"};
   return s;
 }
 
@@ -44,8 +44,8 @@ TEST(Bench, PlansTheMatrixAndCollapsesOptionsWithoutARobustTerm) {
 // a label of its own carrying its settings; the defaults add nothing (the committed benchmark's
 // bytes are unchanged, compared by hand).
 TEST(Bench, ActuatorLimitAndSampleTimeAreAxesOfTheMatrix) {
-  BenchSpec s = Tiny();
-  s.only = {"NNBSMC"};
+  BenchRequest s = Tiny();
+  s.configs = {"NNBSMC"};
   s.seeds = 1;
   s.profiles = {"constant"};
   s.switching = {"smooth", "sampled"};
@@ -66,6 +66,11 @@ TEST(Bench, ActuatorLimitAndSampleTimeAreAxesOfTheMatrix) {
   EXPECT_TRUE(has(tasks[5], "plant.tau_max=60,20"));
   s.tau_max = {"-5,1"};
   EXPECT_THROW(PlanBench(s), core::ConfigError);
+  s.tau_max = {};
+  EXPECT_THROW(PlanBench(s), core::FieldError);
+  s.tau_max = {""};
+  s.ts = {1e-3, 0.0};
+  EXPECT_THROW(PlanBench(s), core::FieldError);
 }
 
 std::string Csv(const BenchResult& r) {
@@ -79,9 +84,9 @@ std::string Csv(const BenchResult& r) {
 }
 
 TEST(Bench, SameResultsOnOneAndTwoThreadsAndParetoIsConsistent) {
-  BenchSpec one = Tiny();
+  BenchRequest one = Tiny();
   one.threads = 1;
-  BenchSpec two = Tiny();
+  BenchRequest two = Tiny();
   two.threads = 2;
   const BenchResult a = RunBench(one), b = RunBench(two);
   ASSERT_EQ(a.runs.size(), 28u);
@@ -117,10 +122,12 @@ TEST(Bench, SameResultsOnOneAndTwoThreadsAndParetoIsConsistent) {
   EXPECT_GT(exact->events, smooth->events);
 }
 
-TEST(Bench, BadInputIsRefusedNamingTheOption) {
-  auto key_of = [](BenchSpec s) {
+TEST(Bench, BadInputIsRefusedNamingTheField) {
+  auto key_of = [](BenchRequest s) {
     try {
       (void)PlanBench(s);
+    } catch (const core::FieldError& e) {
+      return e.field() + "=" + e.value();
     } catch (const core::ConfigError& e) {
       return e.key() + "=" + e.value();
     } catch (const core::InputError& e) {
@@ -128,20 +135,26 @@ TEST(Bench, BadInputIsRefusedNamingTheOption) {
     }
     return std::string("accepted");
   };
-  BenchSpec s = Tiny();
+  BenchRequest s = Tiny();
   s.profiles = {"constant", "heavyy"};
-  EXPECT_EQ(key_of(s), "--profiles=heavyy");
+  EXPECT_EQ(key_of(s), "profiles=heavyy");
   s = Tiny();
   s.switching = {"exact", "bang"};
-  EXPECT_EQ(key_of(s), "--switching=bang");
+  EXPECT_EQ(key_of(s), "switching=bang");
   s = Tiny();
-  s.only = {"NOPE"};
-  EXPECT_EQ(key_of(s), "--configs=NOPE");
+  s.configs = {"NOPE"};
+  EXPECT_EQ(key_of(s), "configs=NOPE");
   s = Tiny();
   s.seeds = 0;
-  EXPECT_EQ(key_of(s), "--seeds=0");
+  EXPECT_EQ(key_of(s), "seeds=0");
   s = Tiny();
-  s.sets = {"controller.nope=1"};
+  s.threads = -1;
+  EXPECT_EQ(key_of(s), "threads=-1");
+  s = Tiny();
+  s.max_runs = 0;
+  EXPECT_EQ(key_of(s), "max_runs=0");
+  s = Tiny();
+  s.set = {"controller.nope=1"};
   EXPECT_EQ(key_of(s).substr(0, 15), "controller.nope");
   s = Tiny();
   s.suite = "/nonexistent/suite.csv";
@@ -204,14 +217,14 @@ TEST(Bench, SuiteFileIsCheckedLineByLine) {
 // joints, the paper's mass profiles refused for it (its masses do not vary), one arm per matrix.
 TEST(Bench, AnArmFromAModelFile) {
   const std::string root = SMCLAB_SOURCE_DIR;
-  BenchSpec s;
+  BenchRequest s;
   s.suite = root + "/data/bench_suite_puma560.csv";
-  s.config_files = {root + "/data/scenarios/puma560.ini"};
-  s.only = {"NNBSMCWGA", "pd-gravity"};
+  s.config = {root + "/data/scenarios/puma560.ini"};
+  s.configs = {"NNBSMCWGA", "pd-gravity"};
   s.seeds = 1;
   s.switching = {"smooth"};
-  s.sets = {"sim.T=0.5"};
-  EXPECT_THROW(PlanBench(s), core::ConfigError) << "the default profiles are the paper's";
+  s.set = {"sim.T=0.5"};
+  EXPECT_THROW(PlanBench(s), core::FieldError) << "the default profiles are the paper's";
   s.profiles = {"configured"};
   const BenchResult r = RunBench(s);
   EXPECT_EQ(r.joints, 6);
@@ -225,10 +238,11 @@ TEST(Bench, AnArmFromAModelFile) {
   EXPECT_NE(md.find("| RMS6 [rad] |"), std::string::npos);
   EXPECT_NE(md.find("summed over the joints"), std::string::npos);
   const std::string out = ::testing::TempDir() + "/bench_arm";
-  {
-    core::OutputSet outputs = BenchOutputs(out);
-    WriteBench(s, r, outputs, false);
-  }
+  s.out = out;
+  s.plots = false;
+  const BenchReport report = Bench(s);
+  EXPECT_EQ(report.markdown, md);
+  EXPECT_EQ(report.written.size(), 3u);
   std::ifstream f(out + "/bench.csv");
   std::string header;
   std::getline(f, header);

@@ -20,6 +20,23 @@ class ConfigError : public std::invalid_argument {
   std::string allowed_;
 };
 
+/// A bad value of a study request's field (core/fields.hpp), named by the field's snake_case name:
+/// "refine_evals 'x': must be an integer". The faces word it in their own spelling — the command
+/// line as "--refine-evals 'x': ...", Python as "refine_evals='x': ..." — from field() and
+/// allowed(), never by rewriting the message.
+class FieldError : public std::invalid_argument {
+ public:
+  FieldError(std::string field, std::string value, std::string allowed);
+  const std::string& field() const { return field_; }
+  const std::string& value() const { return value_; }
+  const std::string& allowed() const { return allowed_; }
+
+ private:
+  std::string field_;
+  std::string value_;
+  std::string allowed_;
+};
+
 /// A bad input that is not a key (an unreadable file, a malformed table): one line of text.
 class InputError : public std::invalid_argument {
  public:

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <string>
 
@@ -18,5 +19,15 @@ struct ProgressEvent {
 
 /// May be called from worker threads; the receiver serialises (the command line's printer does).
 using ProgressCallback = std::function<void(const ProgressEvent&)>;
+
+/// What a study (simulate, tune, bench, workprec, reproduce) is told while it runs, the same way
+/// for all of them.
+struct StudyHooks {
+  /// Called as work finishes (rank 0 only under MPI); empty = silent.
+  ProgressCallback progress;
+  /// Set (a stop signal) to stop after the work in flight; what a study then writes, if
+  /// anything, its report says. Null = never.
+  const std::atomic<bool>* stop{nullptr};
+};
 
 }  // namespace smclab::core

@@ -7,8 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "smclab/core/fields.hpp"
 #include "smclab/core/limits.hpp"
-#include "smclab/core/output_set.hpp"
 #include "smclab/core/progress.hpp"
 #include "smclab/exp/study_rows.hpp"
 #include "smclab/metrics/metrics.hpp"
@@ -20,10 +20,13 @@ namespace smclab::exp {
 ///   noise seeds × mass profiles × switching options,
 /// scored on tracking (RMS per link), chattering (TV/s, HF energy ratio, sgn(s) flips/s), effort,
 /// settling time and solver cost (steps, RHS evaluations, events). Deterministic: the outputs
-/// depend on the suite, the matrix and --set only, never on the thread or rank count.
-struct BenchSpec {
+/// depend on the suite, the matrix and `set` only, never on the thread or rank count.
+///
+/// A benchmark as it is asked for: `smclab bench`'s options and smclab.bench()'s keywords. Its
+/// fields are listed once, in BenchRequestFields(); defaults are the command's.
+struct BenchRequest {
   std::string suite{"data/bench_suite.csv"};
-  std::vector<std::string> only;  ///< Configuration names to keep; empty = all.
+  std::vector<std::string> configs;  ///< Configuration names to keep; empty = all.
   int seeds{3};
   std::uint64_t first_seed{3001};  ///< Held out from tuning (training 1, held-out 1001-1010).
   /// constant | payload (the default table) | heavy (data/mass_profile_heavy.csv) | sinusoid:
@@ -32,7 +35,7 @@ struct BenchSpec {
   std::vector<std::string> profiles{"constant", "payload", "heavy", "sinusoid"};
   /// Configuration files for every run (e.g. an arm's scenario, data/scenarios/puma560.ini),
   /// after the preset and before a row's gains file.
-  std::vector<std::string> config_files;
+  std::vector<std::string> config;
   /// How the robust term's sign is treated: exact (the exact sign as Filippov sliding) | relay
   /// (the exact sign as a relay with hysteresis band switch.hysteresis) | smooth (tanh, the
   /// configuration's controller.eps) | sat | sampled (exact sign, sampled-data controller at
@@ -46,14 +49,15 @@ struct BenchSpec {
   /// Controller sample times for the "sampled" option [s]; the default 1 ms keeps the label
   /// "sampled", others label it "sampled Ts=0.002".
   std::vector<double> ts{1e-3};
-  std::vector<std::string> sets;  ///< key=value for every run (e.g. sim.T=5).
-  int threads{1};
-  long max_runs{core::kDefaultMaxRuns};  ///< Refuse a larger matrix before any run (--max-runs).
-  core::ProgressCallback progress;       ///< one event per finished run; empty = silent
-  /// Set (a stop signal) to end the matrix after the runs in flight: RunBench then throws
-  /// core::Interrupted and nothing is written. Null = never.
-  const std::atomic<bool>* stop{nullptr};
+  std::vector<std::string> set;  ///< key=value for every run (e.g. sim.T=5).
+  int threads{0};                ///< 0 = every core.
+  long max_runs{core::kDefaultMaxRuns};  ///< Refuse a larger matrix before any run.
+  /// The output folder (bench_runs.csv, bench.csv, bench.md, pareto.png); "" writes nothing.
+  std::string out{"results/bench"};
+  bool plots{true};  ///< Draw pareto.png (needs matplotlib).
 };
+/// Every field of BenchRequest, in the order --help lists them.
+const core::FieldList<BenchRequest>& BenchRequestFields();
 
 /// One run of the matrix.
 struct BenchRun {
@@ -88,36 +92,46 @@ struct BenchResult {
 };
 
 /// The runs of the matrix in order, each as (config name, preset, gains file, sets), for
-/// distributing the work (MPI) and for --dry-run.
+/// distributing the work (MPI).
 struct BenchTask {
   std::string config, preset, gains, switching, profile, what;
   std::uint64_t seed{0};
   std::vector<std::string> sets;
-  std::vector<std::string> files;  ///< BenchSpec::config_files.
+  std::vector<std::string> files;  ///< BenchRequest::config.
   int joints{2};                   ///< The arm's.
 };
-/// Throws ConfigError/InputError (bad suite, name, profile, option or key) before any run.
-std::vector<BenchTask> PlanBench(const BenchSpec& spec);
-/// The same on rows already read (spec.suite names them in messages).
-std::vector<BenchTask> PlanBench(const BenchSpec& spec, const std::vector<RowSpec>& rows);
+/// The matrix, checked: throws core::FieldError (a bad field), ConfigError/InputError (a bad
+/// suite, key or file) before any run.
+std::vector<BenchTask> PlanBench(const BenchRequest& request);
+/// The same on rows already read (request.suite names them in messages).
+std::vector<BenchTask> PlanBench(const BenchRequest& request, const std::vector<RowSpec>& rows);
 BenchRun RunBenchTask(const BenchTask& task);
 BenchResult Summarize(const std::vector<BenchTask>& tasks, std::vector<BenchRun> runs);
 
-BenchResult RunBench(const BenchSpec& spec);
-/// The same on tasks PlanBench(spec) already made (the command validates first, then runs).
-BenchResult RunBench(const BenchSpec& spec, const std::vector<BenchTask>& tasks);
+/// The matrix run, nothing written (a stop: core::Interrupted).
+BenchResult RunBench(const BenchRequest& request, const core::StudyHooks& hooks = {});
+/// The same on tasks PlanBench(request) already made.
+BenchResult RunBench(const BenchRequest& request, const std::vector<BenchTask>& tasks,
+                     const core::StudyHooks& hooks = {});
 
-/// bench's output folder with its files declared (bench_runs.csv, bench.csv, bench.md,
-/// pareto.png): created when missing, locked, each target checked. Before any work.
-core::OutputSet BenchOutputs(const std::string& out);
-/// bench_runs.csv (every run), bench.csv (the summary), bench.md and, with plots, pareto.png
-/// drawn from them by experiments/plot_bench.py: all in place together or none (a stop while
-/// drawing throws core::Interrupted, spec.stop); without plots an earlier pareto.png goes.
-void WriteBench(const BenchSpec& spec, const BenchResult& result, core::OutputSet& outputs,
-                bool plots);
-std::string BenchMarkdown(const BenchSpec& spec, const BenchResult& result);
-/// bench_runs.csv (one row per run) and bench.csv (one per configuration and switching option),
-/// as WriteBench writes them.
+/// What a benchmark did: its result, its tables as written, the files written.
+struct BenchReport {
+  BenchResult result;
+  std::string markdown;                 ///< bench.md.
+  std::string runs_csv, summary_csv;    ///< bench_runs.csv, bench.csv.
+  std::vector<std::string> written;     ///< Paths, in place (empty with out = "").
+};
+
+/// The whole study: planned and checked (the request, the suite, every key, the output folder:
+/// created when missing, locked, each target checked) before any run, then the matrix, then
+/// bench_runs.csv, bench.csv, bench.md and, with plots, pareto.png drawn from them by
+/// plot_bench.py, all in place together or none (a stop while drawing throws
+/// core::Interrupted); without plots an earlier pareto.png goes. Under MPI every rank runs its
+/// share and rank 0 writes. The command line and Python both run a benchmark through this call.
+BenchReport Bench(const BenchRequest& request, const core::StudyHooks& hooks = {});
+
+std::string BenchMarkdown(const BenchRequest& request, const BenchResult& result);
+/// bench_runs.csv (one row per run) and bench.csv (one per configuration and switching option).
 std::pair<std::string, std::string> BenchCsvTables(const BenchResult& result);
 
 }  // namespace smclab::exp

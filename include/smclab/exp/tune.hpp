@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "smclab/core/fields.hpp"
 #include "smclab/core/limits.hpp"
 #include "smclab/core/progress.hpp"
 #include "smclab/exp/tuning.hpp"
@@ -79,36 +80,17 @@ struct TuneRequest {
 };
 
 /// One field of TuneRequest, as every reader and writer sees it.
-struct TuneField {
-  enum class Kind {
-    kValue,  ///< One value (a list of names is one comma-separated value: --objectives a,b).
-    kList,   ///< Given once per item on the command line (--set a=1 --set b=2).
-    kFlag,   ///< A switch: --resume (true when given), --no-plots (false when given).
-  };
-  std::string name;  ///< snake_case: the JSON key and the Python keyword ("refine_evals").
-  std::string cli;   ///< The option: "refine-evals", "controller,c", "no-plots".
-  std::string help;
-  Kind kind{Kind::kValue};
-  bool recorded{true};  ///< Part of the request a result records.
-  /// The value as command-line text: one item per occurrence ({} for an unset optional, an empty
-  /// list or a flag that is off).
-  std::function<std::vector<std::string>(const TuneRequest&)> text;
-  /// Reads one command-line value (a list: one item, appended; a flag: "" sets it). Throws
-  /// std::invalid_argument naming --cli, the text and what is allowed.
-  std::function<void(TuneRequest*, const std::string&)> parse;
-  /// The value as JSON text (numbers as numbers, lists as arrays, null when unset).
-  std::function<std::string(const TuneRequest&)> json;
-  bool IsDefault(const TuneRequest& r) const;
-};
+using TuneField = core::Field<TuneRequest>;
 /// Every field, in the order --help lists them.
-const std::vector<TuneField>& TuneRequestFields();
+const core::FieldList<TuneRequest>& TuneRequestFields();
 const TuneField* FindTuneField(std::string_view name);
 
 /// The recorded fields as a JSON object (every one, defaults included, so that a later change of
 /// a default does not change what an old record means).
 std::string TuneRequestJson(const TuneRequest& request);
-/// A request from JSON (`source` names it in messages): the fields it holds, the rest at their
-/// defaults. Throws core::InputError naming the source and the field.
+/// A request from a record's JSON (`source` names it in messages): the fields it holds, the rest
+/// at their defaults. Throws core::InputError naming the source and the field (a face that words
+/// a bad field itself calls TuneRequestFields().FromJson, which throws core::FieldError).
 TuneRequest TuneRequestFromJson(std::string_view json, const std::string& source);
 /// "smclab tune --controller nnbsmc ... --out g.ini": the request as the command that asks for
 /// it (recorded fields that differ from their default, then --out), for humans.
@@ -146,13 +128,9 @@ struct TunePaths {
   explicit TunePaths(const std::string& gains);
 };
 
-/// What a tuning is told while it runs.
-struct TuneHooks {
-  /// Per generation, and the refinement's and held-out scores' progress (rank 0 only under MPI).
-  core::ProgressCallback progress;
-  /// Set (a stop signal) to stop after the evaluations in flight: the best so far is written.
-  const std::atomic<bool>* stop{nullptr};
-};
+/// What a tuning is told while it runs: per generation, the refinement's and held-out scores'
+/// progress; the stop flag stops it after the evaluations in flight (the best so far is written).
+using TuneHooks = core::StudyHooks;
 
 /// Whether a tuning's gains hold on the scenarios it did not see (docs/tune.md, "The held-out
 /// verdict"): they fail when a held-out run fails, or when the held-out mean exceeds

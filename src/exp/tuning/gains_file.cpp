@@ -56,11 +56,11 @@ TuneRequest RequestFromCommand(const std::string& gains_path, const std::string&
     const std::string cli = w.substr(2);
     const TuneField* field = nullptr;
     for (const TuneField& f : TuneRequestFields()) {
-      if (f.cli.substr(0, f.cli.find(',')) == cli) field = &f;
+      if (f.option() == cli) field = &f;
     }
     if (field == nullptr) bad("holds an unknown option '" + w + "'");
     std::string value;
-    if (field->kind != TuneField::Kind::kFlag) {
+    if (field->kind != core::FieldKind::kFlag) {
       if (k + 1 >= words.size()) bad("ends before the value of '" + w + "'");
       value = words[++k];
     }

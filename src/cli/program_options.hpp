@@ -9,7 +9,7 @@
 
 #include "smclab/core/suggest.hpp"
 
-namespace smclab::core {
+namespace smclab::cli {
 
 /// " (did you mean '--seeds'?)" for an unknown option close to one of `opts`' long names.
 inline std::string OptionSuggestion(const boost::program_options::error& e,
@@ -20,7 +20,7 @@ inline std::string OptionSuggestion(const boost::program_options::error& e,
   while (!typed.empty() && typed.front() == '-') typed.erase(0, 1);
   std::vector<std::string> names;
   for (const auto& o : opts.options()) names.push_back(o->long_name());
-  const std::string pick = Closest(typed, names);
+  const std::string pick = core::Closest(typed, names);
   return pick.empty() ? "" : " (did you mean '--" + pick + "'?)";
 }
 
@@ -47,4 +47,4 @@ inline void validate(boost::any& v, const std::vector<std::string>& values, U64*
   v = U64{x};
 }
 
-}  // namespace smclab::core
+}  // namespace smclab::cli
