@@ -5,13 +5,18 @@ pybind11_add_module(smclab_python module.cpp bridge.cpp views.cpp robot.cpp law.
 set_target_properties(smclab_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/smclab)
 target_link_libraries(smclab_python PRIVATE smclab)
-configure_file(smclab/__init__.py ${PROJECT_BINARY_DIR}/python/smclab/__init__.py COPYONLY)
+# The package's modules, one per job (__init__: the calls; _util, _result, _laws, _loop, _load).
+set(SMCLAB_PYTHON_FILES __init__.py _util.py _result.py _laws.py _loop.py _load.py)
+foreach(f IN LISTS SMCLAB_PYTHON_FILES)
+  configure_file(smclab/${f} ${PROJECT_BINARY_DIR}/python/smclab/${f} COPYONLY)
+endforeach()
 
 # Debian's layout for a package installed under a prefix: <prefix>/lib/python3/dist-packages.
 set(SMCLAB_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
     "Where cmake --install puts the smclab package, relative to the prefix")
 install(TARGETS smclab_python LIBRARY DESTINATION ${SMCLAB_PYTHON_INSTALL_DIR}/smclab)
-install(FILES smclab/__init__.py DESTINATION ${SMCLAB_PYTHON_INSTALL_DIR}/smclab)
+list(TRANSFORM SMCLAB_PYTHON_FILES PREPEND smclab/ OUTPUT_VARIABLE smclab_python_sources)
+install(FILES ${smclab_python_sources} DESTINATION ${SMCLAB_PYTHON_INSTALL_DIR}/smclab)
 
 if(SMCLAB_BUILD_TESTS)
   add_test(NAME Python.Tests

@@ -284,10 +284,9 @@ void DefineBench(py::module_& m) {
             },
             progress);
         if (interrupted) RaiseInterrupted("bench stopped between runs; nothing written");
-        return py::dict(py::arg("markdown") = report.markdown,
-                        py::arg("runs_csv") = report.runs_csv,
-                        py::arg("summary_csv") = report.summary_csv,
-                        py::arg("written") = report.written);
+        return py::dict(
+            py::arg("markdown") = report.markdown, py::arg("runs_csv") = report.runs_csv,
+            py::arg("summary_csv") = report.summary_csv, py::arg("written") = report.written);
       },
       py::arg("request"), py::arg("progress"));
 }

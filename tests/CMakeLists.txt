@@ -38,7 +38,9 @@ target_link_options(smclab_alloc_tests PRIVATE -Wl,--wrap=malloc -Wl,--wrap=call
 gtest_discover_tests(smclab_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The command line, end to end: exit codes, messages, files written or not.
-add_executable(smclab_cli_tests cli/cli_test.cpp cli/reliability_test.cpp cli/hostile_matrix_test.cpp)
+add_executable(smclab_cli_tests cli/cli_test.cpp cli/bad_input_test.cpp cli/studies_cli_test.cpp
+                                cli/reliability_test.cpp
+                                cli/hostile_matrix_test.cpp)
 target_link_libraries(smclab_cli_tests PRIVATE GTest::gtest_main)
 smclab_link_without_lto(smclab_cli_tests)
 target_compile_definitions(smclab_cli_tests PRIVATE
@@ -79,4 +81,6 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME house COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/house.py
            ${PROJECT_SOURCE_DIR})
+  # The house rules' own measure, on fixtures it once misread (brace initialisers, = {}).
+  add_test(NAME house.Fixtures COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/house_test.py)
 endif()

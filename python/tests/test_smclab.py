@@ -38,7 +38,7 @@ def test_presets_and_keys_are_the_commands():
     assert "paper" in keys["sim.T"]["meaning"]
     # every key simulate --help documents
     help_text = cli("simulate", "--help").stdout
-    python_laws = {name for made in smclab._LAWS.values() for (_, name) in made}
+    python_laws = {name for made in smclab._laws._LAWS.values() for (_, name) in made}
     for k in keys:
         if k.split(".")[0] in python_laws:
             continue  # a law registered from Python (test_laws.py) is not the command's

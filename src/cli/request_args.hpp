@@ -73,8 +73,8 @@ class RequestArgs {
       }
       po::notify(vm);
     } catch (const po::error& e) {
-      throw std::invalid_argument(std::string(e.what()) + OptionSuggestion(e, opts) +
-                                  " (smclab " + command_ + " --help)");
+      throw std::invalid_argument(std::string(e.what()) + OptionSuggestion(e, opts) + " (smclab " +
+                                  command_ + " --help)");
     }
     Parsed p;
     for (const CommandSwitch& s : switches_) {

@@ -19,7 +19,8 @@ std::vector<std::string> SplitItems(const std::string& text, char separator) {
 
 std::string JoinItems(const std::vector<std::string>& items, char separator) {
   std::string out;
-  for (std::size_t i = 0; i < items.size(); ++i) out += (i > 0 ? std::string(1, separator) : "") + items[i];
+  for (std::size_t i = 0; i < items.size(); ++i)
+    out += (i > 0 ? std::string(1, separator) : "") + items[i];
   return out;
 }
 
@@ -31,8 +32,10 @@ std::string FieldItemText(const std::string& field, const nlohmann::ordered_json
 }
 
 int ResolveThreads(int threads, const std::string& field) {
-  if (threads < 0) throw FieldError(field, std::to_string(threads), "must be >= 0 (0 = every core)");
-  return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads < 0)
+    throw FieldError(field, std::to_string(threads), "must be >= 0 (0 = every core)");
+  return threads > 0 ? threads
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 }  // namespace smclab::core

@@ -102,10 +102,10 @@ int CheckArm(const BenchRequest& spec, const RunSetup& run, const std::string& r
   const int n = run.scenario.num_joints();
   if (!planned.empty() && planned.front().joints != n) {
     throw core::FieldError("configs", row,
-                            "drives an arm of " + std::to_string(n) + " joints, " +
-                                planned.front().config + " one of " +
-                                std::to_string(planned.front().joints) +
-                                ": a benchmark compares controllers on one arm");
+                           "drives an arm of " + std::to_string(n) + " joints, " +
+                               planned.front().config + " one of " +
+                               std::to_string(planned.front().joints) +
+                               ": a benchmark compares controllers on one arm");
   }
   if (!run.scenario.arm->uses_masses()) {
     for (const std::string& p : spec.profiles) {
@@ -134,7 +134,8 @@ std::vector<BenchTask> PlanBench(const BenchRequest& spec, const std::vector<Row
   }
   if (spec.profiles.empty()) throw core::FieldError("profiles", "", "must name a profile");
   if (spec.switching.empty()) throw core::FieldError("switching", "", "must name an option");
-  if (spec.tau_max.empty()) throw core::FieldError("tau_max", "", "must name a limit ('-': the configuration's own)");
+  if (spec.tau_max.empty())
+    throw core::FieldError("tau_max", "", "must name a limit ('-': the configuration's own)");
   for (double t : spec.ts) {
     if (!(t > 0.0) || !std::isfinite(t)) {
       throw core::FieldError("ts", core::ShortestNumber(t), "every sample time must be > 0");
@@ -164,7 +165,7 @@ std::vector<BenchTask> PlanBench(const BenchRequest& spec, const std::vector<Row
   }
   {  // Limits before work: the matrix is planned whole (an upper bound: options collapse).
     const double kept = spec.configs.empty() ? static_cast<double>(rows.size())
-                                          : static_cast<double>(spec.configs.size());
+                                             : static_cast<double>(spec.configs.size());
     const bool sampled =
         std::find(spec.switching.begin(), spec.switching.end(), "sampled") != spec.switching.end();
     const double options = static_cast<double>(spec.switching.size()) +

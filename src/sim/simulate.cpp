@@ -20,11 +20,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Consecutive events this close in time (relative) with no progress count towards Zeno.
 constexpr double kZenoTol = 1e-12;
 constexpr int kZenoCount = 100;
-/// Filippov: a sliding surface is left where |u_eq| reaches 1 + this (ClosedLoop applies u_eq
-/// clamped to [−1, 1] in between). Near |u_eq| = 1 the computed u_eq carries the integration
-/// noise of the state; deciding entry and exit at the same value makes the solution enter and
-/// leave again and again, or cross back and forth, every few 10⁻⁸ s. A surface is entered where
-/// |u_eq| <= 1 and left only past 1 + kSlidingExitMargin.
+/// Filippov: a sliding surface is entered where |u_eq| <= 1 and left only where |u_eq| reaches 1 +
+/// this (ClosedLoop applies u_eq clamped to [−1, 1] in between). Near |u_eq| = 1 the computed u_eq
+/// carries the state's integration noise: entry and exit at one value would enter and leave, or
+/// cross back and forth, every few 10⁻⁸ s.
 constexpr double kSlidingExitMargin = 1e-3;
 /// Filippov: |s_j| within this counts as on surface j when surface c is entered [rad/s].
 constexpr double kOnSurfaceTol = 1e-6;
@@ -477,15 +476,7 @@ class Runner final : public OdeSystem {
   }
 
   /// Sampled-data controller: τ held until the next sample, Ŵ ← Ŵ + T_s·Ŵ̇ (forward Euler).
-  void TakeSample(double t) {
-    std::array<double, kMaxJoints * control::kMaxNeurons> xdot{};
-    const LoopSample smp = loop_.CalcSample(t, z_.data(), seg_, xdot.data());
-    seg_.tau_held = smp.control.tau;
-    const int q_and_qd = 2 * loop_.num_joints();
-    double* x = z_.data() + q_and_qd;
-    for (int i = 0; i < n_ - q_and_qd; ++i) x[i] += opt_.Ts * xdot[i];
-    while (static_cast<double>(sample_next_) * opt_.Ts <= t + Tol(t)) ++sample_next_;
-  }
+  void TakeSample(double t);
 
   /// The tracking sums at grid point k (k = 0 is not in the paper's RMS; ComputeMetrics skips it
   /// too), e = q_d − q as Trajectory::e computes it.
@@ -542,6 +533,16 @@ class Runner final : public OdeSystem {
   int zeno_run_{0};
   std::vector<double> event_ring_;  ///< the last switch.zeno_events event times, cyclic
 };
+
+void Runner::TakeSample(double t) {
+  std::array<double, kMaxJoints * control::kMaxNeurons> xdot{};
+  const LoopSample smp = loop_.CalcSample(t, z_.data(), seg_, xdot.data());
+  seg_.tau_held = smp.control.tau;
+  const int q_and_qd = 2 * loop_.num_joints();
+  double* x = z_.data() + q_and_qd;
+  for (int i = 0; i < n_ - q_and_qd; ++i) x[i] += opt_.Ts * xdot[i];
+  while (static_cast<double>(sample_next_) * opt_.Ts <= t + Tol(t)) ++sample_next_;
+}
 
 }  // namespace
 

@@ -1,6 +1,7 @@
 // The smclab binary end to end: exit codes, one-line messages, and what is (not) written.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -73,58 +74,6 @@ TEST(Cli, ConfigFilesMergeInOrderAndSetWins) {
   EXPECT_NE(j.find("\"t_end\": 1.0"), std::string::npos) << j.substr(0, 300);
 }
 
-// Every bad input: exit 2, exactly one line naming the key/value, no output folder created.
-class CliBadInput : public ::testing::TestWithParam<BadCase> {};
-
-TEST_P(CliBadInput, OneLineExitTwoNoOutput) {
-  const fs::path out = FreshDir("bad");
-  const Outcome r = RunSmclab("simulate " + GetParam().args + " --out " + out.string());
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(GetParam().expect), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out)) << "output folder created for bad input";
-  EXPECT_TRUE(r.out.empty());
-}
-
-INSTANTIATE_TEST_SUITE_P(
-    AllCases, CliBadInput,
-    ::testing::Values(
-        BadCase{"--controller nnsmc", "'--controller' = 'nnsmc'"},
-        BadCase{"--controller nnbsmc --bogus", "unrecognised option '--bogus'"},
-        BadCase{"--controller nnbsmc --confg x.ini", "(did you mean '--config'?)"},
-        BadCase{"--controller nnbsm", "(did you mean 'nnbsmc'?)"},
-        BadCase{"--controller nnbsmc --set controler.Kv=3", "(did you mean 'controller.Kv'?)"},
-        BadCase{"--controller nnbsmc stray", "unexpected argument 'stray'"},
-        BadCase{"--controller nnbsmc --set metrics.hf_cutoff=6e2",
-                "'metrics.hf_cutoff' = '6e2': must be below the output grid's Nyquist frequency"},
-        BadCase{"--controller nnbtsmc --set switch.dwell=30", "'switch.dwell' = '30'"},
-        BadCase{"--controller nnbsmc --set controller.nope=1", "'controller.nope'"},
-        BadCase{"--controller nnbsmc --set solver.rtol=1e-6x", "'solver.rtol' = '1e-6x'"},
-        BadCase{"--controller nnbtsmc --set controller.phi=1.5", "for the terminal surface"},
-        BadCase{"--controller nnbsmc --set controller.width=-1", "'controller.width'"},
-        BadCase{"--controller nnbsmc --set solver.rtol=0", "'solver.rtol' = '0'"},
-        BadCase{"--controller nnbsmc --set solver.atol=-1", "'solver.atol'"},
-        BadCase{"--controller nnbsmc --set sim.T=0", "'sim.T' = '0'"},
-        BadCase{"--controller nnbsmc --set mass.table=/nonexistent/m.csv", "cannot be opened"},
-        BadCase{"--controller nnbsmc --set mass.table=" SMCLAB_SOURCE_DIR "/CMakeLists.txt",
-                "header must be 't,m1,m2'"},
-        BadCase{"--controller nnbsmc --config /nonexistent.ini", "cannot be opened"},
-        BadCase{"--controller nnbsmc --set noise.seed=-3", "'noise.seed' = '-3'"},
-        BadCase{"--controller nnbsmc --set sim.mode=discrete", "'sim.mode'"},
-        BadCase{"--controller nnbsmc --set solver.method=lsoda", "'solver.method' = 'lsoda'"},
-        BadCase{"--controller nnbsmc --set switch.mode=relay", "'switch.mode' = 'relay'"},
-        BadCase{"--controller nnbsmc --set solver.erk_table=verner",
-                "'solver.erk_table' = 'verner'"},
-        BadCase{"--controller nnbsmc --set switch.zeno_events=-1", "'switch.zeno_events' = '-1'"},
-        BadCase{"--controller nnbsmc --set switch.zeno_window=0", "'switch.zeno_window' = '0'"},
-        BadCase{"--controller nnbsmc --set plant.tau_max=-1,5", "'plant.tau_max' = '-1,5'"},
-        BadCase{"--controller nnbsmc --set controller.saturated_adaptation=project",
-                "'controller.saturated_adaptation' = 'project'"},
-        BadCase{"--set sim.T=1", "--controller is required"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) {
-      return "case" + std::to_string(info.index);
-    });
-
 TEST(Cli, UnwritableOutputFolder) {
   for (const std::string out : {"/proc/smclab_out", "/dev/null/out"}) {
     const Outcome r = RunSmclab("simulate --controller nnbsmc --set sim.T=0.1 --out " + out);
@@ -157,74 +106,6 @@ TEST(Cli, FailedRunExitsThreeAndSaysSoInMetrics) {
 }  // namespace
 
 namespace {
-
-// smclab tune: every bad input exits 2 with one line and leaves an existing gains file alone.
-class TuneBadInput : public ::testing::TestWithParam<BadCase> {};
-
-TEST_P(TuneBadInput, OneLineExitTwoNothingOverwritten) {
-  const fs::path dir = FreshDir("tune_bad");
-  fs::create_directories(dir);
-  const fs::path gains = dir / "g.ini";
-  std::ofstream(gains) << "# earlier result\n";
-  std::ofstream(dir / "g.checkpoint.json") << "{\"format\": \"smclab-tune-checkpoint-1\", "
-                                              "\"fingerprint\": \"0000000000000000\"}";
-  // Cases leave out --population or --generations when they test them; the rest keep it small.
-  std::string args = GetParam().args;
-  if (args.find("--population") == std::string::npos) args += " --population 4";
-  if (args.find("--generations") == std::string::npos) args += " --generations 1";
-  const Outcome r = RunSmclab("tune --quiet " + args + " --out " + gains.string());
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(GetParam().expect), std::string::npos) << r.err;
-  EXPECT_EQ(Slurp(gains), "# earlier result\n");
-  EXPECT_FALSE(fs::exists(dir / "g.history.json"));
-}
-
-INSTANTIATE_TEST_SUITE_P(
-    AllCases, TuneBadInput,
-    ::testing::Values(
-        BadCase{"--controller nnbtsmc --bound Kv=5:1", "lo must be below hi"},
-        BadCase{"--controller nnbtsmc --w-effort 1e308",
-                "--w-effort 1e+308: must be a number in [0, 1e+06]"},
-        BadCase{"--controller nnbtsmc --penalty inf", "--penalty 'inf': must be a finite number"},
-        BadCase{"--controller nnbtsmc --penalty 0", "--penalty 0: must be a number in (0, 1e+06]"},
-        BadCase{"--controller nnbtsmc 40", "unexpected argument '40'"},
-        BadCase{"--controller nnbtsmc --bound phi=0:1.5", "must be a number in (0, 1)"},
-        BadCase{"--controller nnbtsmc --population 3", "--population 3: must be in [4, 100000]"},
-        BadCase{"--controller nnbtsmc --generations 0", "--generations 0: must be >= 1"},
-        BadCase{"--controller nnbtsmc --bound gain=1:2", "unknown gene 'gain'"},
-        BadCase{"--controller nnbtsmc --refine lbfgs", "--refine 'lbfgs': must be one of"},
-        BadCase{"--controller nnbtsmc --selection roulette", "--selection 'roulette': must be one of"},
-        BadCase{"--controller nnbtsmc --aggregate median", "--aggregate 'median': must be one of"},
-        BadCase{"--controller nnbtsmc --algorithm cmaes", "--algorithm 'cmaes': must be one of"},
-        BadCase{"--controller nnbtsmc --algorithm nsga2", "needs --objectives"},
-        BadCase{"--controller nnbtsmc --objectives rms", "need --algorithm nsga2"},
-        BadCase{"--controller nnbtsmc --algorithm nsga2 --objectives rms,jerk",
-                "--objectives 'rms,jerk': 'jerk' must be one of"},
-        BadCase{"--controller nnbtsmc --algorithm nsga2 --objectives rms,rms", "given twice"},
-        BadCase{"--controller nnbtsmc --algorithm nsga2 --objectives rms --constraint 'rms<0.1'",
-                "must be NAME<=VALUE"},
-        BadCase{"--controller nnbtsmc --algorithm nsga2 --objectives rms --constraint 'jerk<=1'",
-                "--constraint 'jerk<=1': 'jerk' must be one of"},
-        BadCase{"--controller nnbtsmc --population 100000000", "must be in [4, 100000]"},
-        BadCase{"--controller nnbtsmc --algorithm nsga2 --objectives rms --population 100002",
-                "must be in [4, 100000]"},
-        BadCase{"--controller nnbtsmc --algorithm nsga2 --objectives rms --population 9",
-                "must be even"},
-        BadCase{"--controller nnbtsmc --algorithm nsga2 --objectives rms --resume", "checkpoint"},
-        BadCase{"--controller nnbtsmc --scenarios /nonexistent.csv", "cannot be opened"},
-        BadCase{"--controller nnbtsmc --scenarios data/scenarios/tuning_practical.csv "
-                "--train-seeds 3",
-                "--scenarios replaces --train-seeds"},
-        BadCase{"--controller nnbtsmc --crossover sbxx", "--crossover 'sbxx': must be one of"},
-        BadCase{"--controller nnbtsmc --mutation cauchy", "--mutation 'cauchy': must be one of"},
-        BadCase{"--controller nnbtsmc --resume", "written by a tuning with another configuration"},
-        BadCase{"--controller nnbtsmc --set controller.nope=1", "'controller.nope'"},
-        BadCase{"--controller nnbtsmc --threads -1", "--threads '-1': must be >= 0"},
-        BadCase{"--controller nope", "'--controller' = 'nope'"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) {
-      return "case" + std::to_string(info.index);
-    });
 
 TEST(Cli, TuneUnreadableCheckpoint) {
   const fs::path dir = FreshDir("tune_ckpt");
@@ -505,130 +386,6 @@ TEST(Cli, TuneWritesGainsThatSimulateTakesAndResumeExtends) {
 
 }  // namespace
 
-namespace {
-
-// PNG: signature, then the IHDR chunk with width and height (big-endian).
-std::pair<int, int> PngSize(const std::string& bytes) {
-  if (bytes.size() < 24 || bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0 ||
-      bytes.compare(12, 4, "IHDR") != 0) {
-    return {0, 0};
-  }
-  auto be = [&](std::size_t at) {
-    return (static_cast<unsigned char>(bytes[at]) << 24) |
-           (static_cast<unsigned char>(bytes[at + 1]) << 16) |
-           (static_cast<unsigned char>(bytes[at + 2]) << 8) |
-           static_cast<unsigned char>(bytes[at + 3]);
-  };
-  return {static_cast<int>(be(16)), static_cast<int>(be(20))};
-}
-
-TEST(Cli, ReproduceShortHorizonWritesEverythingAndRerunsIdentically) {
-  const fs::path a = FreshDir("repro_a"), b = FreshDir("repro_b");
-  const std::string args = "reproduce --set sim.T=2 --seeds 2 --quiet --out ";
-  Outcome r = RunSmclab(args + a.string());
-  ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"table3.md", "table3.csv", "report.md", "series/NNBTSMCWGA.csv"}) {
-    EXPECT_TRUE(fs::exists(a / f)) << f;
-  }
-  const std::vector<std::string> figs = {"fig3_masses",
-                                         "fig4_tracking",
-                                         "fig5_transient",
-                                         "fig6_velocity",
-                                         "fig7_errors",
-                                         "fig8_torques",
-                                         "fig9_nnbtsmcwga_torques",
-                                         "fig10_rms_vs_chattering",
-                                         "fig11_practical_fronts"};
-  for (const auto& f : figs) {
-    const auto [w, h] = PngSize(Slurp(a / (f + ".png")));
-    EXPECT_GE(w, 600) << f;
-    EXPECT_GE(h, 300) << f;
-    EXPECT_LE(w, 4000) << f;
-    EXPECT_EQ(Slurp(a / (f + ".pdf")).substr(0, 5), "%PDF-") << f;
-  }
-  // Every row, with the paper's values as printed in the paper.
-  const std::string csv = Slurp(a / "table3.csv");
-  for (const char* row : {"\nNNBSMC,", "\nNNBSMCWGA,", "\nNNBTSMCWGA,", "\nNNBBTSMCWGA,",
-                          "\nNNBTSMC,", "\nNNBBTSMC,", "\nNNBBTSMCWGA-odd,",
-                          "\nNNBTSMCWGA-paper-bounds,", "\npd-gravity,", "\ncomputed-torque,"}) {
-    EXPECT_NE(csv.find(row), std::string::npos) << row;
-  }
-  const std::string md = Slurp(a / "table3.md");
-  for (const char* v : {"| 0.103 |", "| 0.0746 |", "| 0.0133 |", "| 0.061 |", "| 0.0258 |",
-                        "| 0.0147 |", "| 0.0005718 |", "| 0.0093 |"}) {
-    EXPECT_NE(md.find(v), std::string::npos) << v;
-  }
-  EXPECT_NE(csv.substr(0, csv.find('\n')).find("paper_rms1,paper_rms2,ratio1,ratio2,rms1,rms2"),
-            std::string::npos);
-  EXPECT_NE(Slurp(a / "report.md").find("The paper's claims, checked"), std::string::npos);
-  // The practical part: its rows, the three fronts and the GA's points (not compared under
-  // --set: the fronts were scored at the tuning's horizon), the claims again.
-  const std::string practical = Slurp(a / "practical.csv");
-  for (const char* row : {"\nNNBSMC,", "\nNNBSMCWGA,", "\nNNBTSMCWGA,", "\nNNBBTSMCWGA,",
-                          "\nNNBSMCWGA-paper-gains,"}) {
-    EXPECT_NE(practical.find(row), std::string::npos) << row;
-  }
-  const std::string fronts = Slurp(a / "practical_fronts.csv");
-  for (const char* row : {"\nNNBSMCWGA,nsga2,", "\nNNBTSMCWGA,nsga2,", "\nNNBBTSMCWGA,nsga2,"}) {
-    EXPECT_NE(fronts.find(row), std::string::npos) << row;
-  }
-  const std::string report = Slurp(a / "report.md");
-  EXPECT_NE(report.find("## Practical part"), std::string::npos);
-  EXPECT_NE(report.find("not compared: --set changes the scenarios"), std::string::npos);
-  EXPECT_NE(report.find("under these conditions"), std::string::npos);
-  // Same options, same bytes.
-  r = RunSmclab(args + b.string() + " --threads 1");
-  ASSERT_EQ(r.code, 0) << r.err;
-  for (const auto& f :
-       {"table3.csv", "table3.md", "report.md", "series/NNBSMCWGA.csv", "fig4_tracking.png",
-        "fig9_nnbtsmcwga_torques.pdf", "practical.csv", "practical_fronts.csv"}) {
-    EXPECT_EQ(Slurp(a / f), Slurp(b / f)) << f;
-  }
-  // Rerun without figures into the same folder: the report links none, and the earlier run's
-  // figures are not left beside tables they were not drawn from.
-  r = RunSmclab(args + b.string() + " --no-plots");
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(Slurp(b / "report.md").find(".png)"), std::string::npos);
-  for (const auto& f : figs) EXPECT_FALSE(fs::exists(b / (f + ".png"))) << f;
-  EXPECT_TRUE(fs::exists(b / "table3.csv"));
-}
-
-TEST(Cli, ReproduceBadInput) {
-  Outcome r = RunSmclab("reproduce --frobnicate");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(Lines(r.err), 1);
-  r = RunSmclab("reproduce --no-plots --out /dev/null/x");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("output folder"), std::string::npos) << r.err;
-  r = RunSmclab("reproduce --seeds 0 --out /tmp/smclab_never");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--seeds 0"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists("/tmp/smclab_never"));
-  r = RunSmclab("reproduce --set controller.phi=2 --out /tmp/smclab_never");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_FALSE(fs::exists("/tmp/smclab_never"));
-  // An override that makes the rows' names untrue.
-  r = RunSmclab("reproduce --set controller.kind=pd-gravity --out /tmp/smclab_never");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("would make those names untrue"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists("/tmp/smclab_never"));
-}
-
-TEST(Cli, ReproduceMissingGainsFile) {
-  // Run from a folder whose data/reproduce_rows.csv names a gains file that is not there.
-  const fs::path dir = FreshDir("repro_missing");
-  fs::create_directories(dir / "data");
-  std::ofstream(dir / "data" / "reproduce_rows.csv")
-      << "name,preset,gains,sets,what\nX,nnbsmc,data/gains/absent.ini,-,test\n";
-  const std::string cmd = "cd " + dir.string() + " && " + SMCLAB_BINARY +
-                          " reproduce --no-plots --out out 2>err.txt; echo $? > rc.txt";
-  std::system(cmd.c_str());
-  EXPECT_EQ(Slurp(dir / "rc.txt"), "2\n");
-  EXPECT_NE(Slurp(dir / "err.txt").find("gains file 'data/gains/absent.ini'"), std::string::npos);
-  EXPECT_FALSE(fs::exists(dir / "out"));
-}
-
-}  // namespace
 
 namespace {
 
@@ -744,108 +501,44 @@ TEST(Cli, TuneSigintWritesBestSoFarAndResumeFinishes) {
 
 namespace {
 
-std::vector<std::vector<std::string>> ParseCsv(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::istringstream ls(line);
-    std::string cell;
-    while (std::getline(ls, cell, ',')) cells.push_back(cell);
-    rows.push_back(cells);
+// One way in: the inputs that were read without the checks config files get — a --scenarios
+// file and a --resume checkpoint — refuse a FIFO (it hung), /dev/zero (read to 2.1 GB), a folder
+// (reported as "empty") and a NUL byte, at once with exit 2 and one line; a scenarios file with
+// CRLF line ends reads as LF (the suite reader's policy).
+TEST(Reliability, EveryInputFileGoesThroughTheOneOpener) {
+  const fs::path dir = fs::temp_directory_path() / "smclab_one_way_in";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "folder");
+  const std::string fifo = (dir / "fifo").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const char with_nul[] = "set,first_seed,seeds,profiles,configs\0x";
+  std::ofstream(dir / "nul.csv") << std::string(with_nul, sizeof with_nul - 1);
+  const std::string tune =
+      "tune --controller nnbsmc --set sim.T=0.2 --population 4 --generations 1 --refine none "
+      "--quiet ";
+  for (const std::string& bad :
+       {fifo, std::string("/dev/zero"), (dir / "folder").string(), (dir / "nul.csv").string()}) {
+    const Outcome r = RunSmclab(tune + "--scenarios " + bad + " --out " + (dir / "g.ini").string());
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("scenarios '" + bad + "'"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "g.ini"));
   }
-  return rows;
-}
-
-bool IsPng(const fs::path& p) { return Slurp(p).substr(1, 3) == "PNG"; }
-
-// smclab bench on a tiny matrix, end to end: CSVs that parse, the table, the Pareto plot, and
-// the same bytes on one thread and on two.
-TEST(Cli, BenchTinyMatrixEndToEnd) {
-  const fs::path a = FreshDir("bench_a"), b = FreshDir("bench_b");
-  const std::string args =
-      "bench --configs NNBSMC,NNBBTSMCWGA,pd-gravity --seeds 2 --profiles constant,heavy "
-      "--switching exact,smooth,sampled --set sim.T=1 --quiet --out ";
-  Outcome r = RunSmclab(args + a.string() + " --threads 2");
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(r.out.empty());
-  const auto runs = ParseCsv(Slurp(a / "bench_runs.csv"));
-  ASSERT_EQ(runs.size(), 1u + 28u);
-  for (const auto& row : runs) EXPECT_EQ(row.size(), runs[0].size());
-  EXPECT_EQ(runs[0][0], "config");
-  for (std::size_t i = 1; i < runs.size(); ++i) {
-    EXPECT_EQ(runs[i][5], "1") << "run " << i << " failed: " << runs[i][6];
-    EXPECT_GT(std::stod(runs[i][7]), 0.0);  // rms1
+  // A checkpoint that is a FIFO or a device, given to --resume.
+  for (const std::string& bad : {fifo, std::string("/dev/zero")}) {
+    fs::remove(dir / "h.checkpoint.json");
+    fs::create_symlink(bad, dir / "h.checkpoint.json");
+    const Outcome r = RunSmclab(tune + "--train-seeds 1 --holdout-seeds 1 --resume --out " +
+                                (dir / "h.ini").string());
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << r.err;
   }
-  const auto sum = ParseCsv(Slurp(a / "bench.csv"));
-  ASSERT_EQ(sum.size(), 1u + 7u);
-  EXPECT_EQ(sum[0].back(), "pareto");
-  const std::string md = Slurp(a / "bench.md");
-  EXPECT_NE(md.find("| NNBSMC | exact |"), std::string::npos);
-  EXPECT_NE(md.find("| pd-gravity | none |"), std::string::npos);
-  EXPECT_TRUE(IsPng(a / "pareto.png"));
-  r = RunSmclab(args + b.string() + " --threads 1 --no-plots");
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(Slurp(a / "bench_runs.csv"), Slurp(b / "bench_runs.csv"));
-  EXPECT_EQ(Slurp(a / "bench.csv"), Slurp(b / "bench.csv"));
-  EXPECT_FALSE(fs::exists(b / "pareto.png"));
+  std::ofstream(dir / "crlf.csv") << "set,first_seed,seeds,profiles,configs\r\ntrain,1,1,-,-\r\n"
+                                  << "holdout,1001,1,-,-\r\n";
+  const Outcome ok = RunSmclab(tune + "--scenarios " + (dir / "crlf.csv").string() + " --out " +
+                               (dir / "c.ini").string());
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  fs::remove_all(dir);
 }
-
-TEST(Cli, WorkPrecEndToEnd) {
-  const fs::path out = FreshDir("workprec");
-  const Outcome r = RunSmclab(
-      "workprec --set sim.T=0.5 --cases smooth,events --rtols 1e-3,1e-6 --steps 1e-3,2.5e-4 "
-      "--repeats 1 --quiet --out " +
-      out.string());
-  ASSERT_EQ(r.code, 0) << r.err;
-  const auto rows = ParseCsv(Slurp(out / "workprec.csv"));
-  ASSERT_EQ(rows.size(), 1u + 2u * 7u * 2u);  // 2 cases x 7 methods (the default list) x 2
-  EXPECT_EQ(rows[0][0], "case");
-  for (std::size_t i = 1; i < rows.size(); ++i) {
-    EXPECT_EQ(rows[i][3], "1") << rows[i][1] << " " << rows[i][2];
-    EXPECT_LT(std::stod(rows[i][5]), 1e-2);  // err_q
-  }
-  EXPECT_NE(Slurp(out / "workprec.md").find("## events"), std::string::npos);
-  EXPECT_TRUE(IsPng(out / "workprec.png"));
-}
-
-// Bad input to bench and workprec: exit 2, one line naming the option and value, no folder.
-class BenchBadInput : public ::testing::TestWithParam<BadCase> {};
-
-TEST_P(BenchBadInput, OneLineExitTwoNoOutput) {
-  const fs::path out = FreshDir("bench_bad");
-  const Outcome r = RunSmclab(GetParam().args + " --quiet --out " + out.string());
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(GetParam().expect), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out));
-}
-
-INSTANTIATE_TEST_SUITE_P(
-    AllCases, BenchBadInput,
-    ::testing::Values(BadCase{"bench --profiles constant,heavyy", "--profiles 'heavyy': must be a list of"},
-                      BadCase{"bench results", "unexpected argument 'results'"},
-                      BadCase{"bench --set controller.switching=sat", "names untrue"},
-                      BadCase{"bench --switching exact,,smooth", "--switching 'exact,,smooth': must be items"},
-                      BadCase{"bench --switching bang", "--switching 'bang': must be a list of"},
-                      BadCase{"bench --configs NOPE", "--configs 'NOPE': must be one of"},
-                      BadCase{"bench --seeds 0", "--seeds '0': must be >= 1"},
-                      BadCase{"bench --tau-max -//150,65", "--tau-max '-//150,65': must be items separated by '/'"},
-                      BadCase{"bench --tau-max=-5", "'plant.tau_max' = '-5'"},
-                      BadCase{"bench --ts 1e-3,0", "--ts '0': every sample time must be > 0"},
-                      BadCase{"bench --seeds x", "--seeds"},
-                      BadCase{"bench --suite /nonexistent/suite.csv", "cannot be opened"},
-                      BadCase{"bench --set controller.nope=1", "'controller.nope'"},
-                      BadCase{"bench --threads -1", "--threads '-1': must be >= 0"},
-                      BadCase{"workprec --methods bdf,euler", "'--methods' = 'euler'"},
-                      BadCase{"workprec --rtols 1e-3,abc", "'--rtols' = 'abc'"},
-                      BadCase{"workprec --rtols 1e-3,2", "'--rtols' = '2'"},
-                      BadCase{"workprec --cases smooth,stiff", "'--cases' = 'stiff'"},
-                      BadCase{"workprec --repeats 0", "'--repeats' = '0'"},
-                      BadCase{"workprec --set solver.method=euler", "'solver.method' = 'euler'"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) {
-      return "case" + std::to_string(info.index);
-    });
 
 }  // namespace

@@ -145,8 +145,9 @@ T ParseInteger(const std::string& field, const std::string& text) {
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
   if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
     throw FieldError(field, text,
-                     std::is_unsigned_v<T> ? "must be an unsigned integer (0 to 18446744073709551615)"
-                                           : "must be an integer");
+                     std::is_unsigned_v<T>
+                         ? "must be an unsigned integer (0 to 18446744073709551615)"
+                         : "must be an integer");
   }
   return x;
 }
@@ -161,7 +162,7 @@ struct FieldCodec<std::string> {
   static nlohmann::ordered_json ToJson(const std::string& v) { return v; }
 };
 template <typename T>
-  requires std::is_integral_v<T>
+requires std::is_integral_v<T>
 struct FieldCodec<T> {
   static std::vector<std::string> Text(T v) { return {std::to_string(v)}; }
   static void Parse(const std::string& f, const std::string& t, T* v) {
@@ -251,9 +252,9 @@ Field<R> ItemsField(std::string name, std::string cli, std::string help,
     std::vector<std::string> items;
     for (const std::string& item : SplitItems(t, separator)) {
       if (item.empty()) {
-        throw FieldError(field, t,
-                         std::string("must be items separated by '") + separator +
-                             "' with no empty item");
+        throw FieldError(
+            field, t,
+            std::string("must be items separated by '") + separator + "' with no empty item");
       }
       items.push_back(!empty_item.empty() && item == empty_item ? std::string() : item);
     }
@@ -282,7 +283,9 @@ Field<R> EnumField(std::string name, std::string cli, std::string help, E R::*me
       throw FieldError(field, t, e.allowed());
     }
   };
-  f.json = [member, &table](const R& r) { return nlohmann::ordered_json(NameOf(table, r.*member)); };
+  f.json = [member, &table](const R& r) {
+    return nlohmann::ordered_json(NameOf(table, r.*member));
+  };
   return f;
 }
 

@@ -49,8 +49,8 @@ struct BenchRequest {
   /// Controller sample times for the "sampled" option [s]; the default 1 ms keeps the label
   /// "sampled", others label it "sampled Ts=0.002".
   std::vector<double> ts{1e-3};
-  std::vector<std::string> set;  ///< key=value for every run (e.g. sim.T=5).
-  int threads{0};                ///< 0 = every core.
+  std::vector<std::string> set;          ///< key=value for every run (e.g. sim.T=5).
+  int threads{0};                        ///< 0 = every core.
   long max_runs{core::kDefaultMaxRuns};  ///< Refuse a larger matrix before any run.
   /// The output folder (bench_runs.csv, bench.csv, bench.md, pareto.png); "" writes nothing.
   std::string out{"results/bench"};
@@ -117,9 +117,9 @@ BenchResult RunBench(const BenchRequest& request, const std::vector<BenchTask>& 
 /// What a benchmark did: its result, its tables as written, the files written.
 struct BenchReport {
   BenchResult result;
-  std::string markdown;                 ///< bench.md.
-  std::string runs_csv, summary_csv;    ///< bench_runs.csv, bench.csv.
-  std::vector<std::string> written;     ///< Paths, in place (empty with out = "").
+  std::string markdown;               ///< bench.md.
+  std::string runs_csv, summary_csv;  ///< bench_runs.csv, bench.csv.
+  std::vector<std::string> written;   ///< Paths, in place (empty with out = "").
 };
 
 /// The whole study: planned and checked (the request, the suite, every key, the output folder:

@@ -95,16 +95,17 @@ core::FieldList<TuneRequest> MakeFields() {
       ValueField("controller", "controller,c", "preset name (smclab list)", &R::controller),
       ListField("config", "config", "INI file(s), merged in order", &R::config),
       ListField("set", "set", "key=value after the config files", &R::set),
-      ValueField("out", "out,o", "gains INI to write; history and checkpoint go next to it", &R::out,
-            false),
+      ValueField("out", "out,o", "gains INI to write; history and checkpoint go next to it",
+                 &R::out, false),
       EnumField("algorithm", "algorithm",
                 "ga (the paper's: one cost) | nsga2 (a Pareto front of --objectives)",
                 &R::algorithm, kTuneAlgorithmNames),
-      ValueField("population", "population", "population (>= 4; default 40, nsga2 64)", &R::population),
+      ValueField("population", "population", "population (>= 4; default 40, nsga2 64)",
+                 &R::population),
       ValueField("generations", "generations", "generations (>= 1; default 50, nsga2 60)",
-            &R::generations),
+                 &R::generations),
       ValueField("stall", "stall", "stop after this many generations without improvement (0 = off)",
-            &R::stall),
+                 &R::stall),
       ValueField("seed", "seed", "GA seed", &R::seed),
       ValueField("threads", "threads", "evaluation threads (0 = all cores)", &R::threads, false),
       EnumField("selection", "selection", "tournament | threshold (the paper's)", &R::selection,
@@ -113,51 +114,57 @@ core::FieldList<TuneRequest> MakeFields() {
                 tune::kCrossoverNames),
       EnumField("mutation", "mutation", "gaussian | polynomial", &R::mutation,
                 tune::kMutationNames),
-      ValueField("mutation_prob", "mutation-prob", "per-gene mutation probability", &R::mutation_prob),
-      ValueField("mutation_scale", "mutation-scale", "Gaussian sigma in unit space", &R::mutation_scale),
+      ValueField("mutation_prob", "mutation-prob", "per-gene mutation probability",
+                 &R::mutation_prob),
+      ValueField("mutation_scale", "mutation-scale", "Gaussian sigma in unit space",
+                 &R::mutation_scale),
       ValueField("elitism", "elitism", "best individuals kept unchanged", &R::elitism),
       EnumField("refine", "refine", "bobyqa | sbplx | neldermead | cobyla | none", &R::refine,
                 tune::kRefineMethodNames),
       ValueField("refine_evals", "refine-evals", "NLopt evaluation budget", &R::refine_evals),
       ListField("bound", "bound", "gene bounds name=lo:hi, e.g. Kv=1:400 or phi1=0.1:0.9",
                 &R::bound),
-      ValueField("train_seeds", "train-seeds",
-            "training scenarios: noise seeds train-first ... (default: the scenario set "
-            "data/scenarios/tuning_default.csv; --train-seeds 1 is the paper's single-seed GA)",
-            &R::train_seeds),
+      ValueField(
+          "train_seeds", "train-seeds",
+          "training scenarios: noise seeds train-first ... (default: the scenario set "
+          "data/scenarios/tuning_default.csv; --train-seeds 1 is the paper's single-seed GA)",
+          &R::train_seeds),
       ValueField("train_first", "train-first", "first training noise seed (1)", &R::train_first),
       core::ItemsField("train_profiles", "train-profiles",
                        "mass profiles each seed runs with, comma-separated (e.g. "
                        "table,constant,sinusoid); default: the configured one",
                        &R::train_profiles),
       ValueField("holdout_seeds", "holdout-seeds", "held-out scenarios scored after tuning (10)",
-            &R::holdout_seeds),
+                 &R::holdout_seeds),
       ValueField("holdout_first", "holdout-first", "first held-out noise seed (1001)",
-            &R::holdout_first),
+                 &R::holdout_first),
       ObjectivesField(),
       ConstraintField(),
       FlagField("plots", "no-plots", "nsga2: no <stem>.pareto.png", &R::plots, false),
       ValueField("scenarios", "scenarios",
-            "training and held-out scenarios from a CSV file (set,first_seed,seeds,profiles,"
-            "configs; e.g. data/scenarios/tuning_practical.csv), instead of the seeds and "
-            "profiles options",
-            &R::scenarios),
+                 "training and held-out scenarios from a CSV file (set,first_seed,seeds,profiles,"
+                 "configs; e.g. data/scenarios/tuning_practical.csv), instead of the seeds and "
+                 "profiles options",
+                 &R::scenarios),
       EnumField("aggregate", "aggregate", "cost over the training scenarios: mean | worst",
                 &R::aggregate, kAggregateNames),
-      ValueField("w_chatter", "w-chatter", "cost weight on TV(tau1)+TV(tau2) per second", &R::w_chatter),
+      ValueField("w_chatter", "w-chatter", "cost weight on TV(tau1)+TV(tau2) per second",
+                 &R::w_chatter),
       ValueField("w_effort", "w-effort", "cost weight on the integral of tau'tau", &R::w_effort),
-      ValueField("penalty", "penalty", "cost of a failed run (times 1 + unfinished share)", &R::penalty),
+      ValueField("penalty", "penalty", "cost of a failed run (times 1 + unfinished share)",
+                 &R::penalty),
       ValueField("verdict_factor", "verdict-factor",
-            "the held-out verdict fails when the held-out mean exceeds this x the training "
-            "score (1.5; >= 1)",
-            &R::verdict_factor),
+                 "the held-out verdict fails when the held-out mean exceeds this x the training "
+                 "score (1.5; >= 1)",
+                 &R::verdict_factor),
       FlagField("resume", "resume", "continue from the checkpoint next to --out", &R::resume, true),
       FlagField("early_stop", "no-early-stop",
                 "run every GA candidate to the end (the same result; for timing it)",
                 &R::early_stop, false),
-      ValueField("max_runs", "max-runs",
-            "largest number of training or of held-out scenarios planned (docs/reliability.md)",
-            &R::max_runs, false),
+      ValueField(
+          "max_runs", "max-runs",
+          "largest number of training or of held-out scenarios planned (docs/reliability.md)",
+          &R::max_runs, false),
   });
 }
 
@@ -271,7 +278,8 @@ TunePlan PlanTune(const TuneRequest& r) {
     throw core::FieldError("verdict_factor", core::ShortestNumber(r.verdict_factor),
                            "must be a finite number >= 1");
   }
-  if (r.max_runs < 1) throw core::FieldError("max_runs", std::to_string(r.max_runs), "must be >= 1");
+  if (r.max_runs < 1)
+    throw core::FieldError("max_runs", std::to_string(r.max_runs), "must be >= 1");
   {  // Limits before work: the scenario lists are built (and compared pairwise) before a run.
     const double profiles =
         r.train_profiles.empty() ? 1.0 : static_cast<double>(r.train_profiles.size());
