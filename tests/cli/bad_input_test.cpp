@@ -64,7 +64,6 @@ INSTANTIATE_TEST_SUITE_P(
       return "case" + std::to_string(info.index);
     });
 
-
 // smclab tune: every bad input exits 2 with one line and leaves an existing gains file alone.
 class TuneBadInput : public ::testing::TestWithParam<BadCase> {};
 
@@ -133,7 +132,6 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadCase>& info) {
       return "case" + std::to_string(info.index);
     });
-
 
 // Bad input to bench and workprec: exit 2, one line naming the option and value, no folder.
 class BenchBadInput : public ::testing::TestWithParam<BadCase> {};
