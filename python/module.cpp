@@ -1,9 +1,9 @@
 // smclab._core: the C++ library behind the Python package (python/smclab/__init__.py holds the
 // documented API and builds on these). Every entry point runs the same library code as the
 // command line — exp::ResolveConfig/BuildRun/Execute/MetricsJson for simulate, exp::Tuning for
-// tune, exp::Bench for bench, Reproduce for reproduce — so the numbers are the command
-// line's, bit for bit (python/tests). Long calls go through the interruptible bridge
-// (bridge.hpp); results are views into the library's memory (views.hpp).
+// tune, exp::Bench for bench, exp::WorkPrecision for workprec, Reproduce for reproduce — so the
+// numbers are the command line's, bit for bit (python/tests). Long calls go through the
+// interruptible bridge (bridge.hpp); results are views into the library's memory (views.hpp).
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -26,6 +26,7 @@
 #include "smclab/exp/bench.hpp"
 #include "smclab/exp/reproduce.hpp"
 #include "smclab/exp/tune.hpp"
+#include "smclab/exp/workprec.hpp"
 #include "smclab/plant/scenario.hpp"
 #include "views.hpp"
 
@@ -268,7 +269,8 @@ void DefineBench(py::module_& m) {
       [](const std::string& study) {
         if (study == "tune") return FieldsOf(exp::TuneRequestFields());
         if (study == "bench") return FieldsOf(exp::BenchRequestFields());
-        throw std::invalid_argument("study '" + study + "': must be tune or bench");
+        if (study == "workprec") return FieldsOf(exp::WorkPrecRequestFields());
+        throw std::invalid_argument("study '" + study + "': must be tune, bench or workprec");
       },
       py::arg("study"));
   m.def(
@@ -287,6 +289,23 @@ void DefineBench(py::module_& m) {
         return py::dict(
             py::arg("markdown") = report.markdown, py::arg("runs_csv") = report.runs_csv,
             py::arg("summary_csv") = report.summary_csv, py::arg("written") = report.written);
+      },
+      py::arg("request"), py::arg("progress"));
+  m.def(
+      "workprec",
+      [](const std::string& request_json, const py::object& progress) {
+        const exp::WorkPrecRequest request =
+            exp::WorkPrecRequestFields().FromJson(request_json, "smclab.workprec");
+        exp::WorkPrecReport report;
+        const bool interrupted = RunInterruptible(
+            [&](const std::atomic<bool>* stop, const core::ProgressCallback& cb) {
+              const core::RunFilesScope scope;  // inputs and outputs checked against each other
+              report = exp::WorkPrecision(request, {cb, stop});
+            },
+            progress);
+        if (interrupted) RaiseInterrupted("workprec stopped between runs; nothing written");
+        return py::dict(py::arg("markdown") = report.markdown, py::arg("csv") = report.csv,
+                        py::arg("written") = report.written);
       },
       py::arg("request"), py::arg("progress"));
 }

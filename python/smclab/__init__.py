@@ -33,9 +33,9 @@ from ._util import (_numeric_gains, _pandas, _python_words, _records, _sets_list
 __version__ = _core.VERSION
 __commit__ = _core.COMMIT
 
-__all__ = ["presets", "keys", "genes", "simulate", "simulate_many", "tune", "tune_fields", "fields",
-           "bench", "reproduce", "robot", "Result", "COLUMNS", "Param", "Law", "register_law",
-           "closed_loop", "Loop", "problem", "Problem", "table", "load",
+__all__ = ["presets", "keys", "genes", "simulate", "simulate_many", "tune", "tune_fields",
+           "fields", "bench", "workprec", "reproduce", "robot", "Result", "COLUMNS", "Param", "Law",
+           "register_law", "closed_loop", "Loop", "problem", "Problem", "table", "load",
            "data_path"]
 
 #: The columns of timeseries.csv, in its order; each is an attribute of a Result.
@@ -159,8 +159,9 @@ def _request_json(study, options):
 
 
 def fields(study):
-    """The keywords ``tune`` or ``bench`` takes (``study``), as the command's options: each a
-    dict of ``name``, ``kind`` ("value", "list", "flag"), ``help`` and ``default`` (JSON)."""
+    """The keywords ``tune``, ``bench`` or ``workprec`` takes (``study``), as the command's
+    options: each a dict of ``name``, ``kind`` ("value", "list", "flag"), ``help`` and
+    ``default`` (JSON)."""
     return list(_core.fields(study))
 
 
@@ -298,6 +299,30 @@ def bench(out=None, progress=None, result="markdown", **options):
     pd = _pandas()
     return {"runs": pd.DataFrame(tables["runs"]), "summary": pd.DataFrame(tables["summary"]),
             "markdown": md}
+
+
+@_python_words
+def workprec(out=None, progress=None, result="markdown", **options):
+    """The work–precision study, as ``smclab workprec`` (docs/solvers.md).
+
+    options: the command's options by name, ``-`` as ``_`` (``fields("workprec")``; the
+    defaults are the command's): ``controller="nnbtsmc", cases=["smooth", "events"],
+    methods=["bdf", "erk"], rtols=[1e-4, 1e-6], steps=[1e-3], repeats=1, sets={"sim.T": 2},
+    plots=False, ...``. out: the folder for workprec.csv and workprec.md (and workprec.png unless
+    plots=False); None writes nothing. result: "markdown" (workprec.md's text), "records"
+    (``{"points": [...], "markdown": ...}``: workprec.csv's rows as dicts, as ``load`` reads a
+    workprec folder) or "pandas".
+    """
+    if result not in ("markdown", "records", "pandas"):
+        raise ValueError("result: 'markdown', 'records' or 'pandas', not %r" % (result,))
+    options = dict(options, out="" if out is None else _os.fspath(out))
+    report = _core.workprec(_request_json("workprec", options), progress)
+    if result == "markdown":
+        return report["markdown"]
+    rows = _records(report["csv"])
+    if result == "records":
+        return {"points": rows, "markdown": report["markdown"]}
+    return {"points": _pandas().DataFrame(rows), "markdown": report["markdown"]}
 
 
 @_python_words

@@ -79,6 +79,16 @@ def test_workprec_and_reproduce_folders_are_their_tables(tmp_path):
                     "--no-plots", "--quiet", "--out", str(out)], check=True, capture_output=True)
     w = smclab.load(out)
     assert w["points"][0]["method"] == "erk" and w["markdown"].startswith("# Work-precision")
+    # the same study from Python: the command's rows (all but the wall time) and its folder
+    py = smclab.workprec(out=tmp_path / "wpy", result="records", cases=["smooth"],
+                         methods=["erk"], rtols=[1e-3], ref_rtol=1e-8, repeats=1,
+                         sets={"sim.T": 0.5}, plots=False)
+    strip = [{k: v for k, v in r.items() if k != "time_ms"} for r in py["points"]]
+    assert strip == [{k: v for k, v in r.items() if k != "time_ms"} for r in w["points"]]
+    assert (tmp_path / "wpy" / "workprec.md").is_file()
+    assert [f["name"] for f in smclab.fields("workprec")][:2] == ["controller", "out"]
+    with pytest.raises(ValueError, match="repeats='0': must be in"):
+        smclab.workprec(repeats=0)
     rep = smclab.load(os.path.join(SOURCE, "data/reproduction"))
     assert [r["row"] for r in rep["table3"]][:2] == ["NNBSMC", "NNBSMCWGA"]
     assert rep["report"].startswith("#") and "practical" in rep

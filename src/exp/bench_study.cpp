@@ -13,28 +13,6 @@ namespace {
 
 using R = BenchRequest;
 
-/// The sample-time axis: numbers separated by commas, each > 0 (checked by PlanBench).
-core::Field<R> SampleTimesField() {
-  core::Field<R> f;
-  f.name = f.cli = "ts";
-  f.help = "sample-time axis of the sampled option: comma list [s] (default 1e-3)";
-  f.text = [](const R& r) {
-    std::vector<std::string> items;
-    for (double t : r.ts) items.push_back(core::ShortestNumber(t));
-    return std::vector<std::string>{core::JoinItems(items)};
-  };
-  f.parse = [](R* r, const std::string& t) {
-    r->ts.clear();
-    for (const std::string& item : core::SplitItems(t)) {
-      const auto x = core::ParseDouble(item);
-      if (!x) throw core::FieldError("ts", t, "must be a comma list of numbers [s]");
-      r->ts.push_back(*x);
-    }
-  };
-  f.json = [](const R& r) { return nlohmann::ordered_json(r.ts); };
-  return f;
-}
-
 core::FieldList<R> MakeFields() {
   using core::FlagField;
   using core::ItemsField;
@@ -63,7 +41,9 @@ core::FieldList<R> MakeFields() {
                  "actuator-limit axis: values of plant.tau_max separated by '/', '-' for the "
                  "configuration's own (e.g. -/150,65)",
                  &R::tau_max, '/', "-"),
-      SampleTimesField(),
+      core::NumbersField("ts", "ts",
+                         "sample-time axis of the sampled option: comma list [s] (default 1e-3)",
+                         &R::ts),
       ListField("set", "set", "key=value for every run (e.g. sim.T=5)", &R::set),
       ValueField("threads", "threads", "threads (0 = all cores)", &R::threads, false),
       ValueField("max_runs", "max-runs",

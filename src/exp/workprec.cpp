@@ -45,7 +45,7 @@ std::vector<std::string> CaseSets(const std::string& c) {
   if (c == "puma560" || c == "panda") {
     return {"controller.switching=tanh", "plant.coulomb=tanh", "sim.mode=continuous"};
   }
-  throw core::ConfigError("--cases", c, std::string("must be a list of ") + kCaseList);
+  throw core::FieldError("cases", c, std::string("must be a list of ") + kCaseList);
 }
 
 /// "tuned": the controller's committed gains file; an arm ("puma560", "panda"): its scenario
@@ -56,9 +56,9 @@ std::vector<std::string> CaseFiles(const std::string& c, const std::string& cont
   if (c != "puma560" && c != "panda") return {};
   const std::string gains = shipped("data/gains/" + c + "/" + controller + ".ini");
   if (!std::filesystem::exists(gains)) {
-    throw core::ConfigError("--cases", c,
-                            "needs tuned gains for the arm (data/gains/" + c + "/" + controller +
-                                ".ini: committed for nnbsmc and nnbtsmc)");
+    throw core::FieldError("cases", c,
+                           "needs tuned gains for the arm (data/gains/" + c + "/" + controller +
+                               ".ini: committed for nnbsmc and nnbtsmc)");
   }
   return {shipped("data/scenarios/" + c + ".ini"), gains};
 }
@@ -95,13 +95,13 @@ struct Point {
 /// The repeats after the first, interleaved: every point once per pass, so that each point's
 /// times span the whole study and a slow spell of a shared machine touches every method alike
 /// (consecutive repeats of one point would all fall in it). Then each row's median.
-void TimeAgain(const WorkPrecSpec& spec, std::vector<Point>* points, WorkPrecResult* out,
-               double* done, double total) {
+void TimeAgain(const WorkPrecRequest& spec, const core::StudyHooks& hooks,
+               std::vector<Point>* points, WorkPrecResult* out, double* done, double total) {
   for (int pass = 1; pass < spec.repeats; ++pass) {
     for (Point& p : *points) {
-      p.times.push_back(RunTimed(p.setup, spec.stop).time_ms);
-      if (spec.progress) {
-        spec.progress(
+      p.times.push_back(RunTimed(p.setup, hooks.stop).time_ms);
+      if (hooks.progress) {
+        hooks.progress(
             {"run", ++*done, total,
              "timing pass " + std::to_string(pass + 1) + " of " + std::to_string(spec.repeats)});
       }
@@ -140,48 +140,49 @@ double MaxJointError(const sim::Trajectory& run, const sim::Trajectory& ref) {
   return worst;
 }
 
-void ValidateWorkPrecision(const WorkPrecSpec& spec) {
-  if (spec.cases.empty()) throw core::ConfigError("--cases", "", "must name a case");
-  if (spec.methods.empty()) throw core::ConfigError("--methods", "", "must name a method");
+void ValidateWorkPrecision(const WorkPrecRequest& spec) {
+  if (spec.cases.empty()) throw core::FieldError("cases", "", "must name a case");
+  if (spec.methods.empty()) throw core::FieldError("methods", "", "must name a method");
   for (const std::string& m : spec.methods) {
     if (!core::FindName(sim::kMethodNames, m)) {
-      throw core::ConfigError("--methods", m,
-                              "must be a list of " + core::JoinNames(sim::kMethodNames));
+      throw core::FieldError("methods", m,
+                             "must be a list of " + core::JoinNames(sim::kMethodNames));
     }
   }
   for (double r : spec.rtols) {
     if (!(r >= sim::kMinRtol && r < 1.0)) {
-      throw core::ConfigError("--rtols", Setting(r),
-                              "each must be in [1e-14, 1) (below 1e-14 double precision cannot "
-                              "meet it)");
+      throw core::FieldError("rtols", Setting(r),
+                             "each must be in [1e-14, 1) (below 1e-14 double precision cannot "
+                             "meet it)");
     }
   }
   for (double h : spec.steps) {
-    if (!(h > 0.0 && h < 1.0))
-      throw core::ConfigError("--steps", Setting(h), "each must be in (0, 1) s");
+    if (!(h > 0.0 && h < 1.0)) {
+      throw core::FieldError("steps", Setting(h), "each must be in (0, 1) s");
+    }
   }
   // Below 1e-14 no method meets a relative tolerance in double precision (unit roundoff
   // 2.2e-16: CVODE stops with CV_TOO_MUCH_ACC), so such a reference is refused here.
   if (!(spec.ref_rtol >= 1e-14 && spec.ref_rtol < 1e-6)) {
-    throw core::ConfigError("--ref-rtol", Setting(spec.ref_rtol),
-                            "must be in [1e-14, 1e-6) (below 1e-14 double precision cannot meet "
-                            "it; above, the reference is no better than the runs)");
+    throw core::FieldError("ref_rtol", Setting(spec.ref_rtol),
+                           "must be in [1e-14, 1e-6) (below 1e-14 double precision cannot meet "
+                           "it; above, the reference is no better than the runs)");
   }
-  if (spec.repeats < 1 || spec.repeats > WorkPrecSpec::kMaxRepeats) {
-    throw core::ConfigError("--repeats", std::to_string(spec.repeats),
-                            "must be in [1, " + std::to_string(WorkPrecSpec::kMaxRepeats) +
-                                "] (timed runs per point; the median is reported)");
+  if (spec.repeats < 1 || spec.repeats > WorkPrecRequest::kMaxRepeats) {
+    throw core::FieldError("repeats", std::to_string(spec.repeats),
+                           "must be in [1, " + std::to_string(WorkPrecRequest::kMaxRepeats) +
+                               "] (timed runs per point; the median is reported)");
   }
-  const std::vector<std::string> common = Join(spec.sets, {"solver.max_steps=1000000"});
+  const std::vector<std::string> common = Join(spec.set, {"solver.max_steps=1000000"});
   for (const std::string& c : spec.cases) {
     (void)BuildRun(
         ResolveConfig(spec.controller, CaseFiles(c, spec.controller), Join(CaseSets(c), common)));
   }
 }
 
-WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
+WorkPrecResult RunWorkPrecision(const WorkPrecRequest& spec, const core::StudyHooks& hooks) {
   ValidateWorkPrecision(spec);
-  const std::vector<std::string> common = Join(spec.sets, {"solver.max_steps=1000000"});
+  const std::vector<std::string> common = Join(spec.set, {"solver.max_steps=1000000"});
 
   WorkPrecResult out;
   std::vector<Point> points;       // in row order
@@ -198,22 +199,22 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
     };
     const std::string rt = "solver.rtol=" + Setting(spec.ref_rtol);
     const std::string at = "solver.atol=" + Setting(spec.ref_rtol * spec.atol_ratio);
-    if (spec.progress) {
-      spec.progress(
+    if (hooks.progress) {
+      hooks.progress(
           {"run", done, total,
            c + ": reference runs (bdf and dopri5 at rtol " + Setting(spec.ref_rtol) + ")"});
     }
-    if (spec.stop != nullptr && spec.stop->load()) {
+    if (hooks.stop != nullptr && hooks.stop->load()) {
       throw core::Interrupted("stopped before case " + c + "; nothing written");
     }
     const RunSetup ref_setup = setup_for({"solver.method=bdf", rt, at});
-    const Timed ref = RunTimed(ref_setup, spec.stop);
+    const Timed ref = RunTimed(ref_setup, hooks.stop);
     if (!ref.result.summary.ok) {
       throw std::runtime_error("work-precision reference run (" + c +
                                ", bdf) failed: " + ref.result.summary.message);
     }
     const RunSetup chk_setup = setup_for({"solver.method=dopri5", rt, at});
-    const Timed chk = RunTimed(chk_setup, spec.stop);
+    const Timed chk = RunTimed(chk_setup, hooks.stop);
     const double floor =
         chk.result.summary.ok ? MaxJointError(chk.result.trajectory, ref.result.trajectory) : kInf;
     out.cases.push_back(c);
@@ -230,12 +231,12 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
           extra.push_back("solver.rtol=" + Setting(tol));
           extra.push_back("solver.atol=" + Setting(tol * spec.atol_ratio));
         }
-        if (spec.stop != nullptr && spec.stop->load()) {
+        if (hooks.stop != nullptr && hooks.stop->load()) {
           throw core::Interrupted("stopped after " + core::FormatNumber("%.0f", done) + " of " +
                                   core::FormatNumber("%.0f", total) + " runs; nothing written");
         }
         RunSetup setup = setup_for(extra);
-        const Timed run = RunTimed(setup, spec.stop);
+        const Timed run = RunTimed(setup, hooks.stop);
         WorkPrecRow row;
         row.case_name = c;
         row.method = m;
@@ -250,18 +251,18 @@ WorkPrecResult RunWorkPrecision(const WorkPrecSpec& spec) {
         row.steps = s.stats.steps;
         row.rhs = s.stats.rhs_evals + s.stats.jac_rhs_evals;
         row.events = s.stats.events;
-        if (spec.progress) {
-          spec.progress({"run", ++done, total,
-                         c + " " + m + (fixed ? " h=" : " rtol=") + Setting(tol) + ": err " +
-                             Measured(row.err_q) + " rad, " + Measured(row.time_ms) + " ms" +
-                             (s.ok ? "" : " (" + std::string(sim::ToString(s.status)) + ")")});
+        if (hooks.progress) {
+          hooks.progress({"run", ++done, total,
+                          c + " " + m + (fixed ? " h=" : " rtol=") + Setting(tol) + ": err " +
+                              Measured(row.err_q) + " rad, " + Measured(row.time_ms) + " ms" +
+                              (s.ok ? "" : " (" + std::string(sim::ToString(s.status)) + ")")});
         }
         out.rows.push_back(row);
         points.push_back({std::move(setup), {run.time_ms}});
       }
     }
   }
-  TimeAgain(spec, &points, &out, &done, total);
+  TimeAgain(spec, hooks, &points, &out, &done, total);
   return out;
 }
 
@@ -273,7 +274,7 @@ bool ReachesReliably(const WorkPrecResult& r, const WorkPrecRow& row, double tar
   return true;
 }
 
-std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult& r) {
+std::string WorkPrecisionMarkdown(const WorkPrecRequest& spec, const WorkPrecResult& r) {
   std::ostringstream md;
   md << "# Work-precision: " << spec.controller << "\n\n"
      << "Error: largest |q - q_ref| over the output grid and every joint, against CVODE BDF at "
@@ -340,17 +341,32 @@ std::string WorkPrecisionMarkdown(const WorkPrecSpec& spec, const WorkPrecResult
   return md.str();
 }
 
-core::OutputSet WorkPrecisionOutputs(const std::string& out) {
-  core::OutputSet set = core::OutputSet::Folder(out);
-  set.Declare(out + "/workprec.csv");
-  set.Declare(out + "/workprec.md");
-  set.DeclareReplaced(out + "/workprec.png");  // drawn from these tables, or gone
-  return set;
+namespace {
+
+core::FieldList<WorkPrecRequest> MakeFields() {
+  using R = WorkPrecRequest;
+  using core::ItemsField;
+  using core::NumbersField;
+  using core::ValueField;
+  return core::FieldList<R>({
+      ValueField("controller", "controller,c", "preset name", &R::controller),
+      ValueField("out", "out,o", "output folder", &R::out, false),
+      ItemsField("cases", "cases",
+                 "comma list: smooth (tanh robust term and Coulomb) | events (exact signs, "
+                 "event-located) | tuned | tanh-eps1e-4 | coulomb-eps1e-5 | puma560 | panda",
+                 &R::cases),
+      ItemsField("methods", "methods", "comma list of solver.method values", &R::methods),
+      NumbersField("rtols", "rtols", "relative tolerances (atol = rtol/100)", &R::rtols),
+      NumbersField("steps", "steps", "rk4 fixed steps h [s]", &R::steps),
+      ValueField("ref_rtol", "ref-rtol", "reference: CVODE BDF at this rtol", &R::ref_rtol),
+      ValueField("repeats", "repeats", "timed runs per point (median)", &R::repeats),
+      core::ListField("set", "set", "key=value for every run (e.g. sim.T=5)", &R::set),
+      core::FlagField("plots", "no-plots", "skip workprec.png (no matplotlib needed)", &R::plots,
+                      false),
+  });
 }
 
-void WriteWorkPrecision(const WorkPrecSpec& spec, const WorkPrecResult& r, core::OutputSet& outputs,
-                        bool plots) {
-  const std::string& out = outputs.name();
+std::string WorkPrecCsv(const WorkPrecResult& r) {
   core::CsvTable csv({"case", "method", "tol", "ok", "status", "err_q", "err_rms", "time_ms",
                       "steps", "rhs", "events", "floor"});
   for (const WorkPrecRow& row : r.rows) {
@@ -360,13 +376,40 @@ void WriteWorkPrecision(const WorkPrecSpec& spec, const WorkPrecResult& r, core:
     csv.Text(row.status).Number(row.err_q).Number(row.err_rms).Number(row.time_ms);
     csv.Integer(row.steps).Integer(row.rhs).Integer(row.events).Number(r.floor[ci]);
   }
-  core::OutputSet::Draw draw;
-  if (plots) {
-    draw = [&](const auto& staged) { RunPlotScript("plot_workprec.py", staged(out), spec.stop); };
+  return csv.ToString();
+}
+
+}  // namespace
+
+const core::FieldList<WorkPrecRequest>& WorkPrecRequestFields() {
+  static const core::FieldList<WorkPrecRequest> fields = MakeFields();
+  return fields;
+}
+
+WorkPrecReport WorkPrecision(const WorkPrecRequest& request, const core::StudyHooks& hooks) {
+  ValidateWorkPrecision(request);  // every bad input, before anything is written
+  core::OutputSet outputs;         // created, locked, its files declared
+  const std::string& out = request.out;
+  if (!out.empty()) {
+    outputs = core::OutputSet::Folder(out);
+    outputs.Declare(out + "/workprec.csv");
+    outputs.Declare(out + "/workprec.md");
+    outputs.DeclareReplaced(out + "/workprec.png");  // drawn from these tables, or gone
   }
-  outputs.Commit({{out + "/workprec.csv", csv.ToString()},
-                  {out + "/workprec.md", WorkPrecisionMarkdown(spec, r)}},
+  WorkPrecReport report;
+  report.result = RunWorkPrecision(request, hooks);
+  report.markdown = WorkPrecisionMarkdown(request, report.result);
+  report.csv = WorkPrecCsv(report.result);
+  if (out.empty()) return report;
+  core::OutputSet::Draw draw;
+  if (request.plots) {
+    draw = [&](const auto& staged) { RunPlotScript("plot_workprec.py", staged(out), hooks.stop); };
+  }
+  outputs.Commit({{out + "/workprec.csv", report.csv}, {out + "/workprec.md", report.markdown}},
                  draw);
+  report.written = {out + "/workprec.csv", out + "/workprec.md"};
+  if (request.plots) report.written.push_back(out + "/workprec.png");
+  return report;
 }
 
 }  // namespace smclab::exp

@@ -163,11 +163,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bench --suite /nonexistent/suite.csv", "cannot be opened"},
         BadCase{"bench --set controller.nope=1", "'controller.nope'"},
         BadCase{"bench --threads -1", "--threads '-1': must be >= 0"},
-        BadCase{"workprec --methods bdf,euler", "'--methods' = 'euler'"},
-        BadCase{"workprec --rtols 1e-3,abc", "'--rtols' = 'abc'"},
-        BadCase{"workprec --rtols 1e-3,2", "'--rtols' = '2'"},
-        BadCase{"workprec --cases smooth,stiff", "'--cases' = 'stiff'"},
-        BadCase{"workprec --repeats 0", "'--repeats' = '0'"},
+        BadCase{"workprec --methods bdf,euler", "--methods 'euler': must be a list of"},
+        BadCase{"workprec --rtols 1e-3,abc", "--rtols 'abc': must be a number"},
+        BadCase{"workprec --rtols 1e-3,2", "--rtols '2': each must be in [1e-14, 1)"},
+        BadCase{"workprec --cases smooth,stiff", "--cases 'stiff': must be a list of"},
+        BadCase{"workprec --repeats 0", "--repeats '0': must be in [1, 1000]"},
         BadCase{"workprec --set solver.method=euler", "'solver.method' = 'euler'"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       return "case" + std::to_string(info.index);

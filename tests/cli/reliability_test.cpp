@@ -135,9 +135,9 @@ INSTANTIATE_TEST_SUITE_P(
                 "[1e-09, 1e+06]"},
         BadCase{std::string(kSim) + "--set solver.rtol=1e-16",
                 "'solver.rtol' = '1e-16': must be a number in [1e-14, 1)"},
-        BadCase{"workprec --ref-rtol 1e-30", "'--ref-rtol' = '1e-30': must be in [1e-14, 1e-6)"},
+        BadCase{"workprec --ref-rtol 1e-30", "--ref-rtol '1e-30': must be in [1e-14, 1e-6)"},
         BadCase{"workprec --repeats 1000000000",
-                "'--repeats' = '1000000000': must be in [1, 1000]"},
+                "--repeats '1000000000': must be in [1, 1000]"},
         BadCase{std::string(kSim) + "--set mass.m1=1e300",
                 "'mass.m1' = '1e300': must be a "
                 "number in (0, 10000]"},
@@ -178,7 +178,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"reproduce --seeds 0", "--seeds 0"},
         BadCase{"reproduce --threads -2", "--threads -2"},
         BadCase{"workprec --set mass.table=@binary.csv", "binary data"},
-        BadCase{"workprec --steps 1e-3,0", "'--steps' = '0'"},
+        BadCase{"workprec --steps 1e-3,0", "--steps '0': each must be in (0, 1) s"},
         // limits before work (each allocated gigabytes, or ran for hours, before)
         BadCase{"bench --seeds 100000000", "e+10 runs (configurations × switching options"},
         BadCase{"bench --seeds 2 --max-runs 10", "past --max-runs = 10"},

@@ -12,8 +12,8 @@ namespace smclab::exp {
 namespace {
 
 TEST(WorkPrecision, ErrorFallsAsTheToleranceTightensForEveryMethod) {
-  WorkPrecSpec spec;
-  spec.sets = {"sim.T=1"};
+  WorkPrecRequest spec;
+  spec.set = {"sim.T=1"};
   spec.cases = {"smooth", "events"};  // the stiff cases: WorkPrecision.StiffCasesRunAndAutoFollows
   spec.rtols = {1e-3, 1e-5, 1e-7};
   spec.steps = {1e-3, 2.5e-4, 6.25e-5};
@@ -76,7 +76,7 @@ TEST(WorkPrecision, ALuckyLoosePointIsNotTheOneRecommended) {
   EXPECT_TRUE(ReachesReliably(r, r.rows[0], 1e-2));
   EXPECT_TRUE(ReachesReliably(r, r.rows[2], 1e-6));
   EXPECT_TRUE(ReachesReliably(r, r.rows[3], 1e-4));
-  WorkPrecSpec spec;
+  WorkPrecRequest spec;
   spec.cases = {"events"};
   const std::string md = WorkPrecisionMarkdown(spec, r);
   // Target 1e-4: dopri5 reaches it reliably only at 1e-7 (36 ms); auto at 1e-6 (30 ms).
@@ -88,8 +88,8 @@ TEST(WorkPrecision, ALuckyLoosePointIsNotTheOneRecommended) {
 // The stiff cases build and run to the accuracy asked, and where the explicit method is
 // stability-limited auto needs far fewer RHS evaluations than erk alone at the same tolerance.
 TEST(WorkPrecision, StiffCasesRunAndAutoFollows) {
-  WorkPrecSpec spec;
-  spec.sets = {"sim.T=2"};
+  WorkPrecRequest spec;
+  spec.set = {"sim.T=2"};
   spec.cases = {"tanh-eps1e-4", "coulomb-eps1e-5"};
   spec.methods = {"auto", "erk", "bdf"};
   spec.rtols = {1e-6};
@@ -113,33 +113,36 @@ TEST(WorkPrecision, StiffCasesRunAndAutoFollows) {
   }
 }
 
-TEST(WorkPrecision, BadInputIsRefusedNamingTheOption) {
-  WorkPrecSpec spec;
+TEST(WorkPrecision, BadInputIsRefusedNamingTheField) {
+  WorkPrecRequest spec;
   spec.methods = {"bdf", "euler"};
   try {
     ValidateWorkPrecision(spec);
     FAIL() << "accepted method euler";
-  } catch (const core::ConfigError& e) {
-    EXPECT_EQ(e.key(), "--methods");
+  } catch (const core::FieldError& e) {
+    EXPECT_EQ(e.field(), "methods");
     EXPECT_EQ(e.value(), "euler");
   }
-  spec = WorkPrecSpec{};
+  spec = WorkPrecRequest{};
   spec.cases = {"stiff"};
-  EXPECT_THROW(ValidateWorkPrecision(spec), core::ConfigError);
-  spec = WorkPrecSpec{};
+  EXPECT_THROW(ValidateWorkPrecision(spec), core::FieldError);
+  spec = WorkPrecRequest{};
   spec.rtols = {0.0};
-  EXPECT_THROW(ValidateWorkPrecision(spec), core::ConfigError);
-  spec = WorkPrecSpec{};
-  spec.sets = {"solver.nope=1"};
+  EXPECT_THROW(ValidateWorkPrecision(spec), core::FieldError);
+  spec = WorkPrecRequest{};
+  spec.repeats = 0;
+  EXPECT_THROW(ValidateWorkPrecision(spec), core::FieldError);
+  spec = WorkPrecRequest{};
+  spec.set = {"solver.nope=1"};
   EXPECT_THROW(ValidateWorkPrecision(spec), core::ConfigError);
 }
 
 // The PUMA case: the six-joint arm's scenario and tuned gains through the same study; its error
 // falls as the tolerance tightens; a controller without committed PUMA gains is refused.
 TEST(WorkPrecision, ThePumaCaseRunsTheSixJointArm) {
-  WorkPrecSpec spec;
+  WorkPrecRequest spec;
   spec.controller = "nnbsmc";
-  spec.sets = {"sim.T=0.5"};
+  spec.set = {"sim.T=0.5"};
   spec.cases = {"puma560"};
   spec.methods = {"bdf", "erk"};
   spec.rtols = {1e-4, 1e-7};
@@ -151,7 +154,7 @@ TEST(WorkPrecision, ThePumaCaseRunsTheSixJointArm) {
     EXPECT_LT(r.rows[k + 1].err_q, r.rows[k].err_q) << r.rows[k].method;
   }
   spec.controller = "nnbbtsmc";
-  EXPECT_THROW(RunWorkPrecision(spec), core::ConfigError);
+  EXPECT_THROW(RunWorkPrecision(spec), core::FieldError);
 }
 
 }  // namespace

@@ -264,6 +264,34 @@ Field<R> ItemsField(std::string name, std::string cli, std::string help,
   return f;
 }
 
+/// A field of numbers in one value, "1e-3,2e-3" (each a finite number; their range is the
+/// request's Validate()'s to check).
+template <typename R>
+Field<R> NumbersField(std::string name, std::string cli, std::string help,
+                      std::vector<double> R::*member, bool recorded = true) {
+  Field<R> f;
+  f.name = std::move(name);
+  f.cli = std::move(cli);
+  f.help = std::move(help);
+  f.recorded = recorded;
+  f.text = [member](const R& r) {
+    std::vector<std::string> items;
+    for (double x : r.*member) items.push_back(ShortestNumber(x));
+    return items.empty() ? std::vector<std::string>{} : std::vector<std::string>{JoinItems(items)};
+  };
+  f.parse = [member, field = f.name](R* r, const std::string& t) {
+    std::vector<double> values;
+    for (const std::string& item : SplitItems(t)) {
+      const auto x = ParseDouble(item);
+      if (!x) throw FieldError(field, item, "must be a number (a comma list of numbers)");
+      values.push_back(*x);
+    }
+    r->*member = std::move(values);
+  };
+  f.json = [member](const R& r) { return nlohmann::ordered_json(r.*member); };
+  return f;
+}
+
 /// A field of one name out of a table.
 template <typename R, typename E, std::size_t N>
 Field<R> EnumField(std::string name, std::string cli, std::string help, E R::*member,
