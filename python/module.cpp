@@ -270,7 +270,9 @@ void DefineBench(py::module_& m) {
         if (study == "tune") return FieldsOf(exp::TuneRequestFields());
         if (study == "bench") return FieldsOf(exp::BenchRequestFields());
         if (study == "workprec") return FieldsOf(exp::WorkPrecRequestFields());
-        throw std::invalid_argument("study '" + study + "': must be tune, bench or workprec");
+        if (study == "reproduce") return FieldsOf(exp::ReproduceRequestFields());
+        throw std::invalid_argument("study '" + study +
+                                    "': must be tune, bench, workprec or reproduce");
       },
       py::arg("study"));
   m.def(
@@ -311,32 +313,25 @@ void DefineBench(py::module_& m) {
 }
 
 void DefineReproduce(py::module_& m) {
-  py::class_<exp::ReproduceOptions>(m, "ReproduceOptions")
-      .def(py::init<>())
-      .def_readwrite("out", &exp::ReproduceOptions::out)
-      .def_readwrite("retune", &exp::ReproduceOptions::retune)
-      .def_readwrite("seeds", &exp::ReproduceOptions::seeds)
-      .def_readwrite("plots", &exp::ReproduceOptions::plots)
-      .def_readwrite("sets", &exp::ReproduceOptions::sets)
-      .def_readwrite("threads", &exp::ReproduceOptions::threads)
-      .def_readwrite("max_runs", &exp::ReproduceOptions::max_runs);
   m.def(
       "reproduce",
-      [](exp::ReproduceOptions opt, const py::object& progress) {
-        std::string table;
+      [](const std::string& request_json, const py::object& progress) {
+        const exp::ReproduceRequest request =
+            exp::ReproduceRequestFields().FromJson(request_json, "smclab.reproduce");
+        exp::ReproduceReport report;
         const bool interrupted = RunInterruptible(
             [&](const std::atomic<bool>* stop, const core::ProgressCallback& cb) {
               const core::RunFilesScope scope;  // inputs and outputs checked against each other
-              opt.stop = stop;
-              opt.progress = cb;
-              table = exp::Reproduce(opt);
+              report = exp::Reproduce(request, {cb, stop});
             },
             progress);
-        if (interrupted)
+        if (interrupted) {
           RaiseInterrupted("reproduce stopped between simulations; no table written");
-        return table;
+        }
+        return py::dict(py::arg("table") = report.table, py::arg("written") = report.written,
+                        py::arg("figures") = report.figures);
       },
-      py::arg("options"), py::arg("progress"));
+      py::arg("request"), py::arg("progress"));
 }
 
 }  // namespace

@@ -159,7 +159,7 @@ def _request_json(study, options):
 
 
 def fields(study):
-    """The keywords ``tune``, ``bench`` or ``workprec`` takes (``study``), as the command's
+    """The keywords ``tune``, ``bench``, ``workprec`` or ``reproduce`` takes (``study``), as the command's
     options: each a dict of ``name``, ``kind`` ("value", "list", "flag"), ``help`` and
     ``default`` (JSON)."""
     return list(_core.fields(study))
@@ -326,22 +326,14 @@ def workprec(out=None, progress=None, result="markdown", **options):
 
 
 @_python_words
-def reproduce(out="results/paper", seeds=20, retune=False, plots=True, sets=None, threads=None,
-              max_runs=None, progress=None):
+def reproduce(out="results/paper", progress=None, **options):
     """The paper's reproduction, as ``smclab reproduce`` (docs/reproduce.md):
     writes table3.md/.csv, report.md, the practical tables, series/ and the figures under
-    ``out`` and returns table3.md's text."""
-    opt = _core.ReproduceOptions()
-    opt.out = _os.fspath(out)
-    opt.seeds = int(seeds)
-    opt.retune = bool(retune)
-    opt.plots = bool(plots)
-    if sets is not None:
-        opt.sets = _sets_list(sets)
-    opt.threads = int(threads) if threads else (_os.cpu_count() or 1)
-    if max_runs is not None:
-        opt.max_runs = int(max_runs)
-    return _core.reproduce(opt, progress)
+    ``out`` and returns table3.md's text. options: the command's options by name, ``-`` as
+    ``_`` (``fields("reproduce")``; the defaults are the command's): ``seeds=1,
+    sets={"sim.T": 2}, retune=False, plots=False, threads=2, ...``."""
+    options = dict(options, out=_os.fspath(out))
+    return _core.reproduce(_request_json("reproduce", options), progress)["table"]
 
 
 def data_path(path):

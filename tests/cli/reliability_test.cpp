@@ -175,8 +175,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bench --seeds 99999999999999999999", "--seeds"},
         BadCase{"reproduce --set mass.table=@one_row.csv", "needs at least 2 rows"},
         BadCase{"reproduce --set sim.T=0", "'sim.T' = '0'"},
-        BadCase{"reproduce --seeds 0", "--seeds 0"},
-        BadCase{"reproduce --threads -2", "--threads -2"},
+        BadCase{"reproduce --seeds 0", "--seeds '0': must be >= 1"},
+        BadCase{"reproduce --threads -2", "--threads '-2': must be >= 0"},
         BadCase{"workprec --set mass.table=@binary.csv", "binary data"},
         BadCase{"workprec --steps 1e-3,0", "--steps '0': each must be in (0, 1) s"},
         // limits before work (each allocated gigabytes, or ran for hours, before)

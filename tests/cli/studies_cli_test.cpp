@@ -112,7 +112,7 @@ TEST(Cli, ReproduceBadInput) {
   EXPECT_NE(r.err.find("output folder"), std::string::npos) << r.err;
   r = RunSmclab("reproduce --seeds 0 --out /tmp/smclab_never");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--seeds 0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--seeds '0': must be >= 1"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists("/tmp/smclab_never"));
   r = RunSmclab("reproduce --set controller.phi=2 --out /tmp/smclab_never");
   EXPECT_EQ(r.code, 2);

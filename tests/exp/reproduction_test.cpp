@@ -159,7 +159,7 @@ TEST_F(CommittedReproduction, PaperClaimsOnTheCommittedNumbers) {
 TEST(Reproduction, CommittedNumbersAreWhatTheCommandProduces) {
   const fs::path out = fs::temp_directory_path() / "smclab_repro_full";
   fs::remove_all(out);
-  ReproduceOptions o;
+  ReproduceRequest o;
   o.out = out.string();
   o.plots = false;
   o.threads = 2;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "smclab/core/fields.hpp"
 #include "smclab/core/limits.hpp"
 #include "smclab/core/names.hpp"
 #include "smclab/core/progress.hpp"
@@ -14,21 +15,27 @@
 
 namespace smclab::exp {
 
-struct ReproduceOptions {
+/// The reproduction as it is asked for (docs/reproduce.md): `smclab reproduce`'s options and
+/// smclab.reproduce()'s keywords, its fields listed once in ReproduceRequestFields(); defaults
+/// are the command's.
+struct ReproduceRequest {
   std::string out{"results/paper"};
   bool retune{false};              ///< Rerun every tuning (commands recorded in the gains files).
   int seeds{20};                   ///< Robustness: noise seeds per row.
   std::uint64_t first_seed{2001};  ///< Held out from tuning (training 1, held-out 1001–1010).
   bool plots{true};
-  std::vector<std::string> sets;  ///< Applied to every row (e.g. sim.T=3 for a quick look).
-  int threads{1};
+  std::vector<std::string> set;          ///< Applied to every row (e.g. sim.T=3 for a quick look).
+  int threads{0};                        ///< 0 = every core.
   long max_runs{core::kDefaultMaxRuns};  ///< Refuse rows × seeds past it before any run.
-  /// Events "retune" (one per tuning) and "run" (one per simulation); empty = silent.
-  core::ProgressCallback progress;
-  /// Set (a stop signal) to end the study after the simulations in flight: Reproduce then
-  /// throws core::Interrupted before writing any table, report or figure (gains a --retune
-  /// finished stay under out/gains, and an interrupted tuning leaves its checkpoint).
-  const std::atomic<bool>* stop{nullptr};
+};
+/// Every field of ReproduceRequest, in the order --help lists them.
+const core::FieldList<ReproduceRequest>& ReproduceRequestFields();
+
+/// What a reproduction did.
+struct ReproduceReport {
+  std::string table;                 ///< table3.md: the short summary for the terminal.
+  std::vector<std::string> written;  ///< The tables, the report and the series, in place.
+  bool figures{false};               ///< fig3–fig10 drawn (PNG and PDF) beside them.
 };
 
 /// A claim of the paper as data: checks of the form
@@ -72,9 +79,11 @@ ClaimVerdict CheckClaim(const Claim& claim, const MetricLookup& value);
 
 /// Runs the paper's study end to end (see docs/reproduce.md); writes table3.md,
 /// table3.csv, robustness.csv, series/*.csv, report.md and, with plots, fig3–fig10 as PNG and
-/// PDF, all atomically under options.out. Bad input (a missing gains file, an unwritable
-/// folder) throws std::invalid_argument before anything is written. Returns a short summary
-/// (the markdown table) for the terminal.
-std::string Reproduce(const ReproduceOptions& options);
+/// PDF, all atomically under request.out. Bad input (a bad field, a missing gains file, an
+/// unwritable folder) throws before anything is written; a stop (hooks.stop) ends it after the
+/// simulations in flight with core::Interrupted before any table, report or figure is written
+/// (gains a retune finished stay under out/gains, an interrupted tuning leaves its checkpoint).
+/// Progress: events "retune" (one per tuning) and "run" (one per simulation).
+ReproduceReport Reproduce(const ReproduceRequest& request, const core::StudyHooks& hooks = {});
 
 }  // namespace smclab::exp

@@ -14,6 +14,16 @@
 #include "smclab/metrics/metrics.hpp"
 #include "smclab/sim/simulate.hpp"
 
+namespace smclab::exp {
+
+/// A reproduction as it runs: the request with its threads resolved (>= 1) and the hooks.
+struct ReproduceOptions : ReproduceRequest {
+  core::ProgressCallback progress;
+  const std::atomic<bool>* stop{nullptr};
+};
+
+}  // namespace smclab::exp
+
 namespace smclab::exp::repro {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

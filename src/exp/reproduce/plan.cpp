@@ -42,7 +42,7 @@ core::Config RowConfig(const Plan& plan, std::size_t i, const ReproduceOptions& 
   if (with_gains && !plan.gains_path[i].empty()) files.push_back(plan.gains_path[i]);
   files.insert(files.end(), plan.scenario_files.begin(), plan.scenario_files.end());
   std::vector<std::string> sets = plan.rows[i].sets;
-  sets.insert(sets.end(), opt.sets.begin(), opt.sets.end());
+  sets.insert(sets.end(), opt.set.begin(), opt.set.end());
   sets.insert(sets.end(), extra.begin(), extra.end());
   return ResolveConfig(plan.rows[i].preset, files, sets);
 }

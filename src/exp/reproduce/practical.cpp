@@ -173,7 +173,7 @@ std::vector<FrontComparison> CompareFronts(const Practical& p, const ReproduceOp
     // The GA's results, scored like the front's candidates.
     const std::string ga_ini =
         plant::ResolveDataPath(std::string(kPracticalGaDir) + "/" + row.preset + ".ini");
-    if (!opt.sets.empty()) {
+    if (!opt.set.empty()) {
       fc.skipped = "--set changes the scenarios the front was scored on";
     } else if (!fs::exists(ga_ini) || !fs::exists(CheckpointPathFor(ga_ini))) {
       fc.skipped = "no GA tuning in " + std::string(kPracticalGaDir);

@@ -47,9 +47,9 @@ std::string ReportRun(const Plan& plan, const Results& r, const ReproduceOptions
          base.GetString("switch.hysteresis") +
          " rad/s (`switch.mode = hysteresis`, the rows that model the paper's chattering); "
          "disturbance samples and mass breakpoints are stop times.\n";
-  if (!opt.sets.empty()) {
+  if (!opt.set.empty()) {
     rep += "- Settings given on the command line for every row:";
-    for (const auto& s : opt.sets) rep += " `" + s + "`";
+    for (const auto& s : opt.set) rep += " `" + s + "`";
     rep += "\n";
   }
   if (opt.retune) {

@@ -81,11 +81,17 @@ void WriteResult(core::OutputSet& outputs, const Plan& plan, const std::vector<R
 
 }  // namespace
 
-std::string Reproduce(const ReproduceOptions& opt) {
-  if (opt.seeds < 1) {
-    throw std::invalid_argument("--seeds " + std::to_string(opt.seeds) + ": must be >= 1");
+ReproduceReport Reproduce(const ReproduceRequest& request, const core::StudyHooks& hooks) {
+  ReproduceOptions opt;
+  static_cast<ReproduceRequest&>(opt) = request;
+  opt.threads = core::ResolveThreads(request.threads);
+  opt.progress = hooks.progress;
+  opt.stop = hooks.stop;
+  if (opt.seeds < 1) throw core::FieldError("seeds", std::to_string(opt.seeds), "must be >= 1");
+  if (opt.max_runs < 1) {
+    throw core::FieldError("max_runs", std::to_string(opt.max_runs), "must be >= 1");
   }
-  RefuseRowDefiningSets(opt.sets, "reproduce", "data/reproduce_rows.csv");
+  RefuseRowDefiningSets(opt.set, "reproduce", "data/reproduce_rows.csv");
   const Plan plan = PlanRows(opt);
   Practical practical = PlanPractical(opt);
   CheckPlan(plan, practical, opt);
@@ -121,7 +127,44 @@ std::string Reproduce(const ReproduceOptions& opt) {
                {opt.out + "/practical_fronts.csv", FrontsCsv(front_points)},
                {opt.out + "/practical_comparison.csv", ComparisonCsv(fronts)}},
               opt);
-  return md;
+  ReproduceReport report;
+  report.table = md;
+  for (const char* f : kTables) report.written.push_back(opt.out + "/" + f);
+  for (const RowSpec& row : plan.rows) {
+    report.written.push_back(opt.out + "/series/" + row.name + ".csv");
+  }
+  report.figures = opt.plots;
+  return report;
+}
+
+namespace {
+
+core::FieldList<ReproduceRequest> MakeFields() {
+  using R = ReproduceRequest;
+  using core::FlagField;
+  using core::ValueField;
+  return core::FieldList<R>({
+      ValueField("out", "out,o", "output folder", &R::out, false),
+      FlagField("retune", "retune",
+                "rerun every tuning first (the commands recorded in data/gains/*.ini)", &R::retune,
+                true),
+      ValueField("seeds", "seeds",
+                 "robustness: noise seeds per row, from 2001 (held out from tuning)", &R::seeds),
+      FlagField("plots", "no-plots", "skip the figures (no matplotlib needed)", &R::plots, false),
+      core::ListField("set", "set",
+                      "key=value applied to every row (e.g. sim.T=5 for a quick look)", &R::set),
+      ValueField("threads", "threads", "threads (0 = all cores)", &R::threads, false),
+      ValueField("max_runs", "max-runs",
+                 "largest number of runs planned before the first (docs/reliability.md)",
+                 &R::max_runs, false),
+  });
+}
+
+}  // namespace
+
+const core::FieldList<ReproduceRequest>& ReproduceRequestFields() {
+  static const core::FieldList<ReproduceRequest> fields = MakeFields();
+  return fields;
 }
 
 }  // namespace smclab::exp
