@@ -171,7 +171,7 @@ add_library(smclab INTERFACE)
 target_link_libraries(smclab INTERFACE smclab_exp)
 add_library(smclab::smclab ALIAS smclab)
 
-add_executable(smclab_cli src/cli/main.cpp src/cli/tune_args.cpp src/cli/tune_command.cpp
+add_executable(smclab_cli src/cli/main.cpp src/cli/simulate_command.cpp src/cli/tune_args.cpp src/cli/tune_command.cpp
                           src/cli/reproduce_command.cpp src/cli/workprec_command.cpp
                           src/cli/bench_command.cpp src/cli/robot_command.cpp)
 set_target_properties(smclab_cli PROPERTIES OUTPUT_NAME smclab)

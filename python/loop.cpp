@@ -29,9 +29,9 @@ class LoopFunctions {
  public:
   explicit LoopFunctions(Prepared p)
       : p_(std::make_unique<Prepared>(std::move(p))),
-        loop_(p_->setup.scenario, *p_->setup.controller, false, false),
+        loop_(p_->setup().scenario, *p_->setup().controller, false, false),
         n_(loop_.num_states()) {
-    if (p_->setup.sim.mode == sim::SimOptions::Mode::kSampled) {
+    if (p_->setup().sim.mode == sim::SimOptions::Mode::kSampled) {
       throw std::invalid_argument(
           "sim.mode = sampled: closed_loop is the continuous loop (a sampled controller holds "
           "its torque between samples, a state no f(t, z) has); use sim.mode = continuous");
@@ -97,7 +97,7 @@ class LoopFunctions {
     const int n = num_joints();
     const sim::SegmentState seg = SegmentAt(t, z.data());
     const control::ControlInput in = loop_.MakeInput(t, z.data(), seg);
-    const MatN M = p_->setup.scenario.arm->MassMatrix(in.q, in.masses);
+    const MatN M = p_->setup().scenario.arm->MassMatrix(in.q, in.masses);
     Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n_, n);
     B.block(n, 0, n, n) = Eigen::MatrixXd(M).inverse();
     return B;
@@ -113,8 +113,8 @@ class LoopFunctions {
   /// Where f jumps in t up to sim.T: the disturbance's samples and the mass profile's breaks.
   std::vector<double> Breakpoints() const {
     std::vector<double> b;
-    const plant::Scenario& sc = p_->setup.scenario;
-    const double T = p_->setup.sim.t_final;
+    const plant::Scenario& sc = p_->setup().scenario;
+    const double T = p_->setup().sim.t_final;
     if (sc.disturbance.has_breakpoints()) {
       for (long k = 1; sc.disturbance.BreakTime(k) < T; ++k)
         b.push_back(sc.disturbance.BreakTime(k));
@@ -126,18 +126,18 @@ class LoopFunctions {
     b.erase(std::unique(b.begin(), b.end()), b.end());
     return b;
   }
-  double t_final() const { return p_->setup.sim.t_final; }
-  double dt_out() const { return p_->setup.sim.dt_out; }
+  double t_final() const { return p_->setup().sim.t_final; }
+  double dt_out() const { return p_->setup().sim.dt_out; }
   std::pair<double, double> Tolerances() const {
-    return {p_->setup.sim.solver.rtol, p_->setup.sim.solver.atol};
+    return {p_->setup().sim.solver.rtol, p_->setup().sim.solver.atol};
   }
   py::dict Model(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
     const int n = num_joints();
     if (q.size() != n || qd.size() != n) {
       throw std::invalid_argument("q and qd must have " + std::to_string(n) + " values each");
     }
-    const plant::Manipulator& arm = *p_->setup.scenario.arm;
-    const plant::Masses m = p_->setup.scenario.masses->At(t);
+    const plant::Manipulator& arm = *p_->setup().scenario.arm;
+    const plant::Masses m = p_->setup().scenario.masses->At(t);
     const VecN qv = q, qdv = qd;
     return py::dict(py::arg("M") = Eigen::MatrixXd(arm.MassMatrix(qv, m)),
                     py::arg("Cqd") = Eigen::VectorXd(arm.Coriolis(qv, qdv, m)),
@@ -154,7 +154,7 @@ class LoopFunctions {
   /// The discrete state at (t, z): the interval and the piece holding t, each held sign the
   /// sign of its switch value at z (+1 at exactly 0).
   sim::SegmentState SegmentAt(double t, const double* z) const {
-    const plant::Scenario& sc = p_->setup.scenario;
+    const plant::Scenario& sc = p_->setup().scenario;
     sim::SegmentState seg;
     if (sc.disturbance.has_breakpoints()) {
       seg.noise_k = static_cast<long>(std::floor(t * sc.disturbance.params().rate));

@@ -121,16 +121,10 @@ std::shared_ptr<Run> Simulate(const std::string& controller, const std::vector<s
                               const std::vector<std::string>& sets, const std::string& out,
                               const py::object& reference) {
   const core::RunFilesScope scope;  // this call's inputs and outputs, checked against each other
-  Prepared p = Prepare(controller, files, sets, reference);
-  core::OutputSet outputs;  // created, locked, its files declared, as the command's
-  if (!out.empty()) outputs = exp::RunOutputs(out);
+  Prepared p = Prepare(controller, files, sets, reference, out);  // out: as the command's
   std::shared_ptr<Run> run;
   const bool interrupted = RunInterruptible(
-      [&](const std::atomic<bool>* stop, const core::ProgressCallback&) {
-        run = Execute(p, stop);
-        if (out.empty()) return;
-        exp::WriteRunFiles(outputs, run->result, run->metrics_json);  // nothing partial
-      },
+      [&](const std::atomic<bool>* stop, const core::ProgressCallback&) { run = Execute(p, stop); },
       py::none());
   if (interrupted) {
     RaiseInterrupted("simulate stopped at t = " + std::to_string(run->result.sim.summary.t_end) +
@@ -348,7 +342,8 @@ PYBIND11_MODULE(_core, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const smclab::core::FieldError& e) {
-      const std::string words = e.field() + "='" + e.value() + "': " + e.allowed();
+      const std::string words =
+          e.field() + (e.value().empty() ? "" : "='" + e.value() + "'") + ": " + e.allowed();
       PyErr_SetString(PyExc_ValueError, words.c_str());
     }
   });

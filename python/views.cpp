@@ -170,26 +170,28 @@ py::object Matrix(const py::object& self, const std::string& name) {
 }
 
 Prepared Prepare(const std::string& controller, const std::vector<std::string>& files,
-                 const std::vector<std::string>& sets, const py::object& reference) {
-  Prepared p{exp::ResolveConfig(controller, files, sets), {}, controller};
-  p.setup = exp::BuildRun(p.config);
+                 const std::vector<std::string>& sets, const py::object& reference,
+                 const std::string& out) {
+  Prepared p{std::make_unique<exp::Simulation>(exp::SimulateRequest{controller, files, sets, out}),
+             controller};
   if (!reference.is_none()) {
     py::gil_scoped_acquire gil;  // simulate_many prepares on its worker threads
-    p.setup.scenario.reference = MakePythonReference(reference, p.setup.scenario.num_joints());
-    p.setup.warnings.push_back("the reference is a Python callable (" +
-                               std::string(py::repr(reference)) + "): ref.kind = '" +
-                               p.config.GetString("ref.kind") +
-                               "' and the other ref.* keys are not used");
+    exp::RunSetup& setup = p.setup();
+    setup.scenario.reference = MakePythonReference(reference, setup.scenario.num_joints());
+    setup.warnings.push_back("the reference is a Python callable (" +
+                             std::string(py::repr(reference)) + "): ref.kind = '" +
+                             p.simulation->config().GetString("ref.kind") +
+                             "' and the other ref.* keys are not used");
   }
   return p;
 }
 
 std::shared_ptr<Run> Execute(Prepared& p, const std::atomic<bool>* stop) {
-  p.setup.sim.stop = stop;
+  exp::SimulateReport report = p.simulation->Run({{}, stop});
   auto run = std::make_shared<Run>();
-  run->result = exp::Execute(p.setup);
-  run->metrics_json = exp::MetricsJson(p.config, p.setup, run->result);
-  run->warnings = p.setup.warnings;
+  run->result = std::move(report.result);
+  run->metrics_json = std::move(report.metrics_json);
+  run->warnings = std::move(report.warnings);
   run->controller = p.controller;
   return run;
 }

@@ -44,19 +44,21 @@ pybind11::array Column(const pybind11::object& self, const std::string& name);
 /// as a read-only (N, n) view owned by it; None for another name.
 pybind11::object Matrix(const pybind11::object& self, const std::string& name);
 
-/// A run resolved and built (validated) once, ready to execute: simulate's steps before its
-/// run, as the command takes them. Throws what the command reports as bad input.
+/// A run resolved and built (validated) once, ready to execute: the command's exp::Simulation
+/// (with `out`, its output folder created, locked and declared). Throws what the command
+/// reports as bad input.
 struct Prepared {
-  core::Config config;
-  exp::RunSetup setup;
+  std::unique_ptr<exp::Simulation> simulation;
   std::string controller;
+  exp::RunSetup& setup() { return simulation->setup(); }
 };
 /// `reference`: None, or a Python callable (q, qd, qdd) = ref(t) that replaces the configured
 /// reference (a warning says so in the run's record).
 Prepared Prepare(const std::string& controller, const std::vector<std::string>& files,
                  const std::vector<std::string>& sets,
-                 const pybind11::object& reference = pybind11::none());
-/// The run and its metrics.json text, as the command computes them.
+                 const pybind11::object& reference = pybind11::none(), const std::string& out = "");
+/// The run and its metrics.json text, as the command computes them (and, with an `out`, its
+/// two files written as the command writes them).
 std::shared_ptr<Run> Execute(Prepared& p, const std::atomic<bool>* stop);
 
 }  // namespace smclab::python

@@ -11,6 +11,9 @@ constexpr int kExitRunFailed = 3;
 constexpr int kExitWriteFailed = 4;
 constexpr int kExitInterrupted = 130;
 
+/// smclab simulate: one run, timeseries.csv and metrics.json.
+int SimulateCommand(int argc, char** argv);
+
 /// smclab tune: GA + NLopt refinement, gains INI, history and checkpoint.
 int TuneCommand(int argc, char** argv);
 

@@ -30,7 +30,8 @@ inline std::string OptionWords(const core::FieldError& e,
   for (const core::FieldInfo& f : fields) {
     if (f.name == e.field()) option = f.option();
   }
-  return "--" + option + " '" + e.value() + "': " + e.allowed();
+  // An empty value is a missing one: "--controller: is required ...".
+  return "--" + option + (e.value().empty() ? "" : " '" + e.value() + "'") + ": " + e.allowed();
 }
 
 /// The options of one command: the request's fields (each with its default shown), then the

@@ -1,5 +1,6 @@
 #include "smclab/exp/run.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -175,20 +176,49 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
   return core::JsonText(j, 2) + "\n";
 }
 
-core::OutputSet RunOutputs(const std::string& out) {
-  core::OutputSet set = core::OutputSet::Folder(out);
-  set.Declare(out + "/timeseries.csv");
-  set.Declare(out + "/metrics.json");
-  return set;
+const core::FieldList<SimulateRequest>& SimulateRequestFields() {
+  using R = SimulateRequest;
+  static const core::FieldList<R> fields({
+      core::ValueField("controller", "controller,c", "preset name (smclab list)", &R::controller),
+      core::ListField("config", "config", "INI file; several merge in order, later wins",
+                      &R::config),
+      core::ListField("set", "set", "key=value, applied after every --config", &R::set),
+      core::ValueField("out", "out,o", "output folder (created if missing)", &R::out, false),
+  });
+  return fields;
 }
 
-void WriteRunFiles(core::OutputSet& outputs, const RunResult& result,
-                   const std::string& metrics_json) {
-  const sim::Trajectory& traj = result.sim.trajectory;
-  const std::string& out = outputs.name();
-  outputs.Commit(
-      {{out + "/timeseries.csv", [&traj](core::OutputSink& o) { traj.WriteCsv(o); }},
-       {out + "/metrics.json", [&metrics_json](core::OutputSink& o) { o.Write(metrics_json); }}});
+Simulation::Simulation(const SimulateRequest& request) : request_(request), config_(AllParams()) {
+  if (request_.controller.empty()) {
+    throw core::FieldError("controller", "", "is required (one of the presets in smclab list)");
+  }
+  config_ = ResolveConfig(request_.controller, request_.config, request_.set);
+  setup_ = BuildRun(config_);
+  if (!request_.out.empty()) {  // created, locked, its files declared before the run
+    outputs_ = core::OutputSet::Folder(request_.out);
+    outputs_.Declare(request_.out + "/timeseries.csv");
+    outputs_.Declare(request_.out + "/metrics.json");
+  }
+}
+
+SimulateReport Simulation::Run(const core::StudyHooks& hooks) {
+  setup_.sim.progress = hooks.progress;
+  setup_.sim.stop = hooks.stop;
+  SimulateReport report;
+  const auto t0 = std::chrono::steady_clock::now();
+  report.result = Execute(setup_);
+  report.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report.metrics_json = MetricsJson(config_, setup_, report.result);
+  report.warnings = setup_.warnings;
+  if (request_.out.empty()) return report;
+  const sim::Trajectory& traj = report.result.sim.trajectory;
+  const std::string& out = request_.out;
+  const std::string& json = report.metrics_json;
+  outputs_.Commit({{out + "/timeseries.csv", [&traj](core::OutputSink& o) { traj.WriteCsv(o); }},
+                   {out + "/metrics.json", [&json](core::OutputSink& o) { o.Write(json); }}});
+  report.written = {out + "/timeseries.csv", out + "/metrics.json"};
+  return report;
 }
 
 }  // namespace smclab::exp

@@ -59,7 +59,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"--controller nnbsmc --set plant.tau_max=-1,5", "'plant.tau_max' = '-1,5'"},
         BadCase{"--controller nnbsmc --set controller.saturated_adaptation=project",
                 "'controller.saturated_adaptation' = 'project'"},
-        BadCase{"--set sim.T=1", "--controller is required"}),
+        BadCase{"--set sim.T=1", "--controller: is required"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       return "case" + std::to_string(info.index);
     });

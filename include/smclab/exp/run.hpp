@@ -6,7 +6,9 @@
 
 #include "smclab/control/controller.hpp"
 #include "smclab/core/config.hpp"
+#include "smclab/core/fields.hpp"
 #include "smclab/core/output_set.hpp"
+#include "smclab/core/progress.hpp"
 #include "smclab/metrics/metrics.hpp"
 #include "smclab/plant/scenario.hpp"
 #include "smclab/sim/simulate.hpp"
@@ -53,13 +55,49 @@ RunResult Execute(const RunSetup& setup);
 /// times, keys sorted.
 std::string MetricsJson(const core::Config& config, const RunSetup& setup, const RunResult& result);
 
-/// simulate's output folder `out` with its two files declared (timeseries.csv, metrics.json):
-/// created when missing, locked, each target checked (core::OutputSet). Before any work.
-core::OutputSet RunOutputs(const std::string& out);
+/// A simulation as it is asked for: `smclab simulate`'s options and the first arguments of
+/// smclab.simulate(), its fields listed once in SimulateRequestFields().
+struct SimulateRequest {
+  std::string controller;           ///< A preset (smclab list) or a registered law.
+  std::vector<std::string> config;  ///< INI files, merged in order.
+  std::vector<std::string> set;     ///< key=value after the config files.
+  std::string out;                  ///< timeseries.csv and metrics.json; "" writes nothing.
+};
+/// Every field of SimulateRequest, in the order --help lists them.
+const core::FieldList<SimulateRequest>& SimulateRequestFields();
 
-/// simulate's two files: timeseries.csv, streamed row by row (no whole-file string), and
-/// metrics.json, renamed in together. Throws core::WriteError (nothing renamed in).
-void WriteRunFiles(core::OutputSet& outputs, const RunResult& result,
-                   const std::string& metrics_json);
+/// What a simulation did: the run, its metrics.json text, what was written.
+struct SimulateReport {
+  RunResult result;
+  std::string metrics_json;
+  std::vector<std::string> warnings;  ///< The setup's (keys that change nothing, ...).
+  std::vector<std::string> written;   ///< timeseries.csv and metrics.json, or none.
+  double wall_seconds{0.0};           ///< The run alone.
+};
+
+/// One run, validated before any work: the configuration resolved (defaults < preset < files
+/// < set), the run built (every key checked) and, with `out`, the output folder created,
+/// locked and its two files declared. Throws core::FieldError (no controller) or
+/// ConfigError/InputError. The command line and Python run a simulation through this class.
+class Simulation {
+ public:
+  explicit Simulation(const SimulateRequest& request);
+  const SimulateRequest& request() const { return request_; }
+  const core::Config& config() const { return config_; }
+  /// The run as built; a face may replace a part of it before Run() (Python's reference
+  /// callable), saying so in setup().warnings.
+  RunSetup& setup() { return setup_; }
+  /// The run (progress per output point, a stop ends it at the next one: status
+  /// "interrupted", what it reached is written, marked incomplete), then timeseries.csv and
+  /// metrics.json renamed in together. A failing run is a result (report.result.sim.summary),
+  /// not an exception; throws core::WriteError when the files cannot be written.
+  SimulateReport Run(const core::StudyHooks& hooks = {});
+
+ private:
+  SimulateRequest request_;
+  core::Config config_;
+  RunSetup setup_;
+  core::OutputSet outputs_;
+};
 
 }  // namespace smclab::exp
