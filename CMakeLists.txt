@@ -154,7 +154,7 @@ else()
 endif()
 smclab_module(exp
   SOURCES src/exp/run.cpp src/exp/study_rows.cpp src/exp/plot_script.cpp src/exp/bench.cpp
-          src/exp/bench_study.cpp
+          src/exp/bench_study.cpp src/exp/robot_study.cpp
           src/exp/workprec.cpp
           src/exp/tuning/problem.cpp src/exp/tuning/scenario_sets.cpp
           src/exp/tuning/fingerprint.cpp src/exp/tuning/checkpoint.cpp

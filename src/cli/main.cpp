@@ -1,7 +1,6 @@
 // smclab command-line interface: the dispatch to each command, and list. Exit codes: 0 success, 2
 // bad input (nothing written), 3 the run failed (outputs written and marked failed), 1 internal
 // error.
-#include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,7 +11,6 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "list_args.hpp"
 #include "progress_printer.hpp"
 #include "signals.hpp"
 #include "smclab/control/presets.hpp"
@@ -23,7 +21,6 @@
 #include "smclab/exp/run.hpp"
 #include "smclab/tune/cluster.hpp"
 
-namespace po = boost::program_options;
 using namespace smclab;
 
 namespace {
@@ -33,7 +30,6 @@ using smclab::cli::kExitInternal;
 using smclab::cli::kExitOk;
 using smclab::cli::kExitRunFailed;
 using smclab::cli::kExitWriteFailed;
-using smclab::cli::ParseOptions;
 
 const char* kUsage =
     "smclab - sliding-mode control workbench for robot manipulators\n"

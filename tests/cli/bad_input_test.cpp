@@ -173,4 +173,18 @@ INSTANTIATE_TEST_SUITE_P(
       return "case" + std::to_string(info.index);
     });
 
+// smclab robot: a missing model and a pose of the wrong size or text, one line each, exit 2.
+TEST(Cli, RobotBadInput) {
+  for (const BadCase& c :
+       {BadCase{"robot", "--model: is required"},
+        BadCase{"robot --model data/robots/puma560.ini --q 1,2",
+                "--q '1,2': needs 6 angles, one per joint"},
+        BadCase{"robot --model data/robots/puma560.ini --q 0,x", "--q 'x': must be a number"}}) {
+    const Outcome r = RunSmclab(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << ": " << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+  }
+}
+
 }  // namespace

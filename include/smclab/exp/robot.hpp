@@ -1,0 +1,33 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "smclab/core/fields.hpp"
+#include "smclab/core/types.hpp"
+#include "smclab/plant/robot_model.hpp"
+
+namespace smclab::exp {
+
+/// What a robot model file describes, at a pose (docs/robots.md): `smclab robot`'s options,
+/// its fields listed once in RobotRequestFields().
+struct RobotRequest {
+  std::string model;      ///< A DH table (.ini) or a URDF (.urdf).
+  std::vector<double> q;  ///< Joint angles [rad]; empty = all 0.
+};
+const core::FieldList<RobotRequest>& RobotRequestFields();
+
+/// The model's description (joints, limits, masses) and M(q), g(q) at the pose.
+struct RobotReport {
+  plant::RobotDescription description;
+  int joints{0};
+  VecN q;
+  MatN mass_matrix;
+  VecN gravity;  ///< The torque that holds the arm still [N m].
+};
+
+/// Reads the model (ConfigError/InputError naming the key) and evaluates it at request.q
+/// (core::FieldError when it has not one angle per joint).
+RobotReport DescribeRobot(const RobotRequest& request);
+
+}  // namespace smclab::exp
