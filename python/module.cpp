@@ -342,8 +342,7 @@ PYBIND11_MODULE(_core, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const smclab::core::FieldError& e) {
-      const std::string words =
-          e.field() + (e.value().empty() ? "" : "='" + e.value() + "'") + ": " + e.allowed();
+      const std::string words = e.Words([](const std::string& name) { return name; }, "=");
       PyErr_SetString(PyExc_ValueError, words.c_str());
     }
   });

@@ -26,8 +26,8 @@ from ._laws import Law, Param, _preset, register_law
 from ._load import _read_gains, load
 from ._loop import Loop, closed_loop
 from ._result import Result
-from ._util import (_numeric_gains, _pandas, _python_words, _records, _sets_list, _split_config,
-                    _value_text, table)
+from ._util import (_numeric_gains, _pandas, _records, _sets_list, _split_config, _value_text,
+                    table)
 
 #: The version, as ``smclab --version`` prints it, and the commit the build was configured at.
 __version__ = _core.VERSION
@@ -56,7 +56,6 @@ def keys():
     return _core.keys()
 
 
-@_python_words
 def simulate(controller, config=None, out=None, reference=None, **overrides):
     """Runs one closed-loop simulation, as ``smclab simulate`` does.
 
@@ -80,7 +79,6 @@ def simulate(controller, config=None, out=None, reference=None, **overrides):
                                  "" if out is None else _os.fspath(out), reference))
 
 
-@_python_words
 def simulate_many(configs, threads=None, keep="all", max_runs=None):
     """Runs many simulations in parallel, the GIL released: a sweep.
 
@@ -121,7 +119,6 @@ def simulate_many(configs, threads=None, keep="all", max_runs=None):
     return [Result(r) for r in _core.simulate_many(requests, int(threads), keep, limit)]
 
 
-@_python_words
 def genes(controller, config=None, **overrides):
     """The genes ``tune`` searches for a controller with its configuration: a list of
     ``{"name", "key", "lo", "hi", "log"}`` with the default bounds (``smclab tune --list-genes``;
@@ -170,7 +167,6 @@ def tune_fields():
     return list(_core.tune_fields())
 
 
-@_python_words
 def tune(controller, out=None, progress=None, **options):
     """Tunes a controller's gains, as ``smclab tune`` does (the paper's GA, then NLopt; or
     ``algorithm="nsga2"`` for a Pareto front).
@@ -262,7 +258,6 @@ class Problem:
         return dict(a.split("=", 1) for a in self._core.assignments([float(v) for v in x]))
 
 
-@_python_words
 def problem(controller, **options):
     """The tuning problem ``tune`` would solve for ``controller`` with these options (the same
     keywords: ``sets``, ``config``, ``bound``, ``train_seeds``, ``scenarios``, ``objectives``,
@@ -272,7 +267,6 @@ def problem(controller, **options):
     return Problem(_core.problem(request))
 
 
-@_python_words
 def bench(out=None, progress=None, result="markdown", **options):
     """The controller benchmark, as ``smclab bench`` (docs/bench.md).
 
@@ -301,7 +295,6 @@ def bench(out=None, progress=None, result="markdown", **options):
             "markdown": md}
 
 
-@_python_words
 def workprec(out=None, progress=None, result="markdown", **options):
     """The work–precision study, as ``smclab workprec`` (docs/solvers.md).
 
@@ -325,7 +318,6 @@ def workprec(out=None, progress=None, result="markdown", **options):
     return {"points": _pandas().DataFrame(rows), "markdown": report["markdown"]}
 
 
-@_python_words
 def reproduce(out="results/paper", progress=None, **options):
     """The paper's reproduction, as ``smclab reproduce`` (docs/reproduce.md):
     writes table3.md/.csv, report.md, the practical tables, series/ and the figures under

@@ -3,7 +3,7 @@ linearisation for scipy."""
 
 from . import _core
 from ._laws import _preset
-from ._util import _python_words, _split_config
+from ._util import _split_config
 
 
 class Loop:
@@ -75,7 +75,6 @@ class Loop:
         return list(zip(edges[:-1], edges[1:]))
 
 
-@_python_words
 def closed_loop(controller, config=None, **overrides):
     """The closed loop of ``controller`` with ``config`` (as ``simulate`` takes them) as
     functions: a ``Loop``. Refused (ValueError) for sim.mode = sampled."""

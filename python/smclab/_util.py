@@ -1,5 +1,4 @@
-"""Values to text and back, and the library's errors in Python's words: the helpers every
-part of the package shares."""
+"""Values to text and back: the helpers every part of the package shares."""
 
 import numbers as _numbers
 import os as _os
@@ -91,33 +90,3 @@ def table(results, pandas=False):
 def _sets_list(sets):
     """["key=value", ...] from a dict of keys or a list of "key=value"."""
     return _split_config(sets, {})[1] if isinstance(sets, dict) else [str(a) for a in sets]
-
-
-def _python_words(fn):
-    """Re-raises the library's ValueError in Python's words: a command-line option becomes the
-    keyword it is here (``--w-effort 2e9:`` -> ``w_effort=2e9:``, ``'--controller'`` ->
-    ``controller``), and a pointer to ``smclab ... --help`` the function that lists the same."""
-    import functools
-    import re
-
-    hints = ((r" \(smclab simulate --help lists every key\)", " (smclab.keys() lists every key)"),
-             (r" \(smclab tune --help\)", " (smclab.tune_fields() lists the keywords)"),
-             (r" \(smclab list\)", " (smclab.presets())"),
-             (r" \(smclab \w+ --help\)", ""),
-             (r"key '--([a-z][a-z0-9-]*)' = ", lambda m: m.group(1).replace("-", "_") + "="),
-             (r"--([a-z][a-z0-9-]*) ('[^']*'|\S+):",
-              lambda m: "%s=%s:" % (m.group(1).replace("-", "_"), m.group(2))),
-             (r"--([a-z][a-z0-9-]*)", lambda m: m.group(1).replace("-", "_")))
-
-    @functools.wraps(fn)
-    def wrapper(*args, **kwargs):
-        try:
-            return fn(*args, **kwargs)
-        except ValueError as e:
-            text = str(e)
-            for pattern, repl in hints:
-                text = re.sub(pattern, repl, text)
-            if text == str(e):
-                raise
-            raise ValueError(text) from None
-    return wrapper

@@ -221,7 +221,17 @@ def test_a_reference_from_python_is_the_configured_one():
 def test_messages_are_in_pythons_words():
     with pytest.raises(ValueError, match=r"^controller='nnbsm': must be one of .*\(did you mean 'nnbsmc'\?\)"):
         smclab.simulate("nnbsm")
-    with pytest.raises(ValueError, match=r"^w_effort=1e\+308: must be a number in \[0, 1e\+06\]"):
+    with pytest.raises(ValueError, match=r"^w_effort='1e\+308': must be a number in \[0, 1e\+06\]"):
         smclab.tune("nnbsmc", w_effort=1e308, population=4, generations=1, sets={"sim.T": 0.1})
-    with pytest.raises(ValueError, match=r"smclab.keys\(\) lists every key"):
+    with pytest.raises(ValueError, match=r"every key: smclab simulate --help, smclab.keys\(\)"):
         smclab.simulate("nnbsmc", {"sim.t": 1})
+    # A field is named as the keyword it is here, by the library's FieldError, not by rewriting
+    # the command's message: one field, several together, and the lower floors' checks alike.
+    with pytest.raises(ValueError, match=r"^threads='-1': must be >= 0 \(0 = every core\)$"):
+        smclab.bench(threads=-1)
+    with pytest.raises(ValueError, match=r"^objectives and constraint need algorithm nsga2"):
+        smclab.tune("nnbsmc", objectives="rms")
+    with pytest.raises(ValueError, match=r"^population='3': must be in \[4, 100000\]"):
+        smclab.tune("nnbsmc", population=3)
+    with pytest.raises(ValueError, match=r"^seeds='0': must be >= 1$"):
+        smclab.reproduce(seeds=0)

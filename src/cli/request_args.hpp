@@ -25,13 +25,16 @@ struct CommandSwitch {
 /// the field found by name in `fields` (its name with '-' for '_' when it is not there).
 inline std::string OptionWords(const core::FieldError& e,
                                const std::vector<core::FieldInfo>& fields) {
-  std::string option = e.field();
-  for (char& c : option) c = c == '_' ? '-' : c;
-  for (const core::FieldInfo& f : fields) {
-    if (f.name == e.field()) option = f.option();
-  }
-  // An empty value is a missing one: "--controller: is required ...".
-  return "--" + option + (e.value().empty() ? "" : " '" + e.value() + "'") + ": " + e.allowed();
+  return e.Words(
+      [&fields](const std::string& name) {
+        for (const core::FieldInfo& f : fields) {
+          if (f.name == name) return "--" + f.option();
+        }
+        std::string option = name;
+        for (char& c : option) c = c == '_' ? '-' : c;
+        return "--" + option;
+      },
+      " ");
 }
 
 /// The options of one command: the request's fields (each with its default shown), then the

@@ -46,8 +46,8 @@ Preset FindPreset(const std::string& name) {
   }
   std::string list;
   for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-  throw core::ConfigError("--controller", name,
-                          "must be one of " + list + core::DidYouMean(name, names));
+  throw core::FieldError("controller", name,
+                         "must be one of " + list + core::DidYouMean(name, names));
 }
 
 void ApplyPreset(const Preset& preset, core::Config* config) {

@@ -38,6 +38,9 @@ std::string Num(double x) {
   os << x;
   return os.str();
 }
+/// Where every key is listed, in each face's words (the library names both).
+constexpr const char* kEveryKey = " (every key: smclab simulate --help, smclab.keys())";
+
 std::string Trim(std::string_view s) {
   const auto b = s.find_first_not_of(" \t\r\n");
   if (b == std::string_view::npos) return {};
@@ -86,9 +89,7 @@ std::string KeySuggestion(const ParamRegistry& r, const std::string& key) {
 
 void Config::Set(const std::string& key, const std::string& value, const std::string& origin) {
   if (registry_->Find(key) == nullptr) {
-    throw ConfigError(key, value,
-                      "unknown key" + KeySuggestion(*registry_, key) +
-                          " (smclab simulate --help lists every key)");
+    throw ConfigError(key, value, "unknown key" + KeySuggestion(*registry_, key) + kEveryKey);
   }
   values_[key] = Trim(value);
   origins_[key] = origin;
@@ -187,8 +188,7 @@ void Config::MergeIniTextImpl(const std::string& text, const std::string& source
     if (registry_->Find(key) == nullptr) {
       throw ConfigError(key, value,
                         "unknown key in config file '" + source + "'" +
-                            KeySuggestion(*registry_, key) +
-                            " (smclab simulate --help lists every key)");
+                            KeySuggestion(*registry_, key) + kEveryKey);
     }
     own.emplace_back(key, value);
   }
@@ -198,7 +198,7 @@ void Config::MergeIniTextImpl(const std::string& text, const std::string& source
 void Config::MergeAssignment(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw ConfigError("--set", assignment, "must be key=value, e.g. --set solver.rtol=1e-8");
+    throw FieldError("set", assignment, "must be key=value, e.g. solver.rtol=1e-8");
   }
   Set(Trim(assignment.substr(0, eq)), assignment.substr(eq + 1), "--set");
 }

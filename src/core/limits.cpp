@@ -28,17 +28,21 @@ void CheckFitsInMemory(double bytes, const std::string& key, const std::string& 
                         " GB this machine has available; " + remedy);
 }
 
-void CheckPlannedRuns(double planned, long cap, const std::string& option, const std::string& typed,
+void CheckPlannedRuns(double planned, long cap, const std::string& field, const std::string& typed,
                       const std::string& what) {
   if (planned > static_cast<double>(cap)) {
-    throw ConfigError(option, typed,
-                      "plans " + FormatNumber("%.4g", planned) + " runs (" + what +
-                          "), past --max-runs = " + std::to_string(cap) +
-                          " (a plan is held in memory whole; raise --max-runs if you mean it)");
+    throw FieldError(field, typed,
+                     "plans " + FormatNumber("%.4g", planned) + " runs (" + what +
+                         "), past {max_runs} = " + std::to_string(cap) +
+                         " (a plan is held in memory whole; raise {max_runs} if you mean it)");
   }
-  CheckFitsInMemory(planned * kBytesPerPlannedRun, option, typed,
-                    "a plan of " + FormatNumber("%.4g", planned) + " runs (" + what + ")",
-                    "plan fewer runs");
+  try {
+    CheckFitsInMemory(planned * kBytesPerPlannedRun, field, typed,
+                      "a plan of " + FormatNumber("%.4g", planned) + " runs (" + what + ")",
+                      "plan fewer runs");
+  } catch (const ConfigError& e) {
+    throw FieldError(field, typed, e.allowed());
+  }
 }
 
 }  // namespace smclab::core

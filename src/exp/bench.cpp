@@ -126,7 +126,7 @@ std::vector<BenchTask> PlanBench(const BenchRequest& spec) {
 }
 
 std::vector<BenchTask> PlanBench(const BenchRequest& spec, const std::vector<RowSpec>& rows) {
-  RefuseRowDefiningSets(spec.set, "bench", "the suite (--suite, data/bench_suite.csv)");
+  RefuseRowDefiningSets(spec.set, "bench", "the suite ({suite}, data/bench_suite.csv)");
   (void)core::ResolveThreads(spec.threads);
   if (spec.seeds < 1) throw core::FieldError("seeds", std::to_string(spec.seeds), "must be >= 1");
   if (spec.max_runs < 1) {
@@ -172,7 +172,7 @@ std::vector<BenchTask> PlanBench(const BenchRequest& spec, const std::vector<Row
                            (sampled ? static_cast<double>(spec.ts.size()) - 1.0 : 0.0);
     core::CheckPlannedRuns(kept * options * static_cast<double>(spec.tau_max.size()) *
                                static_cast<double>(spec.profiles.size()) * spec.seeds,
-                           spec.max_runs, "--seeds", std::to_string(spec.seeds),
+                           spec.max_runs, "seeds", std::to_string(spec.seeds),
                            "configurations × switching options × limits × profiles × seeds");
   }
   std::vector<BenchTask> tasks;

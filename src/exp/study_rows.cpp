@@ -125,10 +125,11 @@ void RefuseRowDefiningSets(const std::vector<std::string>& sets, const std::stri
   for (const std::string& a : sets) {
     const std::string key = a.substr(0, a.find('='));
     if (key == "controller.kind" || key == "controller.surface" || key == "controller.switching") {
-      throw core::InputError("--set '" + a + "': " + command +
-                             " names its rows by controller, and this would make those names "
-                             "untrue; add a row to " +
-                             rows_file + " instead");
+      throw core::FieldError("set", a,
+                             command +
+                                 " names its rows by controller, and this would make those names "
+                                 "untrue; add a row to " +
+                                 rows_file + " instead");
     }
   }
 }

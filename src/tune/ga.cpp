@@ -10,6 +10,8 @@
 #include <thread>
 
 #include "relevance.hpp"
+#include "smclab/core/error.hpp"
+#include "smclab/core/format.hpp"
 #include "smclab/core/parallel.hpp"
 #include "smclab/core/random.hpp"
 #include "stream.hpp"
@@ -18,12 +20,18 @@ namespace smclab::tune {
 
 void GaOptions::Validate() const {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
+  // The options a request sets are refused naming its field (core::FieldError); the others
+  // are the library's own and say what they are.
+  auto field = [](const std::string& name, const std::string& value, const std::string& why) {
+    throw core::FieldError(name, value, why);
+  };
   if (population < 4 || population > kMaxPopulation) {
-    bad("--population " + std::to_string(population) + ": must be in [4, " +
-        std::to_string(kMaxPopulation) + "] (a population is held in memory whole)");
+    field("population", std::to_string(population),
+          "must be in [4, " + std::to_string(kMaxPopulation) +
+              "] (a population is held in memory whole)");
   }
-  if (generations < 1) bad("--generations " + std::to_string(generations) + ": must be >= 1");
-  if (stall < 0) bad("--stall " + std::to_string(stall) + ": must be >= 0");
+  if (generations < 1) field("generations", std::to_string(generations), "must be >= 1");
+  if (stall < 0) field("stall", std::to_string(stall), "must be >= 0");
   if (tournament_size < 2 || tournament_size > population) {
     bad("tournament size " + std::to_string(tournament_size) + ": must be in [2, population]");
   }
@@ -34,18 +42,18 @@ void GaOptions::Validate() const {
     bad("crossover probability " + std::to_string(crossover_prob) + ": must be in [0, 1]");
   }
   if (!(mutation_prob >= 0.0 && mutation_prob <= 1.0)) {
-    bad("--mutation-prob " + std::to_string(mutation_prob) + ": must be in [0, 1]");
+    field("mutation_prob", core::ShortestNumber(mutation_prob), "must be in [0, 1]");
   }
   if (!(mutation_scale > 0.0 && mutation_scale <= 1.0)) {
-    bad("--mutation-scale " + std::to_string(mutation_scale) + ": must be in (0, 1]");
+    field("mutation_scale", core::ShortestNumber(mutation_scale), "must be in (0, 1]");
   }
   if (!(blend_alpha >= 0.0) || !(sbx_eta > 0.0) || !(poly_eta > 0.0)) {
     bad("crossover/mutation distribution parameters must be positive");
   }
   if (elitism < 0 || elitism >= population) {
-    bad("--elitism " + std::to_string(elitism) + ": must be in [0, population)");
+    field("elitism", std::to_string(elitism), "must be in [0, {population})");
   }
-  if (threads < 1) bad("--threads " + std::to_string(threads) + ": must be >= 1");
+  if (threads < 1) field("threads", std::to_string(threads), "must be >= 1");
 }
 
 namespace {

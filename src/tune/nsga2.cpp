@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "smclab/core/error.hpp"
 #include "smclab/core/parallel.hpp"
 #include "smclab/tune/ga.hpp"  // kMaxPopulation
 #include "stream.hpp"
@@ -24,13 +25,16 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 void Nsga2Options::Validate() const {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
   if (population < 4 || population % 2 != 0 || population > kMaxPopulation) {
-    bad("--population " + std::to_string(population) + ": must be even and in [4, " +
-        std::to_string(kMaxPopulation) + "] for nsga2");
+    throw core::FieldError(
+        "population", std::to_string(population),
+        "must be even and in [4, " + std::to_string(kMaxPopulation) + "] for nsga2");
   }
-  if (generations < 1) bad("--generations " + std::to_string(generations) + ": must be >= 1");
+  if (generations < 1) {
+    throw core::FieldError("generations", std::to_string(generations), "must be >= 1");
+  }
   if (!(crossover_prob >= 0.0 && crossover_prob <= 1.0)) bad("crossover probability in [0, 1]");
   if (!(sbx_eta > 0.0) || !(poly_eta > 0.0)) bad("distribution indices must be > 0");
-  if (threads < 1) bad("--threads " + std::to_string(threads) + ": must be >= 1");
+  if (threads < 1) throw core::FieldError("threads", std::to_string(threads), "must be >= 1");
 }
 
 bool Dominates(const MultiEvaluation& a, const MultiEvaluation& b) {
@@ -267,7 +271,8 @@ Nsga2Result RunNsga2(const MultiObjective& objective, int dims, const Nsga2Optio
   if (resume != nullptr && resume->generations_run > 0) {
     if (static_cast<int>(resume->population.size()) != o.population ||
         resume->evaluations.size() != resume->population.size()) {
-      throw std::invalid_argument("nsga2 resume: the population does not match --population");
+      throw std::invalid_argument(
+          "nsga2 resume: the population does not match the requested population size");
     }
     for (const auto& x : resume->population) {
       if (static_cast<int>(x.size()) != dims) {

@@ -7,7 +7,11 @@
 namespace smclab::tune {
 
 RefineMethod ParseRefineMethod(const std::string& n) {
-  return core::ParseName(kRefineMethodNames, "--refine", n);
+  try {
+    return core::ParseName(kRefineMethodNames, "refine", n);
+  } catch (const core::ConfigError& e) {
+    throw core::FieldError("refine", n, e.allowed());
+  }
 }
 
 const char* ToString(RefineMethod m) { return core::NameOf(kRefineMethodNames, m); }

@@ -28,7 +28,7 @@ TEST_P(CliBadInput, OneLineExitTwoNoOutput) {
 INSTANTIATE_TEST_SUITE_P(
     AllCases, CliBadInput,
     ::testing::Values(
-        BadCase{"--controller nnsmc", "'--controller' = 'nnsmc'"},
+        BadCase{"--controller nnsmc", "--controller 'nnsmc': must be one of"},
         BadCase{"--controller nnbsmc --bogus", "unrecognised option '--bogus'"},
         BadCase{"--controller nnbsmc --confg x.ini", "(did you mean '--config'?)"},
         BadCase{"--controller nnbsm", "(did you mean 'nnbsmc'?)"},
@@ -91,13 +91,14 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadCase{"--controller nnbtsmc --bound Kv=5:1", "lo must be below hi"},
         BadCase{"--controller nnbtsmc --w-effort 1e308",
-                "--w-effort 1e+308: must be a number in [0, 1e+06]"},
+                "--w-effort '1e+308': must be a number in [0, 1e+06]"},
         BadCase{"--controller nnbtsmc --penalty inf", "--penalty 'inf': must be a finite number"},
-        BadCase{"--controller nnbtsmc --penalty 0", "--penalty 0: must be a number in (0, 1e+06]"},
+        BadCase{"--controller nnbtsmc --penalty 0",
+                "--penalty '0': must be a number in (0, 1e+06]"},
         BadCase{"--controller nnbtsmc 40", "unexpected argument '40'"},
         BadCase{"--controller nnbtsmc --bound phi=0:1.5", "must be a number in (0, 1)"},
-        BadCase{"--controller nnbtsmc --population 3", "--population 3: must be in [4, 100000]"},
-        BadCase{"--controller nnbtsmc --generations 0", "--generations 0: must be >= 1"},
+        BadCase{"--controller nnbtsmc --population 3", "--population '3': must be in [4, 100000]"},
+        BadCase{"--controller nnbtsmc --generations 0", "--generations '0': must be >= 1"},
         BadCase{"--controller nnbtsmc --bound gain=1:2", "unknown gene 'gain'"},
         BadCase{"--controller nnbtsmc --refine lbfgs", "--refine 'lbfgs': must be one of"},
         BadCase{"--controller nnbtsmc --selection roulette",
@@ -128,7 +129,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"--controller nnbtsmc --resume", "written by a tuning with another configuration"},
         BadCase{"--controller nnbtsmc --set controller.nope=1", "'controller.nope'"},
         BadCase{"--controller nnbtsmc --threads -1", "--threads '-1': must be >= 0"},
-        BadCase{"--controller nope", "'--controller' = 'nope'"}),
+        BadCase{"--controller nope", "--controller 'nope': must be one of"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       return "case" + std::to_string(info.index);
     });

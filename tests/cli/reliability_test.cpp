@@ -119,7 +119,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{std::string(kSim) + "--set controller.neurons=2.5", "'controller.neurons'"},
         BadCase{std::string(kSim) + "--set noise.seed=1e3", "'noise.seed' = '1e3'"},
         BadCase{std::string(kSim) + "--set sim.dt_out=1e-300", "'sim.dt_out'"},
-        BadCase{std::string(kSim) + "--set =1", "'--set' = '=1'"},
+        BadCase{std::string(kSim) + "--set =1", "--set '=1': must be key=value"},
         BadCase{std::string(kSim) + "--set " + std::string(5000, 'k') + "=1", "unknown key"},
         // a mass that becomes <= 0 somewhere in its profile (the sinusoid's trough, a step)
         BadCase{std::string(kSim) +
@@ -136,8 +136,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{std::string(kSim) + "--set solver.rtol=1e-16",
                 "'solver.rtol' = '1e-16': must be a number in [1e-14, 1)"},
         BadCase{"workprec --ref-rtol 1e-30", "--ref-rtol '1e-30': must be in [1e-14, 1e-6)"},
-        BadCase{"workprec --repeats 1000000000",
-                "--repeats '1000000000': must be in [1, 1000]"},
+        BadCase{"workprec --repeats 1000000000", "--repeats '1000000000': must be in [1, 1000]"},
         BadCase{std::string(kSim) + "--set mass.m1=1e300",
                 "'mass.m1' = '1e300': must be a "
                 "number in (0, 10000]"},
@@ -155,13 +154,14 @@ INSTANTIATE_TEST_SUITE_P(
         // the same faults reach tune, bench and reproduce through the same parsers
         BadCase{std::string(kTune) + "--config @self.ini", "includes itself"},
         BadCase{std::string(kTune) + "--set mass.table=@unsorted.csv", "strictly increasing"},
-        BadCase{"tune --controller nnbsmc --population -4 --generations 1", "--population -4"},
+        BadCase{"tune --controller nnbsmc --population -4 --generations 1",
+                "--population '-4': must be in"},
         BadCase{std::string(kTune) + "--seed -1", "--seed"},
         // options with no effect: refused, not ignored
         BadCase{std::string(kTune) + "--algorithm nsga2 --objectives rms,chatter --refine sbplx",
-                "--refine sbplx: has no effect with --algorithm nsga2"},
+                "--refine 'sbplx': has no effect with --algorithm nsga2"},
         BadCase{std::string(kTune) + "--algorithm nsga2 --objectives rms,chatter --w-chatter 1",
-                "--w-chatter 1: has no effect with --algorithm nsga2"},
+                "--w-chatter '1': has no effect with --algorithm nsga2"},
         BadCase{std::string(kTune) + "--bound Kv=1:10 --bound Kv1=2:3",
                 "--bound 'Kv1=2:3': Kv1 is bounded already by --bound 'Kv=1:10'"},
         BadCase{"bench --switching exact --ts 0.002",
@@ -183,9 +183,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bench --seeds 100000000", "e+10 runs (configurations × switching options"},
         BadCase{"bench --seeds 2 --max-runs 10", "past --max-runs = 10"},
         BadCase{"bench --max-runs 0", "--max-runs '0': must be >= 1"},
-        BadCase{"reproduce --seeds 100000000", "'--seeds' = '100000000': plans"},
+        BadCase{"reproduce --seeds 100000000", "--seeds '100000000': plans"},
         BadCase{std::string(kTune) + "--holdout-seeds 100000000",
-                "'--holdout-seeds' = '100000000'"},
+                "--holdout-seeds '100000000': plans"},
         BadCase{std::string(kTune) + "--train-seeds 3 --train-profiles table,constant --max-runs 5",
                 "plans 6 runs (training scenarios: seeds × profiles)"},
         BadCase{std::string(kSim) + "--set sim.T=100 --set sim.dt_out=1e-6",

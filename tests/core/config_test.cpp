@@ -124,8 +124,8 @@ TEST(Config, Vec2AndLists) {
 TEST(Config, MalformedAssignment) {
   const ParamRegistry reg = MakeRegistry();
   Config c(reg);
-  EXPECT_THROW(c.MergeAssignment("a.x"), ConfigError);
-  EXPECT_THROW(c.MergeAssignment("=3"), ConfigError);
+  EXPECT_THROW(c.MergeAssignment("a.x"), FieldError);
+  EXPECT_THROW(c.MergeAssignment("=3"), FieldError);
 }
 
 TEST(ParamRegistry, DuplicateRegistrationIsAProgrammingError) {

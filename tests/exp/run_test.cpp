@@ -22,8 +22,8 @@ TEST(Run, UnknownPresetNamesTheChoices) {
   try {
     ResolveConfig("nnsmc", {}, {});
     FAIL();
-  } catch (const core::ConfigError& e) {
-    EXPECT_EQ(e.key(), "--controller");
+  } catch (const core::FieldError& e) {
+    EXPECT_EQ(e.field(), "controller");
     EXPECT_NE(std::string(e.what()).find("nnbtsmc"), std::string::npos);
   }
 }

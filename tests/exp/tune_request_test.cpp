@@ -70,8 +70,8 @@ TEST(TuneRequest, RefusesWhatItDoesNotKnowNamingTheField) {
   };
   EXPECT_EQ(refused("{\"populaton\": 4}"), "request 'src': unknown field 'populaton'");
   EXPECT_EQ(refused("{\"population\": \"many\"}"),
-            "request 'src': field 'population' = 'many': must be an integer");
-  EXPECT_NE(refused("{\"refine\": \"lbfgs\"}").find("field 'refine' = 'lbfgs': must be one of"),
+            "request 'src': population 'many': must be an integer");
+  EXPECT_NE(refused("{\"refine\": \"lbfgs\"}").find("refine 'lbfgs': must be one of"),
             std::string::npos);
   EXPECT_NE(refused("{\"seed\": -1}").find("must be an unsigned integer"), std::string::npos);
   EXPECT_NE(refused("[1]").find("not a JSON object"), std::string::npos);

@@ -371,7 +371,7 @@ TEST(Checkpoint, RefusesAnEditedOrIllFittingCheckpointNamingTheField) {
   expect_refused(CheckpointJson(s, "abc"), "field 'best_x' has a member of 3 genes");
   s = state();
   s.population.push_back({0.5, 0.5});
-  expect_refused(CheckpointJson(s, "abc"), "field 'population' holds 3 members (--population 2)");
+  expect_refused(CheckpointJson(s, "abc"), "field 'population' holds 3 members (population = 2)");
   s = state();
   s.generation = 7;
   expect_refused(CheckpointJson(s, "abc"), "field 'generation' is 7 (0 to 4");

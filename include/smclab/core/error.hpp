@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -23,13 +24,19 @@ class ConfigError : public std::invalid_argument {
 /// A bad value of a study request's field (core/fields.hpp), named by the field's snake_case name:
 /// "refine_evals 'x': must be an integer". The faces word it in their own spelling — the command
 /// line as "--refine-evals 'x': ...", Python as "refine_evals='x': ..." — from field() and
-/// allowed(), never by rewriting the message.
+/// allowed(), never by rewriting the message. `allowed` may name other fields as {name}
+/// ("needs {objectives}"), which each face spells as it spells fields; with an empty `field` the
+/// error is about several fields together and `allowed` is the whole message ("{objectives} and
+/// {constraint} need {algorithm} nsga2").
 class FieldError : public std::invalid_argument {
  public:
   FieldError(std::string field, std::string value, std::string allowed);
   const std::string& field() const { return field_; }
   const std::string& value() const { return value_; }
   const std::string& allowed() const { return allowed_; }
+  /// The message with every field spelled by `spell` (the field's name → the face's word).
+  std::string Words(const std::function<std::string(const std::string&)>& spell,
+                    const std::string& assign) const;
 
  private:
   std::string field_;

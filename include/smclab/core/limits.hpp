@@ -24,7 +24,8 @@ double AvailableMemoryBytes();
 /// described by `what`, e.g. "rows × seeds") exceeds `cap`, or when the plan would not fit in
 /// the memory this machine has available (a raised --max-runs is then still refused, exit 2,
 /// instead of ending in bad_alloc).
-void CheckPlannedRuns(double planned, long cap, const std::string& option, const std::string& typed,
+/// Throws core::FieldError naming `field` (the request's field that sets the count).
+void CheckPlannedRuns(double planned, long cap, const std::string& field, const std::string& typed,
                       const std::string& what);
 
 /// Throws ConfigError(key, typed, ...) when `bytes` of `what` would not fit in the memory this

@@ -30,7 +30,7 @@ void CheckPlan(const Plan& plan, const Practical& practical, const ReproduceOpti
   core::CheckPlannedRuns(static_cast<double>(plan.rows.size() + practical.plan.rows.size() +
                                              practical.continuous.rows.size()) *
                              (1.0 + opt.seeds),
-                         opt.max_runs, "--seeds", std::to_string(opt.seeds),
+                         opt.max_runs, "seeds", std::to_string(opt.seeds),
                          "rows × (1 + seeds), paper and practical parts");
   for (const Plan* pl : {&plan, &practical.plan, &practical.continuous}) {
     for (std::size_t i = 0; i < pl->rows.size(); ++i) {

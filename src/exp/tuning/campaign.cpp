@@ -51,11 +51,11 @@ std::string Profiles(const TuneSpec& spec) {
 /// this run has read.
 void CheckOutputs(const TuneRequest& request) {
   const std::string& out = request.out;
-  auto bad = [](const std::string& msg) { throw std::invalid_argument(msg); };
-  if (out.empty()) bad("--out is required (the gains INI to write)");
+  if (out.empty()) throw core::FieldError("out", "", "is required (the gains INI to write)");
   if (fs::is_directory(out) || out.back() == '/') {
-    bad("--out '" + out + "': is a folder; give the gains file to write, e.g. " +
-        (out.back() == '/' ? out : out + "/") + "gains.ini");
+    throw core::FieldError("out", out,
+                           "is a folder; give the gains file to write, e.g. " +
+                               (out.back() == '/' ? out : out + "/") + "gains.ini");
   }
 }
 

@@ -172,12 +172,12 @@ tune::GaState ParseCheckpoint(const std::string& text, const std::string& path,
   const std::size_t P = static_cast<std::size_t>(shape.population);
   if (s.generation < 0 || s.generation >= shape.generations) {
     bad("generation", "is " + std::to_string(s.generation) + " (0 to " +
-                          std::to_string(shape.generations - 1) + " for --generations " +
-                          std::to_string(shape.generations) + ")");
+                          std::to_string(shape.generations - 1) +
+                          " for generations = " + std::to_string(shape.generations) + ")");
   }
   if (s.population.size() != P) {
-    bad("population", "holds " + std::to_string(s.population.size()) + " members (--population " +
-                          std::to_string(P) + ")");
+    bad("population", "holds " + std::to_string(s.population.size()) +
+                          " members (population = " + std::to_string(P) + ")");
   }
   if (s.cost.size() != P)
     bad("cost", "holds " + std::to_string(s.cost.size()) +
@@ -251,12 +251,12 @@ void CheckNsga2Fields(const Nsga2Checkpoint& c, const Nsga2Shape& shape,
   const std::size_t m = shape.objectives, d = shape.genes;
   if (r.generations_run < 1 || r.generations_run > shape.generations) {
     bad("field 'generations_run' is " + std::to_string(r.generations_run) + " (1 to " +
-        std::to_string(shape.generations) + " for --generations " +
-        std::to_string(shape.generations) + ")");
+        std::to_string(shape.generations) +
+        " for generations = " + std::to_string(shape.generations) + ")");
   }
   if (static_cast<int>(r.population.size()) != shape.population) {
     bad("field 'population' holds " + std::to_string(r.population.size()) +
-        " members (--population " + std::to_string(shape.population) + ")");
+        " members (population = " + std::to_string(shape.population) + ")");
   }
   if (r.evaluations.size() != r.population.size()) {
     bad("field 'evaluated' holds " + std::to_string(r.evaluations.size()) + " evaluations for " +
@@ -278,7 +278,7 @@ void CheckNsga2Fields(const Nsga2Checkpoint& c, const Nsga2Shape& shape,
   for (const auto& e : r.evaluations) {
     if (e.objectives.size() != m) {
       bad("field 'evaluated' has " + std::to_string(e.objectives.size()) + " objectives (" +
-          std::to_string(m) + " in --objectives)");
+          std::to_string(m) + " in the objectives)");
     }
     if (!(e.violation >= 0.0) || !std::isfinite(e.violation)) {
       bad("field 'evaluated' has a violation that is negative or not finite (a number >= 0)");

@@ -176,7 +176,7 @@ class Nsga2Strategy final : public Tuning::Strategy {
  public:
   explicit Nsga2Strategy(const Tuning& t) : tuning_(t) {
     if (t.problem().spec().objectives.empty()) {
-      throw std::invalid_argument("--objectives: name at least one");
+      throw core::FieldError("objectives", "", "name at least one");
     }
   }
 

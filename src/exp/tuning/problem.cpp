@@ -24,16 +24,16 @@ namespace {
 std::vector<std::size_t> ApplyBound(const std::string& text, std::vector<control::Gene>* genes) {
   const auto eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
   if (eq == std::string::npos || colon == std::string::npos) {
-    throw std::invalid_argument("--bound '" + text + "': must be name=lo:hi, e.g. Kv=1:400");
+    throw core::FieldError("bound", text, "must be name=lo:hi, e.g. Kv=1:400");
   }
   const std::string name = text.substr(0, eq);
   const auto lo = core::ParseDouble(text.substr(eq + 1, colon - eq - 1));
   const auto hi = core::ParseDouble(text.substr(colon + 1));
   if (!lo || !hi) {
-    throw std::invalid_argument("--bound '" + text + "': lo and hi must be finite numbers");
+    throw core::FieldError("bound", text, "lo and hi must be finite numbers");
   }
   if (!(*lo < *hi)) {
-    throw std::invalid_argument("--bound '" + text + "': lo must be below hi");
+    throw core::FieldError("bound", text, "lo must be below hi");
   }
   std::vector<std::size_t> matched;
   std::string names;
@@ -49,19 +49,19 @@ std::vector<std::size_t> ApplyBound(const std::string& text, std::vector<control
     if (g.name != name && !base_match) continue;
     matched.push_back(i);
     if (!g.domain.Contains(*lo) || !g.domain.Contains(*hi)) {
-      throw std::invalid_argument("--bound '" + text + "': " + g.name + " (" + g.key +
-                                  ") must be " + g.domain.Describe());
+      throw core::FieldError("bound", text,
+                             "" + g.name + " (" + g.key + ") must be " + g.domain.Describe());
     }
     if (g.log && !(*lo > 0.0)) {
-      throw std::invalid_argument("--bound '" + text + "': " + g.name +
-                                  " is searched on a log scale, lo must be > 0");
+      throw core::FieldError("bound", text,
+                             "" + g.name + " is searched on a log scale, lo must be > 0");
     }
     g.lo = *lo;
     g.hi = *hi;
   }
   if (matched.empty()) {
-    throw std::invalid_argument("--bound '" + text + "': unknown gene '" + name +
-                                "' for this controller (genes: " + names + ")");
+    throw core::FieldError(
+        "bound", text, "unknown gene '" + name + "' for this controller (genes: " + names + ")");
   }
   return matched;
 }
@@ -89,9 +89,9 @@ TuningProblem::TuningProblem(TuneSpec spec)
   for (const auto& b : spec_.bounds) {
     for (std::size_t i : ApplyBound(b, &genes_)) {
       if (!bounded_by[i].empty()) {
-        throw std::invalid_argument("--bound '" + b + "': " + genes_[i].name +
-                                    " is bounded already by --bound '" + bounded_by[i] +
-                                    "'; give each gene one bound");
+        throw core::FieldError("bound", b,
+                               genes_[i].name + " is bounded already by {bound} '" + bounded_by[i] +
+                                   "'; give each gene one bound");
       }
       bounded_by[i] = b;
     }
@@ -99,16 +99,16 @@ TuningProblem::TuningProblem(TuneSpec spec)
   if (spec_.train_seeds.empty()) throw std::invalid_argument("tuning needs a training seed");
   // Bounded, so that a weighted score stays finite (a checkpoint holds it as a number) and a
   // failed run's penalty keeps its meaning: worse than any run that finishes.
-  const auto check = [](const char* option, double v, bool positive) {
+  const auto check = [](const char* field, double v, bool positive) {
     if (!(positive ? v > 0.0 : v >= 0.0) || !(v <= TuneSpec::kMaxCostWeight)) {
-      throw std::invalid_argument(std::string(option) + " " + core::ShortestNumber(v) +
-                                  ": must be a number in " + (positive ? "(0, " : "[0, ") +
-                                  core::ShortestNumber(TuneSpec::kMaxCostWeight) + "]");
+      throw core::FieldError(field, core::ShortestNumber(v),
+                             std::string("must be a number in ") + (positive ? "(0, " : "[0, ") +
+                                 core::ShortestNumber(TuneSpec::kMaxCostWeight) + "]");
     }
   };
-  check("--w-chatter", spec_.w_chatter, false);
-  check("--w-effort", spec_.w_effort, false);
-  check("--penalty", spec_.penalty, true);
+  check("w_chatter", spec_.w_chatter, false);
+  check("w_effort", spec_.w_effort, false);
+  check("penalty", spec_.penalty, true);
   BuildRun(base_);  // every key of the base configuration, not only the controller's
   train_ = BuildCases(spec_.Training());  // every profile and scenario file builds
   for (const ScenarioSpec& h : spec_.HeldOut()) {

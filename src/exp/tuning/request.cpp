@@ -176,9 +176,13 @@ std::vector<std::uint64_t> Seeds(std::uint64_t first, int n) {
 
 /// The NSGA-II half of PlanTune.
 void PlanNsga2(const TuneRequest& r, TunePlan* p) {
-  auto bad = [](const std::string& msg) { throw std::invalid_argument(msg); };
-  if (r.objectives.empty()) bad("--algorithm nsga2 needs --objectives, e.g. rms,chatter");
-  if (r.objectives.size() > 3) bad("--objectives: at most 3 (the hypervolume is exact up to 3)");
+  // Several fields together: each face spells the {fields} as it spells options or keywords.
+  auto bad = [](const std::string& msg) { throw core::FieldError("", "", msg); };
+  if (r.objectives.empty()) bad("{algorithm} nsga2 needs {objectives}, e.g. rms,chatter");
+  if (r.objectives.size() > 3) {
+    throw core::FieldError("objectives", TuneRequestFields().Find("objectives")->text(r).front(),
+                           "at most 3 (the hypervolume is exact up to 3)");
+  }
   // The GA's own options change nothing NSGA-II does: refused, not ignored.
   for (const char* name :
        {"stall", "selection", "crossover", "mutation", "mutation_prob", "mutation_scale", "elitism",
@@ -186,9 +190,9 @@ void PlanNsga2(const TuneRequest& r, TunePlan* p) {
     const TuneField* f = FindTuneField(name);
     if (f != nullptr && !f->IsDefault(r)) {
       const std::vector<std::string> v = f->text(r);
-      bad("--" + f->option() + " " + (v.empty() ? "" : v.front()) +
-          ": has no effect with --algorithm nsga2 (a GA option; NSGA-II minimises the "
-          "--objectives as they are, without refinement)");
+      throw core::FieldError(f->name, v.empty() ? "" : v.front(),
+                             "has no effect with {algorithm} nsga2 (a GA option; NSGA-II "
+                             "minimises the {objectives} as they are, without refinement)");
     }
   }
   p->nsga2.population = r.population.value_or(64);
@@ -213,8 +217,7 @@ TuneRequest TuneRequestFromJson(std::string_view text, const std::string& source
   try {
     return TuneRequestFields().FromJson(text, source);
   } catch (const core::FieldError& e) {
-    throw core::InputError("request '" + source + "': field '" + e.field() + "' = '" + e.value() +
-                           "': " + e.allowed());
+    throw core::InputError("request '" + source + "': " + e.what());
   }
 }
 
@@ -261,8 +264,11 @@ std::string SimulateCommandLine(const TuneRequest& r, const std::vector<std::str
 }
 
 TunePlan PlanTune(const TuneRequest& r) {
-  auto bad = [](const std::string& msg) { throw std::invalid_argument(msg); };
-  if (r.controller.empty()) bad("--controller is required (smclab list)");
+  auto bad = [](const std::string& msg) { throw core::FieldError("", "", msg); };
+  if (r.controller.empty()) {
+    throw core::FieldError("controller", "",
+                           "is required (a preset: smclab list, smclab.presets())");
+  }
   const int threads = core::ResolveThreads(r.threads);
   if (r.refine_evals < 0) {
     throw core::FieldError("refine_evals", std::to_string(r.refine_evals), "must be >= 0");
@@ -283,9 +289,9 @@ TunePlan PlanTune(const TuneRequest& r) {
   {  // Limits before work: the scenario lists are built (and compared pairwise) before a run.
     const double profiles =
         r.train_profiles.empty() ? 1.0 : static_cast<double>(r.train_profiles.size());
-    core::CheckPlannedRuns(train_seeds * profiles, r.max_runs, "--train-seeds",
+    core::CheckPlannedRuns(train_seeds * profiles, r.max_runs, "train_seeds",
                            std::to_string(train_seeds), "training scenarios: seeds × profiles");
-    core::CheckPlannedRuns(holdout_seeds * profiles, r.max_runs, "--holdout-seeds",
+    core::CheckPlannedRuns(holdout_seeds * profiles, r.max_runs, "holdout_seeds",
                            std::to_string(holdout_seeds), "held-out scenarios: seeds × profiles");
   }
   TunePlan p;
@@ -319,13 +325,13 @@ TunePlan PlanTune(const TuneRequest& r) {
     spec.objectives = r.objectives;
     spec.constraints = r.constraint;
   } else if (!r.objectives.empty() || !r.constraint.empty()) {
-    bad("--objectives and --constraint need --algorithm nsga2 (the GA minimises one cost)");
+    bad("{objectives} and {constraint} need {algorithm} nsga2 (the GA minimises one cost)");
   }
   const bool seeds_given = r.train_seeds || r.train_first || !r.train_profiles.empty() ||
                            r.holdout_seeds || r.holdout_first;
   if (!r.scenarios.empty() && seeds_given) {
-    bad("--scenarios replaces --train-seeds, --train-first, --train-profiles, --holdout-seeds "
-        "and --holdout-first; give one or the other");
+    bad("{scenarios} replaces {train_seeds}, {train_first}, {train_profiles}, {holdout_seeds} "
+        "and {holdout_first}; give one or the other");
   }
   // Neither: the default scenario set (several seeds and mass profiles; the paper trains on one
   // seed, which gives gains that fail on other noise — docs/tune.md).
@@ -342,7 +348,10 @@ TunePlan PlanTune(const TuneRequest& r) {
   spec.holdout_seeds = Seeds(r.holdout_first.value_or(1001), holdout_seeds);
   for (auto s : spec.holdout_seeds) {
     for (auto t : spec.train_seeds) {
-      if (s == t) bad("held-out seed " + std::to_string(s) + " is also a training seed");
+      if (s == t) {
+        throw core::FieldError("holdout_first", std::to_string(s),
+                               "held-out seed " + std::to_string(s) + " is also a training seed");
+      }
     }
   }
   spec.profiles = r.train_profiles;

@@ -70,7 +70,7 @@ ScenarioSets LoadScenarioSets(const std::string& path, long max_runs) {
     // Limits before work: each set's scenarios against --max-runs, before they are made.
     core::CheckPlannedRuns(static_cast<double>(target->size()) +
                                static_cast<double>(count) * static_cast<double>(profiles.size()),
-                           max_runs, "--scenarios", path + " line " + std::to_string(n),
+                           max_runs, "scenarios", path + " line " + std::to_string(n),
                            cells[0] + " scenarios: seeds × profiles summed over the lines");
     for (const std::string& p : profiles) {
       for (int k = 0; k < count; ++k) {
