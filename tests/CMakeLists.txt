@@ -83,4 +83,10 @@ if(Python3_Interpreter_FOUND)
            ${PROJECT_SOURCE_DIR})
   # The house rules' own measure, on fixtures it once misread (brace initialisers, = {}).
   add_test(NAME house.Fixtures COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/house_test.py)
+  # Every page and section the code and the docs cite exists (tools/doc_refs.py), and the
+  # checker finds what is broken (its fixtures).
+  add_test(NAME docs.References COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/doc_refs.py
+           ${PROJECT_SOURCE_DIR})
+  add_test(NAME docs.References.Fixtures
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/doc_refs_test.py)
 endif()

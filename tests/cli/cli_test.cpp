@@ -168,7 +168,7 @@ bool HasTemporaries(const fs::path& dir) {
 }
 
 // One writer per output: a second simulate into a folder another one is writing is refused at
-// once with one line (exit 2) — it used to be able to leave one run's timeseries.csv beside the
+// once with one line (exit 2) — two writers could leave one run's timeseries.csv beside the
 // other's metrics.json; a tuning may not overwrite its own input; gains files that differ
 // after their last dot keep separate histories.
 TEST(Cli, OneWriterPerOutputAndNoOutputOverAnInput) {

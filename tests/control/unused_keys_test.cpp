@@ -1,4 +1,4 @@
-// Gains a controller does not use are reported (issue 14 item 6): a key set by the user that the
+// Gains a controller does not use are reported (docs/reliability.md): a key set by the user that the
 // law reads but ignores would otherwise look like a tuning knob that does nothing.
 #include <gtest/gtest.h>
 

@@ -90,8 +90,8 @@ TEST(Actuator, PracticalScenarioTakesTheGainsFiles) {
 }
 
 // Every gains file in data/gains/practical/ (the knees of the constrained practical fronts,
-// one per surface) tracks in the practical scenario as the issue asks: RMS over t >= 2 s at
-// most 0.01 rad per link, and a whole-run RMS₁+RMS₂ within 1.25× of the same gains in
+// one per surface) tracks in the practical scenario as docs/practical.md requires: RMS over t >= 2
+// s at most 0.01 rad per link, and a whole-run RMS₁+RMS₂ within 1.25× of the same gains in
 // continuous time (the paper scenario, each preset's own switching).
 TEST(Actuator, PracticalGainsTrackInThePracticalScenario) {
   const std::string dir = std::string(SMCLAB_SOURCE_DIR) + "/data/";

@@ -1,7 +1,7 @@
 #pragma once
 
-// A study's request, its fields listed once (docs/architecture.md, "One shape for every
-// study"): a command's options and --help, the JSON record of a result and Python's keywords are
+// A study's request, its fields listed once (docs/architecture.md, "One shape for a study"): a
+// command's options and --help, the JSON record of a result and Python's keywords are
 // all made from one FieldList. A field reads and writes its member as text (one item per
 // command-line occurrence) and as JSON; a bad value is a FieldError naming the field, which each
 // face words in its own spelling.

@@ -20,7 +20,7 @@
 namespace smclab::exp {
 
 /// The scenario set a tuning trains and holds out on when the request names none
-/// (docs/tune.md, "Defaults that generalise").
+/// (docs/tune.md, "Training and held-out scenarios, by default").
 inline constexpr const char* kDefaultScenarios = "data/scenarios/tuning_default.csv";
 
 /// The search a tuning runs (--algorithm).
@@ -132,8 +132,8 @@ struct TunePaths {
 /// progress; the stop flag stops it after the evaluations in flight (the best so far is written).
 using TuneHooks = core::StudyHooks;
 
-/// Whether a tuning's gains hold on the scenarios it did not see (docs/tune.md, "The held-out
-/// verdict"): they fail when a held-out run fails, or when the held-out mean exceeds
+/// Whether a tuning's gains hold on the scenarios it did not see (docs/tune.md, "Held out, and
+/// the verdict"): they fail when a held-out run fails, or when the held-out mean exceeds
 /// `factor` × the training score (NSGA-II: any of the knee's objectives over its training
 /// value). No held-out scenarios, or a stopped tuning: no verdict.
 struct TuneVerdict {

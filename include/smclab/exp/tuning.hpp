@@ -43,7 +43,7 @@ inline constexpr core::NameTable<Aggregate, 2> kAggregateNames{
 /// aggregated over the scenarios like the cost: rms = RMS₁ + RMS₂ (the paper's), chatter =
 /// TV(τ₁)/s + TV(τ₂)/s after the transient window, peak_tau = max over joints of peak |τ|,
 /// effort = ∫τᵀτ dt, rms_window = max over joints of the RMS over the window [window_start, T]
-/// (the "RMS over t ≥ 2 s per link"). rms_spread = the largest over the smallest rms of
+/// (docs/practical.md: RMS₁, RMS₂ for t ≥ 2 s). rms_spread = the largest over the smallest rms of
 /// the scenarios, whatever --aggregate says: 1 when the gains track alike everywhere, 1.25 when
 /// e.g. the sampled, saturated scenario costs 25 % more RMS than the continuous one.
 enum class Objective { kRms, kChatter, kPeakTau, kEffort, kRmsWindow, kRmsSpread };
