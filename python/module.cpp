@@ -191,6 +191,12 @@ py::dict TuneDict(const exp::TuneReport& o) {
   out["gains_path"] = o.paths.gains;
   out["history_path"] = o.paths.history;
   out["checkpoint_path"] = o.paths.checkpoint;
+  py::dict gains;
+  for (const auto& [key, value] : o.gains) gains[py::str(key)] = value;
+  out["gains"] = gains;
+  out["comments"] = o.comments;
+  out["history_json"] = o.history_json;
+  out["front_csv_text"] = o.front_csv;
   out["verdict"] =
       py::dict(py::arg("outcome") = core::NameOf(exp::kVerdictNames, o.verdict.outcome),
                py::arg("reason") = o.verdict.reason, py::arg("ratio") = o.verdict.ratio,

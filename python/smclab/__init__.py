@@ -23,7 +23,7 @@ import tempfile as _tempfile
 
 from . import _core
 from ._laws import Law, Param, _preset, register_law
-from ._load import _read_gains, load
+from ._load import load
 from ._loop import Loop, closed_loop
 from ._result import Result
 from ._util import (_numeric_gains, _pandas, _records, _sets_list, _split_config, _value_text,
@@ -196,14 +196,13 @@ def tune(controller, out=None, progress=None, **options):
     try:
         options.update(controller=_preset(controller), out=out)
         res = _core.tune(_request_json("tune", options), progress)
+        # What was written comes back as values: nothing is read back from the files.
+        history, front = res.pop("history_json"), res.pop("front_csv_text")
         if res["written"]:
-            res["gains"], res["comments"] = _read_gains(res["gains_path"])
             res["values"] = _numeric_gains(res["gains"])
-            with open(res["history_path"], encoding="utf-8") as f:
-                res["history"] = _json.load(f)
-            if res.get("front_csv"):
-                with open(res["front_csv"], encoding="utf-8") as f:
-                    res["front"] = _records(f.read())
+            res["history"] = _json.loads(history)
+            if front:
+                res["front"] = _records(front)
         if tmp is not None:
             for k in ("gains_path", "history_path", "checkpoint_path", "front_csv"):
                 res.pop(k, None)

@@ -161,6 +161,12 @@ struct TuneReport {
   TunePaths paths{""};
   double wall_seconds{0.0};
   TuneVerdict verdict;
+  // What was written, as values (a face needs not read the files back).
+  /// The gains file's keys and values, in its order ("controller.Kv" → "197.8,500").
+  std::vector<std::pair<std::string, std::string>> gains;
+  std::vector<std::string> comments;  ///< Its "# ..." header lines, without the "# ".
+  std::string history_json;           ///< The history file's text.
+  std::string front_csv;              ///< NSGA-II: the front's table (<stem>.pareto.csv).
   // The GA.
   tune::GaState state;  ///< generation < 0: stopped before the first generation finished.
   bool stalled{false};

@@ -201,6 +201,9 @@ class TuningProblem {
 /// The INI file `smclab simulate --config FILE` takes: the tuned controller.* values (17
 /// significant digits, so a rerun gives the tuned score exactly) after comment lines. A frozen
 /// format (docs/formats.md, "Gains files"): every committed and user's gains file is one.
+/// The keys and values of the gains at `u`, in the order GainsIni writes them.
+std::vector<std::pair<std::string, std::string>> GainsAt(const TuningProblem& problem,
+                                                         const std::vector<double>& u);
 std::string GainsIni(const TuningProblem& problem, const std::vector<double>& u,
                      const std::vector<std::string>& comments);
 

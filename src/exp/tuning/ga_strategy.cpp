@@ -17,7 +17,8 @@ namespace {
 
 /// The gains INI (with its provenance comments) and the history JSON, both atomically. Frozen
 /// formats (docs/formats.md): retune reads the history's "request", reproduce the header.
-void WriteGaFiles(const Campaign& c, const TuneReport& o) {
+void WriteGaFiles(const Campaign& c, TuneReport* out) {
+  const TuneReport& o = *out;
   const TuneSpec& spec = c.problem().spec();
   const TunePlan& plan = c.plan();
   nlohmann::ordered_json res;
@@ -69,8 +70,13 @@ void WriteGaFiles(const Campaign& c, const TuneReport& o) {
   history["genes"] = nlohmann::ordered_json::parse(GenesJson(c.problem().genes()));
   history["generations"] = GenerationsJson(o.state);
   history["result"] = res;
+  const std::string history_json = core::JsonText(history, 2) + "\n";
   c.WriteResult({{c.paths().gains, GainsIni(c.problem(), o.refine.x, comments)},
-                 {c.paths().history, core::JsonText(history, 2) + "\n"}});
+                 {c.paths().history, history_json}});
+  out->gains = GainsAt(c.problem(), o.refine.x);
+  out->comments = comments;
+  out->comments.insert(out->comments.begin(), "written by " + core::VersionLine());
+  out->history_json = history_json;
 }
 
 class GaStrategy final : public Tuning::Strategy {
@@ -108,7 +114,7 @@ class GaStrategy final : public Tuning::Strategy {
       o->verdict = JudgeScore(o->refine.cost, o->holdout, c.plan().verdict_factor);
     }
     if (c.root()) {
-      WriteGaFiles(c, *o);
+      WriteGaFiles(c, o);
       o->written = true;
     }
   }

@@ -91,7 +91,7 @@ std::string ParetoCsv(const TuningProblem& problem, const TuneReport& o) {
 }
 
 /// Member p's gains file: its genes and, in its header, its training and held-out objectives.
-std::string MemberIni(const Campaign& c, const TuneReport& o, std::size_t p) {
+std::vector<std::string> MemberComments(const Campaign& c, const TuneReport& o, std::size_t p) {
   const TuneSpec& spec = c.problem().spec();
   const auto names = ObjectiveNames(spec);
   auto describe = [&](const tune::MultiEvaluation& e) {
@@ -130,21 +130,29 @@ std::string MemberIni(const Campaign& c, const TuneReport& o, std::size_t p) {
   if (static_cast<int>(p) == o.knee && o.verdict.outcome != TuneVerdict::Outcome::kNone) {
     lines.insert(lines.end() - 1, "verdict: " + o.verdict.Line());
   }
-  return GainsIni(c.problem(), o.front.population[i], lines);
+  return lines;
 }
 
 /// The knee's gains, the front, its members' gains and the history, together; then the figure.
 /// Frozen formats (docs/formats.md): reproduce reads the front and the history's objectives,
 /// reference and request.
-void WriteFrontFiles(const Campaign& c, const TuneReport& o) {
+void WriteFrontFiles(const Campaign& c, TuneReport* out) {
+  const TuneReport& o = *out;
   const TunePaths& paths = c.paths();
   std::vector<std::pair<std::string, std::string>> files;
   for (std::size_t p = 0; p < o.front.front.size(); ++p) {
-    const std::string ini = MemberIni(c, o, p);
+    const std::vector<std::string> comments = MemberComments(c, o, p);
+    const std::vector<double>& u = o.front.population[o.front.front[p]];
+    const std::string ini = GainsIni(c.problem(), u, comments);
     files.emplace_back(paths.members_dir + "/member_" + std::to_string(p) + ".ini", ini);
-    if (static_cast<int>(p) == o.knee) files.emplace_back(paths.gains, ini);
+    if (static_cast<int>(p) != o.knee) continue;
+    files.emplace_back(paths.gains, ini);
+    out->gains = GainsAt(c.problem(), u);
+    out->comments = comments;
+    out->comments.insert(out->comments.begin(), "written by " + core::VersionLine());
   }
-  files.emplace_back(paths.front_csv, ParetoCsv(c.problem(), o));
+  out->front_csv = ParetoCsv(c.problem(), o);
+  files.emplace_back(paths.front_csv, out->front_csv);
   nlohmann::ordered_json h;
   nlohmann::ordered_json gens = nlohmann::ordered_json::array();
   for (std::size_t g = 0; g < o.hypervolume.size(); ++g) {
@@ -162,7 +170,8 @@ void WriteFrontFiles(const Campaign& c, const TuneReport& o) {
   h["knee"] = o.knee;
   h["complete"] = !o.interrupted;
   h["verdict"] = nlohmann::ordered_json::parse(VerdictJson(o.verdict));
-  files.emplace_back(paths.history, core::JsonText(h, 2) + "\n");
+  out->history_json = core::JsonText(h, 2) + "\n";
+  files.emplace_back(paths.history, out->history_json);
   core::OutputSet::Draw draw;  // the figure from the staged front, or an earlier one removed
   if (c.tuning().request().plots) {
     draw = [&](const auto& staged) {
@@ -238,7 +247,7 @@ class Nsga2Strategy final : public Tuning::Strategy {
           c.plan().verdict_factor);
     }
     if (!c.root()) return;  // rank 0 writes
-    WriteFrontFiles(c, *o);
+    WriteFrontFiles(c, o);
     o->written = true;
   }
 

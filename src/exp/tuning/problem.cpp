@@ -454,16 +454,33 @@ Score TuningProblem::ScoreOnScenarios(const std::vector<double>& u,
   return s;
 }
 
-std::string GainsIni(const TuningProblem& problem, const std::vector<double>& u,
-                     const std::vector<std::string>& comments) {
-  std::string out = "# written by " + core::VersionLine() + "\n";
-  for (const auto& c : comments) out += "# " + c + "\n";
+namespace {
+/// section → key → value of the gains at u, sorted as the INI holds them.
+std::map<std::string, std::map<std::string, std::string>> GainSections(
+    const TuningProblem& problem, const std::vector<double>& u) {
   std::map<std::string, std::map<std::string, std::string>> sections;
   for (const auto& a : problem.Assignments(u)) {
     const auto eq = a.find('='), dot = a.find('.');
     sections[a.substr(0, dot)][a.substr(dot + 1, eq - dot - 1)] = a.substr(eq + 1);
   }
-  for (const auto& [sec, kv] : sections) {
+  return sections;
+}
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> GainsAt(const TuningProblem& problem,
+                                                         const std::vector<double>& u) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& [sec, kv] : GainSections(problem, u)) {
+    for (const auto& [k, v] : kv) out.emplace_back(sec + "." + k, v);
+  }
+  return out;
+}
+
+std::string GainsIni(const TuningProblem& problem, const std::vector<double>& u,
+                     const std::vector<std::string>& comments) {
+  std::string out = "# written by " + core::VersionLine() + "\n";
+  for (const auto& c : comments) out += "# " + c + "\n";
+  for (const auto& [sec, kv] : GainSections(problem, u)) {
     out += "[" + sec + "]\n";
     for (const auto& [k, v] : kv) out += k + " = " + v + "\n";
   }
