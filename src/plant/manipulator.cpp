@@ -1,6 +1,7 @@
 #include "smclab/plant/manipulator.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "smclab/plant/robot_model.hpp"
 
@@ -73,6 +74,10 @@ double Manipulator::KineticEnergy(const VecN& q, const VecN& qdot, const Masses&
   return 0.5 * qdot.dot(MassMatrix(q, m) * qdot);
 }
 
+VecN Manipulator::RatedTorques() const {
+  return VecN::Constant(num_joints(), std::numeric_limits<double>::infinity());
+}
+
 namespace {
 
 /// A RobotModel as a Manipulator; the drives' friction with the simulator's switch c in place of
@@ -101,6 +106,11 @@ class ChainArm final : public Manipulator {
     return std::abs(b.G) * (f >= 0.0 ? b.Tc_pos : -b.Tc_neg);
   }
   bool has_coulomb() const override { return coulomb_; }
+  VecN RatedTorques() const override {
+    VecN limit(num_joints());
+    for (int i = 0; i < num_joints(); ++i) limit[i] = Body(i).tau_max;
+    return limit;
+  }
   VecN InverseDynamics(const VecN& q, const VecN& qd, const VecN& qdd,
                        const Masses& m) const override {
     return model_->InverseDynamics(q, qd, qdd, m.payload);

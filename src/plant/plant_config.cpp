@@ -286,7 +286,8 @@ std::shared_ptr<const MassProfile> ProfileFor(const core::Config& c, const Manip
   return arm.uses_masses() ? MassesFromConfig(c) : PayloadFromConfig(c);
 }
 
-/// plant.tau_max: per joint, or `model` (the model file's limits; none is infinite there).
+/// plant.tau_max: per joint, or `model` (the model file's limits, from the arm already built;
+/// none is infinite there).
 VecN TorqueLimits(const core::Config& c, const Manipulator& arm, const std::string& model) {
   const int n = arm.num_joints();
   if (c.GetString("plant.tau_max") != "model") {
@@ -295,12 +296,9 @@ VecN TorqueLimits(const core::Config& c, const Manipulator& arm, const std::stri
   if (model == "paper") {
     throw ConfigError("plant.tau_max", "model", "needs a model file in plant.model");
   }
-  const RobotDescription d = ReadRobotFile(model);
+  const VecN rated = arm.RatedTorques();
   VecN limit = VecN::Zero(n);
-  for (int i = 0; i < n; ++i) {
-    const double t = d.bodies[static_cast<std::size_t>(i)].tau_max;
-    limit[i] = std::isfinite(t) ? t : 0.0;
-  }
+  for (int i = 0; i < n; ++i) limit[i] = std::isfinite(rated[i]) ? rated[i] : 0.0;
   return limit;
 }
 

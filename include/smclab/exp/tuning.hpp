@@ -125,6 +125,8 @@ class TuningProblem {
   std::string ScoreName() const;
   /// The base configuration (preset, files, sets) with no gene applied.
   const core::Config& base() const { return base_; }
+  /// The controller of the base configuration, as built once.
+  const control::ControllerSpec& base_spec() const { return base_spec_; }
 
   /// The base spec with the genes at unit-space point u written in.
   control::ControllerSpec SpecAt(const std::vector<double>& u) const;

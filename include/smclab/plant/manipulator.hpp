@@ -52,6 +52,9 @@ class Manipulator {
   virtual bool uses_masses() const { return false; }
   /// Does any joint have Coulomb friction (so that sgn(q̇) needs events)?
   virtual bool has_coulomb() const = 0;
+  /// The drives' rated torques the model states (a model file's effort limits, +inf where it
+  /// states none; the paper's arm states none): what plant.tau_max = model applies.
+  virtual VecN RatedTorques() const;
 
   /// M(q) and the bias C(q, q̇)q̇ + g(q) together (by default the three calls above; a model
   /// whose recursions share their placements computes both in one pass).

@@ -230,8 +230,7 @@ Tuning::Tuning(const TuneRequest& request)
     : request_(request), plan_(PlanTune(request)), paths_(request.out) {
   problem_ = std::make_unique<TuningProblem>(plan_.spec);
   CheckOutputs(request_);
-  warnings_ = control::UnusedControllerKeys(problem_->base(),
-                                            control::ControllerSpecFromConfig(problem_->base()));
+  warnings_ = control::UnusedControllerKeys(problem_->base(), problem_->base_spec());
   // A short run's window matters to a tuning only through what it scores after the transient.
   const TuneSpec& s = plan_.spec;
   const auto windowed = [](Objective o) {

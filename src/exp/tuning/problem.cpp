@@ -83,7 +83,9 @@ double MaxOverJoints(const metrics::Metrics& m, double metrics::JointMetrics::*f
 
 TuningProblem::TuningProblem(TuneSpec spec)
     : spec_(std::move(spec)), base_(ResolveConfig(spec_.preset, spec_.config_files, spec_.sets)) {
-  base_spec_ = control::ControllerSpecFromConfig(base_);
+  // Every key of the base configuration checked (not only the controller's), its arm built once.
+  const RunSetup base_run = BuildRun(base_);
+  base_spec_ = control::ControllerSpecFromConfig(base_, base_run.scenario.num_joints());
   genes_ = control::DeclareGenes(base_spec_);
   std::vector<std::string> bounded_by(genes_.size());  // a gene bounded twice: refused
   for (const auto& b : spec_.bounds) {
@@ -109,7 +111,6 @@ TuningProblem::TuningProblem(TuneSpec spec)
   check("w_chatter", spec_.w_chatter, false);
   check("w_effort", spec_.w_effort, false);
   check("penalty", spec_.penalty, true);
-  BuildRun(base_);  // every key of the base configuration, not only the controller's
   train_ = BuildCases(spec_.Training());  // every profile and scenario file builds
   for (const ScenarioSpec& h : spec_.HeldOut()) {
     for (const Case& t : train_) {
@@ -134,8 +135,13 @@ TuningProblem::Case TuningProblem::BuildCase(const ScenarioSpec& sc) const {
   std::vector<std::string> files = spec_.config_files;
   files.insert(files.end(), sc.files.begin(), sc.files.end());
   const core::Config config = ResolveConfig(spec_.preset, files, sets);
-  Case c{sc, control::ControllerSpecFromConfig(config), plant::ScenarioFromConfig(config),
-         sim::SimOptionsFromConfig(config), metrics::MetricsOptionsFromConfig(config)};
+  // The scenario first: the controller takes its joint count from the arm already built (a
+  // model file is read once per case).
+  plant::Scenario scenario = plant::ScenarioFromConfig(config);
+  control::ControllerSpec controller =
+      control::ControllerSpecFromConfig(config, scenario.num_joints());
+  Case c{sc, std::move(controller), std::move(scenario), sim::SimOptionsFromConfig(config),
+         metrics::MetricsOptionsFromConfig(config)};
   // A scenario file may set controller keys (e.g. saturated_adaptation), not other genes.
   const std::vector<control::Gene> genes = control::DeclareGenes(c.controller);
   bool same = genes.size() == genes_.size();
