@@ -79,7 +79,7 @@ std::vector<Required> RunAndCollect(const exp::Tuning& tuning, double* cpu, doub
   const tune::RefineResult r = tune::Refine(refine_objective, ga.state.best_x, ga.state.best_cost,
                                             plan.refine, plan.refine_evals);
   const std::vector<exp::ScenarioSpec> held_out = problem.spec().HeldOut();
-  const exp::Score h = problem.ScoreOnScenarios(r.x, held_out, plan.ga.threads);
+  const exp::Score h = problem.ScoreHeldOut(r.x, plan.ga.threads);
   for (const exp::ScenarioSpec& sc : held_out) {
     out.push_back({r.x, std::nan(""), Required::From::kHeldOut, {sc}});
   }

@@ -154,6 +154,10 @@ class TuningProblem {
   /// `on_done`, when given, is called (under a lock) with the count of scenarios finished.
   Score ScoreOnScenarios(const std::vector<double>& u, const std::vector<ScenarioSpec>& scenarios,
                          int threads = 1, const std::function<void(int done)>& on_done = {}) const;
+  /// ScoreOnScenarios over the held-out scenarios (TuneSpec::HeldOut()), whose cases the problem
+  /// built once with the training ones.
+  Score ScoreHeldOut(const std::vector<double>& u, int threads = 1,
+                     const std::function<void(int done)>& on_done = {}) const;
   /// Cost of one scenario (a noise seed, and a mass profile unless empty): RMS1 + RMS2
   /// (+ weights); sets *failed.
   double ScenarioCost(const std::vector<double>& u, std::uint64_t seed, bool* failed,
@@ -163,9 +167,11 @@ class TuningProblem {
   /// the violation: 0 when every run completed, else 1 + the largest unfinished share of T (the
   /// objectives are then those of the completed runs, or the penalty if none did).
   tune::MultiEvaluation EvaluateObjectives(const std::vector<double>& u) const;
-  /// The same over other scenarios (held out).
+  /// The same over other scenarios.
   tune::MultiEvaluation EvaluateObjectivesOn(const std::vector<double>& u,
                                              const std::vector<ScenarioSpec>& scenarios) const;
+  /// The same over the held-out scenarios, built once.
+  tune::MultiEvaluation EvaluateHeldOutObjectives(const std::vector<double>& u) const;
 
   /// A stable digest of everything that determines the GA's generations: configuration, genes
   /// and bounds, training seeds, cost weights, GA operators and seed (not the thread count, not
@@ -191,13 +197,16 @@ class TuningProblem {
                                         const std::vector<Case>& cases) const;
   double CaseCost(const std::vector<double>& u, const Case& c, bool* failed,
                   std::string* status) const;
+  Score ScoreCases(const std::vector<double>& u, const std::vector<Case>& cases, int threads,
+                   const std::function<void(int done)>& on_done) const;
   class CaseRun;  ///< One case's run in progress (problem.cpp).
 
   TuneSpec spec_;
   core::Config base_;
   control::ControllerSpec base_spec_;
   std::vector<control::Gene> genes_;
-  std::vector<Case> train_;  ///< Profiles × training seeds, profile-major.
+  std::vector<Case> train_;    ///< Profiles × training seeds, profile-major.
+  std::vector<Case> holdout_;  ///< The held-out scenarios, in TuneSpec::HeldOut()'s order.
 };
 
 /// The INI file `smclab simulate --config FILE` takes: the tuned controller.* values (17

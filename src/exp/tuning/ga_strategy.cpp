@@ -107,10 +107,9 @@ class GaStrategy final : public Tuning::Strategy {
     if (!o->interrupted && !held_out.empty()) {
       const double total = static_cast<double>(held_out.size());
       c.Progress({"held-out", 0.0, total, ""});
-      o->holdout =
-          c.problem().ScoreOnScenarios(o->refine.x, held_out, c.plan().ga.threads, [&](int done) {
-            c.Progress({"held-out", static_cast<double>(done), total, ""});
-          });
+      o->holdout = c.problem().ScoreHeldOut(o->refine.x, c.plan().ga.threads, [&](int done) {
+        c.Progress({"held-out", static_cast<double>(done), total, ""});
+      });
       o->verdict = JudgeScore(o->refine.cost, o->holdout, c.plan().verdict_factor);
     }
     if (c.root()) {

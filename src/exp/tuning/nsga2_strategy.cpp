@@ -326,8 +326,7 @@ class Nsga2Strategy final : public Tuning::Strategy {
     c.Progress({"held-out", 0.0, static_cast<double>(n), ""});
     auto score = [&](int p) {
       const std::vector<double>& u = o->front.population[o->front.front[p]];
-      return held_out.empty() ? tune::MultiEvaluation{}
-                              : c.problem().EvaluateObjectivesOn(u, held_out);
+      return held_out.empty() ? tune::MultiEvaluation{} : c.problem().EvaluateHeldOutObjectives(u);
     };
     if (c.cluster().distributed() && !held_out.empty()) {
       MapBatch(c, n, score, &o->front_holdout, nullptr);

@@ -111,7 +111,8 @@ TuningProblem::TuningProblem(TuneSpec spec)
   check("w_chatter", spec_.w_chatter, false);
   check("w_effort", spec_.w_effort, false);
   check("penalty", spec_.penalty, true);
-  train_ = BuildCases(spec_.Training());  // every profile and scenario file builds
+  train_ = BuildCases(spec_.Training());   // every profile and scenario file builds
+  holdout_ = BuildCases(spec_.HeldOut());  // once: the GA's winner and every front member
   for (const ScenarioSpec& h : spec_.HeldOut()) {
     for (const Case& t : train_) {
       if (h == t.spec) {
@@ -431,8 +432,21 @@ Score TuningProblem::ScoreOn(const std::vector<double>& u, const std::vector<std
 Score TuningProblem::ScoreOnScenarios(const std::vector<double>& u,
                                       const std::vector<ScenarioSpec>& scenarios, int threads,
                                       const std::function<void(int)>& on_done) const {
+  return ScoreCases(u, BuildCases(scenarios), threads, on_done);
+}
+
+Score TuningProblem::ScoreHeldOut(const std::vector<double>& u, int threads,
+                                  const std::function<void(int)>& on_done) const {
+  return ScoreCases(u, holdout_, threads, on_done);
+}
+
+tune::MultiEvaluation TuningProblem::EvaluateHeldOutObjectives(const std::vector<double>& u) const {
+  return CasesObjectives(u, holdout_);
+}
+
+Score TuningProblem::ScoreCases(const std::vector<double>& u, const std::vector<Case>& cases,
+                                int threads, const std::function<void(int)>& on_done) const {
   Score s;
-  const std::vector<Case> cases = BuildCases(scenarios);
   const std::size_t n = cases.size();
   s.per_scenario.resize(n);
   std::vector<char> failed(n, 0);
