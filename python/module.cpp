@@ -263,7 +263,32 @@ py::list FieldsOf(const core::FieldList<R>& fields) {
   return out;
 }
 
-void DefineBench(py::module_& m) {
+/// A study as a Python function `name(request_json, progress)`: the request read through its
+/// field list (a bad field is a core::FieldError, raised as ValueError in Python's words), run
+/// on the interruptible bridge with the GIL released, its report turned into a dict on the
+/// caller's thread. `run` returns that conversion, to be called with the GIL held.
+template <typename R, typename Run>
+void DefineStudy(py::module_& m, const char* name, const core::FieldList<R>& fields, Run run,
+                 const char* interrupted_message) {
+  m.def(
+      name,
+      [&fields, run, name, interrupted_message](const std::string& request_json,
+                                                const py::object& progress) {
+        const R request = fields.FromJson(request_json, std::string("smclab.") + name);
+        std::function<py::dict()> to_dict;
+        const bool interrupted = RunInterruptible(
+            [&](const std::atomic<bool>* stop, const core::ProgressCallback& cb) {
+              const core::RunFilesScope scope;  // inputs and outputs checked against each other
+              to_dict = run(request, core::StudyHooks{cb, stop});
+            },
+            progress);
+        if (interrupted) RaiseInterrupted(interrupted_message);
+        return to_dict();
+      },
+      py::arg("request"), py::arg("progress"));
+}
+
+void DefineStudies(py::module_& m) {
   m.def(
       "fields",
       [](const std::string& study) {
@@ -275,63 +300,37 @@ void DefineBench(py::module_& m) {
                                     "': must be tune, bench, workprec or reproduce");
       },
       py::arg("study"));
-  m.def(
-      "bench",
-      [](const std::string& request_json, const py::object& progress) {
-        const exp::BenchRequest request =
-            exp::BenchRequestFields().FromJson(request_json, "smclab.bench");
-        exp::BenchReport report;
-        const bool interrupted = RunInterruptible(
-            [&](const std::atomic<bool>* stop, const core::ProgressCallback& cb) {
-              const core::RunFilesScope scope;  // inputs and outputs checked against each other
-              report = exp::Bench(request, {cb, stop});
-            },
-            progress);
-        if (interrupted) RaiseInterrupted("bench stopped between runs; nothing written");
-        return py::dict(
-            py::arg("markdown") = report.markdown, py::arg("runs_csv") = report.runs_csv,
-            py::arg("summary_csv") = report.summary_csv, py::arg("written") = report.written);
+  DefineStudy<exp::BenchRequest>(
+      m, "bench", exp::BenchRequestFields(),
+      [](const exp::BenchRequest& r, const core::StudyHooks& h) {
+        const exp::BenchReport report = exp::Bench(r, h);
+        return [report] {
+          return py::dict(
+              py::arg("markdown") = report.markdown, py::arg("runs_csv") = report.runs_csv,
+              py::arg("summary_csv") = report.summary_csv, py::arg("written") = report.written);
+        };
       },
-      py::arg("request"), py::arg("progress"));
-  m.def(
-      "workprec",
-      [](const std::string& request_json, const py::object& progress) {
-        const exp::WorkPrecRequest request =
-            exp::WorkPrecRequestFields().FromJson(request_json, "smclab.workprec");
-        exp::WorkPrecReport report;
-        const bool interrupted = RunInterruptible(
-            [&](const std::atomic<bool>* stop, const core::ProgressCallback& cb) {
-              const core::RunFilesScope scope;  // inputs and outputs checked against each other
-              report = exp::WorkPrecision(request, {cb, stop});
-            },
-            progress);
-        if (interrupted) RaiseInterrupted("workprec stopped between runs; nothing written");
-        return py::dict(py::arg("markdown") = report.markdown, py::arg("csv") = report.csv,
-                        py::arg("written") = report.written);
+      "bench stopped between runs; nothing written");
+  DefineStudy<exp::WorkPrecRequest>(
+      m, "workprec", exp::WorkPrecRequestFields(),
+      [](const exp::WorkPrecRequest& r, const core::StudyHooks& h) {
+        const exp::WorkPrecReport report = exp::WorkPrecision(r, h);
+        return [report] {
+          return py::dict(py::arg("markdown") = report.markdown, py::arg("csv") = report.csv,
+                          py::arg("written") = report.written);
+        };
       },
-      py::arg("request"), py::arg("progress"));
-}
-
-void DefineReproduce(py::module_& m) {
-  m.def(
-      "reproduce",
-      [](const std::string& request_json, const py::object& progress) {
-        const exp::ReproduceRequest request =
-            exp::ReproduceRequestFields().FromJson(request_json, "smclab.reproduce");
-        exp::ReproduceReport report;
-        const bool interrupted = RunInterruptible(
-            [&](const std::atomic<bool>* stop, const core::ProgressCallback& cb) {
-              const core::RunFilesScope scope;  // inputs and outputs checked against each other
-              report = exp::Reproduce(request, {cb, stop});
-            },
-            progress);
-        if (interrupted) {
-          RaiseInterrupted("reproduce stopped between simulations; no table written");
-        }
-        return py::dict(py::arg("table") = report.table, py::arg("written") = report.written,
-                        py::arg("figures") = report.figures);
+      "workprec stopped between runs; nothing written");
+  DefineStudy<exp::ReproduceRequest>(
+      m, "reproduce", exp::ReproduceRequestFields(),
+      [](const exp::ReproduceRequest& r, const core::StudyHooks& h) {
+        const exp::ReproduceReport report = exp::Reproduce(r, h);
+        return [report] {
+          return py::dict(py::arg("table") = report.table, py::arg("written") = report.written,
+                          py::arg("figures") = report.figures);
+        };
       },
-      py::arg("request"), py::arg("progress"));
+      "reproduce stopped between simulations; no table written");
 }
 
 }  // namespace
@@ -360,8 +359,7 @@ PYBIND11_MODULE(_core, m) {
         py::arg("max_runs"));
   m.def("tune", &Tune, py::arg("request"), py::arg("progress"));
   m.def("data_path", &smclab::plant::ResolveDataPath, py::arg("path"));
-  DefineBench(m);
-  DefineReproduce(m);
+  DefineStudies(m);
   DefineRobot(m);
   DefineLaws(m);
   DefineLoop(m);

@@ -196,15 +196,26 @@ struct FieldCodec<std::optional<T>> {
   }
 };
 
-/// A field bound to a member, its codec chosen by the member's type.
-template <typename R, typename T>
-Field<R> ValueField(std::string name, std::string cli, std::string help, T R::*member,
-                    bool recorded = true) {
+namespace fields_detail {
+/// A field's description, its functions to be filled in by the builder.
+template <typename R>
+Field<R> Named(std::string name, std::string cli, std::string help, FieldKind kind, bool recorded) {
   Field<R> f;
   f.name = std::move(name);
   f.cli = std::move(cli);
   f.help = std::move(help);
+  f.kind = kind;
   f.recorded = recorded;
+  return f;
+}
+}  // namespace fields_detail
+
+/// A field bound to a member, its codec chosen by the member's type.
+template <typename R, typename T>
+Field<R> ValueField(std::string name, std::string cli, std::string help, T R::*member,
+                    bool recorded = true) {
+  Field<R> f = fields_detail::Named<R>(std::move(name), std::move(cli), std::move(help),
+                                       FieldKind::kValue, recorded);
   f.text = [member](const R& r) { return FieldCodec<T>::Text(r.*member); };
   f.parse = [member, field = f.name](R* r, const std::string& t) {
     FieldCodec<T>::Parse(field, t, &(r->*member));
@@ -217,12 +228,8 @@ Field<R> ValueField(std::string name, std::string cli, std::string help, T R::*m
 template <typename R>
 Field<R> ListField(std::string name, std::string cli, std::string help,
                    std::vector<std::string> R::*member, bool recorded = true) {
-  Field<R> f;
-  f.name = std::move(name);
-  f.cli = std::move(cli);
-  f.help = std::move(help);
-  f.kind = FieldKind::kList;
-  f.recorded = recorded;
+  Field<R> f = fields_detail::Named<R>(std::move(name), std::move(cli), std::move(help),
+                                       FieldKind::kList, recorded);
   f.text = [member](const R& r) { return r.*member; };
   f.parse = [member](R* r, const std::string& t) { (r->*member).push_back(t); };
   f.json = [member](const R& r) { return nlohmann::ordered_json(r.*member); };
@@ -236,11 +243,8 @@ template <typename R>
 Field<R> ItemsField(std::string name, std::string cli, std::string help,
                     std::vector<std::string> R::*member, char separator = ',',
                     std::string empty_item = "", bool recorded = true) {
-  Field<R> f;
-  f.name = std::move(name);
-  f.cli = std::move(cli);
-  f.help = std::move(help);
-  f.recorded = recorded;
+  Field<R> f = fields_detail::Named<R>(std::move(name), std::move(cli), std::move(help),
+                                       FieldKind::kValue, recorded);
   f.separator = separator;
   f.text = [member, separator, empty_item](const R& r) {
     if ((r.*member).empty()) return std::vector<std::string>{};
@@ -269,11 +273,8 @@ Field<R> ItemsField(std::string name, std::string cli, std::string help,
 template <typename R>
 Field<R> NumbersField(std::string name, std::string cli, std::string help,
                       std::vector<double> R::*member, bool recorded = true) {
-  Field<R> f;
-  f.name = std::move(name);
-  f.cli = std::move(cli);
-  f.help = std::move(help);
-  f.recorded = recorded;
+  Field<R> f = fields_detail::Named<R>(std::move(name), std::move(cli), std::move(help),
+                                       FieldKind::kValue, recorded);
   f.text = [member](const R& r) {
     std::vector<std::string> items;
     for (double x : r.*member) items.push_back(ShortestNumber(x));
@@ -296,11 +297,8 @@ Field<R> NumbersField(std::string name, std::string cli, std::string help,
 template <typename R, typename E, std::size_t N>
 Field<R> EnumField(std::string name, std::string cli, std::string help, E R::*member,
                    const NameTable<E, N>& table, bool recorded = true) {
-  Field<R> f;
-  f.name = std::move(name);
-  f.cli = std::move(cli);
-  f.help = std::move(help);
-  f.recorded = recorded;
+  Field<R> f = fields_detail::Named<R>(std::move(name), std::move(cli), std::move(help),
+                                       FieldKind::kValue, recorded);
   f.text = [member, &table](const R& r) {
     return std::vector<std::string>{NameOf(table, r.*member)};
   };
@@ -322,12 +320,8 @@ Field<R> EnumField(std::string name, std::string cli, std::string help, E R::*me
 template <typename R>
 Field<R> FlagField(std::string name, std::string cli, std::string help, bool R::*member,
                    bool when_given, bool recorded = false) {
-  Field<R> f;
-  f.name = std::move(name);
-  f.cli = std::move(cli);
-  f.help = std::move(help);
-  f.kind = FieldKind::kFlag;
-  f.recorded = recorded;
+  Field<R> f = fields_detail::Named<R>(std::move(name), std::move(cli), std::move(help),
+                                       FieldKind::kFlag, recorded);
   f.text = [member, when_given](const R& r) {
     return r.*member == when_given ? std::vector<std::string>{""} : std::vector<std::string>{};
   };
