@@ -21,6 +21,7 @@
 #include "smclab/control/presets.hpp"
 #include "smclab/core/atomic_file.hpp"
 #include "smclab/core/error.hpp"
+#include "smclab/core/fields.hpp"
 #include "smclab/core/parallel.hpp"
 #include "smclab/core/version.hpp"
 #include "smclab/exp/bench.hpp"
@@ -136,8 +137,7 @@ std::shared_ptr<Run> Simulate(const std::string& controller, const std::vector<s
 std::vector<std::shared_ptr<Run>> SimulateMany(const std::vector<SimRequest>& requests, int threads,
                                                const std::vector<std::string>& keep,
                                                long max_runs) {
-  if (threads < 1)
-    throw std::invalid_argument("threads " + std::to_string(threads) + ": must be >= 1");
+  threads = core::ResolveThreads(threads);
   if (static_cast<long>(requests.size()) > max_runs) {
     throw std::invalid_argument("simulate_many: " + std::to_string(requests.size()) +
                                 " configurations, past max_runs = " + std::to_string(max_runs) +

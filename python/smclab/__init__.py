@@ -114,7 +114,7 @@ def simulate_many(configs, threads=None, keep="all", max_runs=None):
                                     {})
         requests.append(_core.SimRequest(controller, files, sets, reference))
     if threads is None:
-        threads = _os.cpu_count() or 1
+        threads = 0  # every core, resolved by the library as for every study
     limit = 1000000 if max_runs is None else int(max_runs)
     return [Result(r) for r in _core.simulate_many(requests, int(threads), keep, limit)]
 

@@ -229,6 +229,8 @@ def test_messages_are_in_pythons_words():
     # the command's message: one field, several together, and the lower floors' checks alike.
     with pytest.raises(ValueError, match=r"^threads='-1': must be >= 0 \(0 = every core\)$"):
         smclab.bench(threads=-1)
+    with pytest.raises(ValueError, match=r"^threads='-2': must be >= 0 \(0 = every core\)$"):
+        smclab.simulate_many([{"controller": "nnbsmc"}], threads=-2)
     with pytest.raises(ValueError, match=r"^objectives and constraint need algorithm nsga2"):
         smclab.tune("nnbsmc", objectives="rms")
     with pytest.raises(ValueError, match=r"^population='3': must be in \[4, 100000\]"):
