@@ -51,12 +51,16 @@ if(SMCLAB_UNITY_TESTS)
 endif()
 gtest_discover_tests(smclab_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
-# The installed library, linked by a CMake project outside the tree (tests/install/).
-add_test(NAME Install.OutsideProject
-         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
-                 -DWORK=${PROJECT_BINARY_DIR}/install_test -DGENERATOR=${CMAKE_GENERATOR}
-                 -P ${PROJECT_SOURCE_DIR}/tests/install_test.cmake)
-set_tests_properties(Install.OutsideProject PROPERTIES TIMEOUT 600)
+# The installed library, linked by a CMake project outside the tree (tests/install/). Not in the
+# sanitizer build: its archives need the sanitizers' runtime, which an outside project does not
+# link.
+if(NOT SMCLAB_SANITIZE)
+  add_test(NAME Install.OutsideProject
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DWORK=${PROJECT_BINARY_DIR}/install_test -DGENERATOR=${CMAKE_GENERATOR}
+                   -P ${PROJECT_SOURCE_DIR}/tests/install_test.cmake)
+  set_tests_properties(Install.OutsideProject PROPERTIES TIMEOUT 600)
+endif()
 
 # Modules depend one way; an include that points backwards fails this test.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}

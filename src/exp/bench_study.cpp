@@ -11,9 +11,8 @@ namespace smclab::exp {
 
 namespace {
 
-using R = BenchRequest;
-
-core::FieldList<R> MakeFields() {
+core::FieldList<BenchRequest> MakeBenchFields() {
+  using R = BenchRequest;
   using core::FlagField;
   using core::ItemsField;
   using core::ListField;
@@ -65,7 +64,7 @@ core::OutputSet BenchOutputs(const std::string& out) {
 }  // namespace
 
 const core::FieldList<BenchRequest>& BenchRequestFields() {
-  static const core::FieldList<BenchRequest> fields = MakeFields();
+  static const core::FieldList<BenchRequest> fields = MakeBenchFields();
   return fields;
 }
 

@@ -343,7 +343,7 @@ std::string WorkPrecisionMarkdown(const WorkPrecRequest& spec, const WorkPrecRes
 
 namespace {
 
-core::FieldList<WorkPrecRequest> MakeFields() {
+core::FieldList<WorkPrecRequest> MakeWorkPrecFields() {
   using R = WorkPrecRequest;
   using core::ItemsField;
   using core::NumbersField;
@@ -382,7 +382,7 @@ std::string WorkPrecCsv(const WorkPrecResult& r) {
 }  // namespace
 
 const core::FieldList<WorkPrecRequest>& WorkPrecRequestFields() {
-  static const core::FieldList<WorkPrecRequest> fields = MakeFields();
+  static const core::FieldList<WorkPrecRequest> fields = MakeWorkPrecFields();
   return fields;
 }
 

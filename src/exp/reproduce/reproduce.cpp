@@ -139,7 +139,7 @@ ReproduceReport Reproduce(const ReproduceRequest& request, const core::StudyHook
 
 namespace {
 
-core::FieldList<ReproduceRequest> MakeFields() {
+core::FieldList<ReproduceRequest> MakeReproduceFields() {
   using R = ReproduceRequest;
   using core::FlagField;
   using core::ValueField;
@@ -163,7 +163,7 @@ core::FieldList<ReproduceRequest> MakeFields() {
 }  // namespace
 
 const core::FieldList<ReproduceRequest>& ReproduceRequestFields() {
-  static const core::FieldList<ReproduceRequest> fields = MakeFields();
+  static const core::FieldList<ReproduceRequest> fields = MakeReproduceFields();
   return fields;
 }
 

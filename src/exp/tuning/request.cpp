@@ -89,7 +89,7 @@ TuneField ConstraintField() {
   return f;
 }
 
-core::FieldList<TuneRequest> MakeFields() {
+core::FieldList<TuneRequest> MakeTuneFields() {
   using R = TuneRequest;
   return core::FieldList<TuneRequest>({
       ValueField("controller", "controller,c", "preset name (smclab list)", &R::controller),
@@ -205,7 +205,7 @@ void PlanNsga2(const TuneRequest& r, TunePlan* p) {
 }  // namespace
 
 const core::FieldList<TuneRequest>& TuneRequestFields() {
-  static const core::FieldList<TuneRequest> fields = MakeFields();
+  static const core::FieldList<TuneRequest> fields = MakeTuneFields();
   return fields;
 }
 
