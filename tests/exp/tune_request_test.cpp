@@ -284,5 +284,30 @@ TEST(TuneRequest, AResealedCheckpointIsScoredAgainAndRefused) {
   fs::remove_all(dir);
 }
 
+// The fingerprint is a frozen format (docs/formats.md, "Fingerprint"): every committed gains file
+// — GA and NSGA-II, the paper's arm and the n-joint ones — names in its header the fingerprint
+// its recorded request gives today. A change in what goes into it, or in how a request reaches
+// it, would orphan every checkpoint written before; this is where it shows.
+TEST(TuneRequest, CommittedGainsCarryTheFingerprintTheirRequestGives) {
+  const fs::path root = fs::path(SMCLAB_SOURCE_DIR) / "data" / "gains";
+  const fs::path out = fs::temp_directory_path() / "smclab_fingerprints" / "g.ini";
+  int checked = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    const fs::path& p = entry.path();
+    if (p.extension() != ".ini" || p.parent_path().extension() == ".pareto") continue;
+    std::string header;
+    for (const std::string& line : GainsComments(p.string())) {
+      const auto at = line.find("fingerprint ");
+      if (at != std::string::npos) header = line.substr(at + 12, line.find(',', at) - at - 12);
+    }
+    ASSERT_FALSE(header.empty()) << p;
+    TuneRequest r = RecordedRequest(p.string());
+    r.out = out.string();
+    EXPECT_EQ(Tuning(r).fingerprint(), header) << p;
+    ++checked;
+  }
+  EXPECT_GE(checked, 13);
+}
+
 }  // namespace
 }  // namespace smclab::exp

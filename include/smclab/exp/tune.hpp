@@ -196,6 +196,8 @@ class Tuning {
   const TunePlan& plan() const { return plan_; }
   const TuningProblem& problem() const { return *problem_; }
   const TunePaths& paths() const { return paths_; }
+  /// The digest its checkpoints and gains headers carry (docs/formats.md, "Fingerprint").
+  std::string fingerprint() const;
   /// Controller keys the request sets that the law does not use (for a warning).
   const std::vector<std::string>& warnings() const { return warnings_; }
 

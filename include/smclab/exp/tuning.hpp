@@ -177,6 +177,8 @@ class TuningProblem {
   /// and bounds, training seeds, cost weights, GA operators and seed (not the thread count, not
   /// the number of generations).
   std::string Fingerprint(const tune::GaOptions& ga) const;
+  /// The same for NSGA-II ("nsga2-" + the digest), with what decides its generations.
+  std::string Fingerprint(const tune::Nsga2Options& nsga2) const;
 
  private:
   /// One scenario to score on: a noise seed and a mass profile, built from text once.

@@ -250,6 +250,8 @@ Tuning::Tuning(const TuneRequest& request)
 
 Tuning::~Tuning() = default;
 
+std::string Tuning::fingerprint() const { return strategy_->Fingerprint(); }
+
 namespace {
 
 /// The tuning's files, declared before any work (rank 0): the gains, their history and

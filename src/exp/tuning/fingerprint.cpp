@@ -103,4 +103,18 @@ std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
   return buf;
 }
 
+std::string TuningProblem::Fingerprint(const tune::Nsga2Options& n) const {
+  // The format's layout is the GA's (docs/formats.md): NSGA-II's population, seed, crossover
+  // and mutation parameters in their slots, the GA's defaults in the others (they decide
+  // nothing NSGA-II does, and changing them would orphan every NSGA-II checkpoint).
+  tune::GaOptions layout;
+  layout.population = n.population;
+  layout.seed = n.seed;
+  layout.crossover_prob = n.crossover_prob;
+  layout.sbx_eta = n.sbx_eta;
+  layout.poly_eta = n.poly_eta;
+  layout.mutation_prob = n.mutation_prob;
+  return "nsga2-" + Fingerprint(layout);
+}
+
 }  // namespace smclab::exp

@@ -190,15 +190,7 @@ class Nsga2Strategy final : public Tuning::Strategy {
   }
 
   std::string Fingerprint() const override {
-    const tune::Nsga2Options& n = tuning_.plan().nsga2;
-    tune::GaOptions g;  // the problem's digest, with what decides NSGA-II's generations
-    g.population = n.population;
-    g.seed = n.seed;
-    g.crossover_prob = n.crossover_prob;
-    g.sbx_eta = n.sbx_eta;
-    g.poly_eta = n.poly_eta;
-    g.mutation_prob = n.mutation_prob;
-    return "nsga2-" + tuning_.problem().Fingerprint(g);
+    return tuning_.problem().Fingerprint(tuning_.plan().nsga2);
   }
 
   void LoadCheckpoint(const std::string& path) override {
