@@ -10,8 +10,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "integrator_factories.hpp"
 #include "cvode_handles.hpp"
+#include "integrator_factories.hpp"
 #include "smclab/sim/integrator.hpp"
 
 namespace smclab::sim {

@@ -21,8 +21,8 @@
 #include <cmath>
 #include <vector>
 
-#include "integrator_factories.hpp"
 #include "cvode_handles.hpp"
+#include "integrator_factories.hpp"
 #include "smclab/sim/integrator.hpp"
 
 namespace smclab::sim {

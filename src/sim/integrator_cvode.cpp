@@ -2,8 +2,8 @@
 #include <cstring>
 #include <limits>
 
-#include "integrator_factories.hpp"
 #include "cvode_handles.hpp"
+#include "integrator_factories.hpp"
 #include "smclab/sim/integrator.hpp"
 
 namespace smclab::sim {

@@ -1,7 +1,7 @@
 // The smclab binary end to end: exit codes, one-line messages, and what is (not) written.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -385,7 +385,6 @@ TEST(Cli, TuneWritesGainsThatSimulateTakesAndResumeExtends) {
 }
 
 }  // namespace
-
 
 namespace {
 

@@ -1,5 +1,5 @@
-// Gains a controller does not use are reported (docs/reliability.md): a key set by the user that the
-// law reads but ignores would otherwise look like a tuning knob that does nothing.
+// Gains a controller does not use are reported (docs/reliability.md): a key set by the user that
+// the law reads but ignores would otherwise look like a tuning knob that does nothing.
 #include <gtest/gtest.h>
 
 #include "smclab/control/controller_spec.hpp"
