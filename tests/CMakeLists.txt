@@ -10,6 +10,7 @@ add_executable(smclab_tests
   control/unused_keys_test.cpp control/law_registry_test.cpp control/super_twisting_law.cpp
   sim/simulate_test.cpp sim/discontinuity_test.cpp sim/integrator_test.cpp
   sim/filippov_test.cpp sim/actuator_test.cpp sim/arm_loop_test.cpp
+ sim/joint_stops_test.cpp
   metrics/metrics_test.cpp
   tune/ga_test.cpp tune/nsga2_test.cpp
   exp/run_test.cpp exp/tuning_test.cpp exp/reproduction_test.cpp exp/workprec_test.cpp

@@ -119,9 +119,34 @@ RunSetup BuildRun(const core::Config& config) {
 
 namespace {
 
+/// plant.joint_limits = enforce: a note per joint that was on a stop (where first, how long in
+/// all); the stop holds it there to round-off, so a position within this of a limit is on it.
+void StopNotes(const plant::Scenario& sc, const sim::Trajectory& traj,
+               std::vector<std::string>* notes) {
+  constexpr double kOnStop = 1e-9;  // [rad]
+  for (int j = 0; j < sc.num_joints(); ++j) {
+    std::size_t first = traj.size();
+    double held = 0.0;
+    for (std::size_t k = 0; k < traj.size(); ++k) {
+      const double q = traj.q[k][j];
+      if (!(q >= sc.q_max[j] - kOnStop || q <= sc.q_min[j] + kOnStop)) continue;
+      if (first == traj.size()) first = k;
+      if (k > 0) held += traj.t[k] - traj.t[k - 1];
+    }
+    if (first == traj.size()) continue;
+    const bool upper = traj.q[first][j] >= sc.q_max[j] - kOnStop;
+    notes->push_back(sc.JointLabel(j) + " reached its " + (upper ? "upper" : "lower") + " stop " +
+                     core::FormatNumber("%.6g", upper ? sc.q_max[j] : sc.q_min[j]) +
+                     " rad at t = " + core::FormatNumber("%.6g", traj.t[first]) + " s and was on " +
+                     "its stops for " + core::FormatNumber("%.3g", held) +
+                     " s (plant.joint_limits = enforce)");
+  }
+}
+
 /// A note per joint that went beyond its position limits: where first, how far, how long.
 void LimitNotes(const plant::Scenario& sc, const sim::Trajectory& traj, const metrics::Metrics& m,
                 std::vector<std::string>* notes) {
+  if (sc.joint_limits == plant::JointLimitMode::kEnforce) return StopNotes(sc, traj, notes);
   for (int j = 0; j < sc.num_joints(); ++j) {
     const metrics::JointMetrics& jm = m.joint[static_cast<std::size_t>(j)];
     if (!(jm.limit_excess > 0.0)) continue;
@@ -134,7 +159,7 @@ void LimitNotes(const plant::Scenario& sc, const sim::Trajectory& traj, const me
         " rad at t = " + core::FormatNumber("%.6g", k < traj.size() ? traj.t[k] : traj.t.back()) +
         " s (by up to " + core::FormatNumber("%.3g", jm.limit_excess) + " rad, for " +
         core::FormatNumber("%.3g", jm.limit_time) +
-        " s; plant.joint_limits = stop ends a run there)");
+        " s; plant.joint_limits = stop ends a run there, enforce holds it)");
   }
 }
 

@@ -61,8 +61,9 @@ void RegisterPlantParams(core::ParamRegistry* r) {
   r->Add({"plant.qd0", "0,0", "rad/s", "initial joint velocities qdot(0) (paper: 0)"});
   r->Add({"plant.joint_limits", "warn", "-",
           "at a model's position limit: warn (a warning and the metrics limit_excess, "
-          "limit_time) | stop (the run ends there, status joint-limit); plant.q0 outside is "
-          "refused"});
+          "limit_time) | stop (the run ends there, status joint-limit) | enforce (a "
+          "mechanical stop: inelastic impact, the joint held until the net torque pulls it "
+          "back); plant.q0 outside is refused"});
   r->Add({"plant.tau_max", "0,0", "N*m",
           "actuator limit per joint: the plant receives clamp(tau, -tau_max, tau_max); 0 = none "
           "(paper); model = the model file's limits. data/scenarios/practical.ini: 150,65 "

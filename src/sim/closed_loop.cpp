@@ -9,6 +9,7 @@
 #include <string>
 
 #include "smclab/control/rbf_network.hpp"
+#include "smclab/plant/robot_model.hpp"
 
 namespace smclab::sim {
 
@@ -93,16 +94,19 @@ control::ControlInput ClosedLoop::MakeInput(double t, const double* z,
   in.qdot = Eigen::Map<const VecN>(z + n_, n_);
   in.ref = scenario_->reference->Eval(t);
   in.masses = scenario_->masses->At(t, seg.mass_piece);
-  VecN coulomb(n_);
   in.robust_sign.resize(n_);
-  for (int i = 0; i < n_; ++i) {
-    coulomb[i] = held_[CoulombOf(i)]
-                     ? seg.mode[CoulombOf(i)]
-                     : core::Switch(scenario_->coulomb, in.qdot[i], scenario_->coulomb_eps);
-    in.robust_sign[i] = seg.mode[RobustOf(i)];
-  }
-  in.friction = scenario_->arm->Friction(in.qdot, coulomb);
+  for (int i = 0; i < n_; ++i) in.robust_sign[i] = seg.mode[RobustOf(i)];
+  in.friction = scenario_->arm->Friction(in.qdot, CoulombSwitches(in.qdot, seg));
   return in;
+}
+
+VecN ClosedLoop::CoulombSwitches(const VecN& qdot, const SegmentState& seg) const {
+  VecN c(n_);
+  for (int i = 0; i < n_; ++i) {
+    c[i] = held_[CoulombOf(i)] ? seg.mode[CoulombOf(i)]
+                               : core::Switch(scenario_->coulomb, qdot[i], scenario_->coulomb_eps);
+  }
+  return c;
 }
 
 LoopSolution ClosedLoop::Solve(double t, const double* z, const SegmentState& seg,
@@ -118,10 +122,12 @@ LoopSolution ClosedLoop::Solve(double t, const double* z, const SegmentState& se
   plant::JointFlags slide{};
   plant::JointFlags stuck{};
   int sliding = 0;
-  const bool stick_slip = held_[kCoulomb1];
+  // A joint held at a stop is solved as a stuck one (q̈_i = 0, its holding torque returned).
+  bool stick_slip = held_[kCoulomb1];
+  for (int i = 0; i < n_; ++i) stick_slip = stick_slip || seg.stop[i] != 0;
   for (int i = 0; i < n_; ++i) {
     slide[i] = filippov_ && held_[RobustOf(i)] && seg.mode[RobustOf(i)] == 0.0;
-    stuck[i] = stick_slip && seg.mode[CoulombOf(i)] == 0.0;
+    stuck[i] = (held_[CoulombOf(i)] && seg.mode[CoulombOf(i)] == 0.0) || seg.stop[i] != 0;
     if (slide[i]) in.robust_sign[i] = 0.0;
     sliding += slide[i] ? 1 : 0;
   }
@@ -132,8 +138,7 @@ LoopSolution ClosedLoop::Solve(double t, const double* z, const SegmentState& se
     controller_->Calc(in, {z + 2 * n_, nx}, {xd, nx}, &r.control);
   }
   const VecN tau_d = scenario_->disturbance.At(t, seg.noise_k);
-  VecN c(n_);
-  for (int i = 0; i < n_; ++i) c[i] = seg.mode[CoulombOf(i)];
+  const VecN c = stick_slip ? CoulombSwitches(in.qdot, seg) : VecN();
   // q̈(τ) for this segment's active set (affine in τ), and the stuck joints' Coulomb torques.
   const plant::Scenario& sc = *scenario_;
   const bool saturates = sc.saturates();
@@ -226,6 +231,39 @@ double ClosedLoop::StickTorque(int joint, double t, const double* z,
   std::copy(z, z + n, zz.begin());
   zz[static_cast<std::size_t>(n_ + joint)] = 0.0;
   return Solve(t, zz.data(), trial, nullptr).stick_torque[joint];
+}
+
+double ClosedLoop::StopTorque(int joint, double t, const double* z, const SegmentState& seg) const {
+  SegmentState trial = seg;
+  if (trial.stop[static_cast<std::size_t>(joint)] == 0) {
+    trial.stop[static_cast<std::size_t>(joint)] = 1;  // held; which stop does not matter here
+  }
+  return Solve(t, z, trial, nullptr).stick_torque[joint];
+}
+
+void ClosedLoop::ApplyStopImpact(double t, double* z, const SegmentState& seg) const {
+  std::array<int, kMaxJoints> H{};
+  int count = 0;
+  for (int i = 0; i < n_; ++i) {
+    if (seg.stop[static_cast<std::size_t>(i)] != 0) H[static_cast<std::size_t>(count++)] = i;
+  }
+  if (count == 0) return;
+  const Eigen::Map<const VecN> q(z, n_);
+  const MatN M = scenario_->arm->MassMatrix(q, scenario_->masses->At(t, seg.mass_piece));
+  MatN Minv_H(n_, count);  // the columns of M⁻¹ of the held joints
+  for (int a = 0; a < count; ++a) {
+    Minv_H.col(a) = plant::SolveSpd(M, VecN::Unit(n_, H[static_cast<std::size_t>(a)]));
+  }
+  MatN G(count, count);  // (M⁻¹)_HH
+  VecN v(count);
+  for (int a = 0; a < count; ++a) {
+    v[a] = -z[n_ + H[static_cast<std::size_t>(a)]];
+    for (int b = 0; b < count; ++b) G(a, b) = Minv_H(H[static_cast<std::size_t>(a)], b);
+  }
+  const VecN lambda = plant::SolveSpd(G, v);
+  Eigen::Map<VecN> qdot(z + n_, n_);
+  qdot += Minv_H * lambda;
+  for (int a = 0; a < count; ++a) qdot[H[static_cast<std::size_t>(a)]] = 0.0;  // exact
 }
 
 double ClosedLoop::SurfaceVelocity(Channel c, double t, const double* z) const {

@@ -11,6 +11,9 @@ namespace {
 /// Consecutive events this close in time (relative) with no progress count towards Zeno.
 constexpr double kZenoTol = 1e-12;
 constexpr int kZenoCount = 100;
+/// plant.joint_limits = enforce: a joint this close to its limit (relative to max(1, |limit|))
+/// is at it [rad]: the limit's root is located to within the integrator's time tolerance.
+constexpr double kAtStopTol = 1e-8;
 }  // namespace
 
 std::string AtTime(double t) {
@@ -76,22 +79,92 @@ bool EventGuard::Count(double t, long events, IntegrationSummary* sum) {
   return true;
 }
 
-LimitRoots::LimitRoots(const ClosedLoop& loop) : sc_(loop.scenario()) {
-  if (sc_.joint_limits != plant::JointLimitMode::kStop) return;
+JointStops::JointStops(const ClosedLoop& loop)
+    : loop_(loop),
+      sc_(loop.scenario()),
+      enforce_(sc_.joint_limits == plant::JointLimitMode::kEnforce) {
+  if (sc_.joint_limits == plant::JointLimitMode::kWarn) return;
   for (int j = 0; j < loop.num_joints() && j < sc_.q_min.size() && j < sc_.q_max.size(); ++j) {
     if (std::isfinite(sc_.q_min[j]) || std::isfinite(sc_.q_max[j])) joint_.push_back(j);
   }
 }
 
-void LimitRoots::Fill(const double* z, double* g) const {
+double JointStops::Release(int j, double t, const double* z, const SegmentState& seg) const {
+  const double f = loop_.StopTorque(j, t, z, seg);
+  const double s = seg.stop[static_cast<std::size_t>(j)];
+  return s * f + (loop_.IsHeld(CoulombOf(j)) ? loop_.CoulombLimit(j, f) : 0.0);
+}
+
+void JointStops::Fill(double t, const double* z, const SegmentState& seg, double* g) const {
   for (std::size_t k = 0; k < joint_.size(); ++k) {
     const int j = joint_[k];
-    g[k] = std::min(z[j] - sc_.q_min[j], sc_.q_max[j] - z[j]);
+    g[k] = seg.stop[static_cast<std::size_t>(j)] != 0
+               ? Release(j, t, z, seg)
+               : std::min(z[j] - sc_.q_min[j], sc_.q_max[j] - z[j]);
   }
 }
 
-bool LimitRoots::Reached(const int* found, const double* z, double t,
+int JointStops::Settle(const int* found, double t, double* z, SegmentState* seg) const {
+  if (!enforce_) return 0;
+  const int n = loop_.num_joints();
+  int changes = 0;
+  bool impact = false;
+  plant::JointFlags arrived{};  // put on a stop at rest here: no event unless it stays
+  std::vector<bool> moved(joint_.size(), false);  // put on a stop with an impact here
+  const auto root = [&](std::size_t k) { return found != nullptr && found[k] != 0; };
+  for (std::size_t k = 0; k < joint_.size(); ++k) {
+    const int j = joint_[k];
+    auto& side = seg->stop[static_cast<std::size_t>(j)];
+    if (side != 0) continue;
+    // A root is located to within the integrator's time tolerance: the joint is at most this
+    // far from its limit on either side.
+    const auto near = [](double lim) { return kAtStopTol * std::max(1.0, std::abs(lim)); };
+    const double lo = sc_.q_min[j], hi = sc_.q_max[j];
+    signed char s = (std::isfinite(hi) && z[j] >= hi - near(hi))   ? 1
+                    : (std::isfinite(lo) && z[j] <= lo + near(lo)) ? -1
+                                                                   : 0;
+    if (s == 0 && root(k)) s = std::abs(z[j] - hi) < std::abs(z[j] - lo) ? 1 : -1;
+    if (s == 0 || s * z[n + j] < 0.0) continue;  // inside, or moving back already
+    z[j] = s > 0 ? sc_.q_max[j] : sc_.q_min[j];
+    side = s;
+    if (z[n + j] != 0.0) {
+      impact = true;
+      moved[k] = true;
+      ++changes;
+    } else {
+      arrived[static_cast<std::size_t>(j)] = true;
+    }
+  }
+  if (impact) loop_.ApplyStopImpact(t, z, *seg);
+  for (std::size_t k = 0; k < joint_.size(); ++k) {
+    const int j = joint_[k];
+    auto& side = seg->stop[static_cast<std::size_t>(j)];
+    const Channel c = CoulombOf(j);
+    // Held before this restart and its release root found: released whichever side of 0 the
+    // root's location left the value on.
+    const bool pulled = side != 0 && !arrived[static_cast<std::size_t>(j)] && !moved[k] && root(k);
+    if (side == 0 || (!pulled && Release(j, t, z, *seg) >= 0.0)) {
+      if (side != 0 && loop_.IsHeld(c)) seg->mode[static_cast<std::size_t>(c)] = 0.0;
+      changes += arrived[static_cast<std::size_t>(j)] ? 1 : 0;
+      continue;
+    }
+    if (loop_.IsHeld(c)) seg->mode[static_cast<std::size_t>(c)] = -side;  // slides back
+    side = 0;
+    changes += arrived[static_cast<std::size_t>(j)] ? 0 : 1;
+  }
+  if (!impact) return changes;
+  for (int j = 0; j < n; ++j) {  // Coulomb switches of the joints the impact moved
+    const Channel c = CoulombOf(j);
+    const double v = z[n + j];
+    if (!loop_.IsHeld(c) || seg->stop[static_cast<std::size_t>(j)] != 0 || v == 0.0) continue;
+    seg->mode[static_cast<std::size_t>(c)] = v > 0.0 ? 1.0 : -1.0;
+  }
+  return changes;
+}
+
+bool JointStops::Reached(const int* found, const double* z, double t,
                          IntegrationSummary* sum) const {
+  if (enforce_) return false;
   for (std::size_t k = 0; k < joint_.size(); ++k) {
     if (found[k] == 0) continue;
     const int j = joint_[k];

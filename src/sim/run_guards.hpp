@@ -1,5 +1,6 @@
 // What a run watches besides its switches (simulate.cpp's Runner): the Zeno and event-budget
-// guards, the joint-limit roots of plant.joint_limits = stop, and the words for a state.
+// guards, the joint-limit roots and stops of plant.joint_limits = stop | enforce, and the words
+// for a state.
 #pragma once
 
 #include <string>
@@ -32,19 +33,33 @@ class EventGuard {
   std::vector<double> ring_;  ///< the last switch.zeno_events event times, cyclic
 };
 
-/// plant.joint_limits = stop: one root per joint with a limit, the distance inside its range,
-/// which falls through 0 where the joint reaches a limit.
-class LimitRoots {
+/// plant.joint_limits = stop | enforce: one root per joint with a limit (docs/design.md §3,
+/// "Joint stops"). A moving joint's root is its distance inside its range, which falls through 0
+/// where it reaches a limit. A joint held at a stop (enforce, seg.stop = side s = ±1) has
+/// s·f + F_c, with f = ClosedLoop::StopTorque, which falls through 0 where the net torque pulls
+/// it back off the stop by more than its Coulomb friction holds.
+class JointStops {
  public:
-  explicit LimitRoots(const ClosedLoop& loop);
+  explicit JointStops(const ClosedLoop& loop);
   int size() const { return static_cast<int>(joint_.size()); }
-  void Fill(const double* z, double* g) const;
-  /// At a root: the run ends (status joint-limit, the message names joint, limit and time).
-  /// `found` holds this object's roots only. False when none of them was found.
+  void Fill(double t, const double* z, const SegmentState& seg, double* g) const;
+  /// stop, at a root: the run ends (status joint-limit, the message names joint, limit and
+  /// time). `found` holds this object's roots only. False when none of them was found.
   bool Reached(const int* found, const double* z, double t, IntegrationSummary* sum) const;
+  /// enforce, at a restart (`found`: this object's roots at a root, else null): every moving
+  /// joint at a limit (within the root tolerance, or its root found) that is not moving back is
+  /// put on its stop (q_i set to the limit) and the impact applied; then every held joint the
+  /// net torque pulls off (or whose release root was found) is released, its Coulomb switch set
+  /// to slide back. The other joints' Coulomb switches follow the velocities the impact gave
+  /// them. Returns how many joints changed state.
+  int Settle(const int* found, double t, double* z, SegmentState* seg) const;
 
  private:
+  /// The release root s·f + F_c of held joint j.
+  double Release(int j, double t, const double* z, const SegmentState& seg) const;
+  const ClosedLoop& loop_;
   const plant::Scenario& sc_;
+  bool enforce_{false};
   std::vector<int> joint_;
 };
 

@@ -73,7 +73,7 @@ class Runner final : public OdeSystem {
       seg_.mode[c] = (c >= kCoulomb1 && v == 0.0) ? 0.0 : (v < 0.0 ? -1.0 : 1.0);
     }
     if (loop_.sampled()) TakeSample(0.0);
-    if (!SettleStick(0.0, &sum) || !SettleSliding(0.0, &sum)) {
+    if (!SettleStops(nullptr, 0.0, &sum) || !SettleStick(0.0, &sum) || !SettleSliding(0.0, &sum)) {
       done_ = true;
       return;
     }
@@ -189,6 +189,10 @@ class Runner final : public OdeSystem {
         // Coulomb stick-slip: a sliding joint stops where q̇_i = 0; a stuck one breaks away where
         // the torque needed to hold it reaches F_c. No band is needed: sticking is a state.
         const int joint = JointOf(c);
+        if (seg_.stop[static_cast<std::size_t>(joint)] != 0) {  // held at a stop: its roots there
+          g[i] = 1.0;
+          continue;
+        }
         const double f = mode == 0.0 ? loop_.StickTorque(joint, t, z, seg_) : 0.0;
         g[i] = mode == 0.0 ? loop_.CoulombLimit(joint, f) - std::abs(f)
                            : z[loop_.num_joints() + joint];
@@ -196,7 +200,7 @@ class Runner final : public OdeSystem {
       }
       g[i] = seg_.locked[c] ? mode : loop_.SwitchValue(c, t, z) + mode * opt_.guard.hysteresis;
     }
-    limits_.Fill(z, g + root_channel_.size());
+    limits_.Fill(t, z, seg_, g + root_channel_.size());
   }
 
   int NumRoots() const { return static_cast<int>(root_channel_.size()) + limits_.size(); }
@@ -267,9 +271,12 @@ class Runner final : public OdeSystem {
     std::array<int, kNumChannels + kMaxJoints> found{};
     solver_->GetRootInfo(found.data());
     if (limits_.Reached(found.data() + root_channel_.size(), z_.data(), t, sum)) return false;
+    // An impact first: it moves the other joints.
+    if (!SettleStops(found.data() + root_channel_.size(), t, sum)) return false;
     for (std::size_t i = 0; i < root_channel_.size(); ++i) {
       if (found[i] == 0) continue;
       const Channel c = root_channel_[i];
+      if (c >= kCoulomb1 && seg_.stop[static_cast<std::size_t>(JointOf(c))] != 0) continue;
       if (c < kCoulomb1) {
         if (!(filippov_ ? ResolveSliding(c, t, sum) : SetMode(c, -seg_.mode[c], t, sum))) {
           return false;
@@ -279,8 +286,20 @@ class Runner final : public OdeSystem {
       }
     }
     if (!SettleStick(t, sum) || !SettleSliding(t, sum) || !SettleStick(t, sum)) return false;
+    if (!SettleStops(nullptr, t, sum)) return false;
     solver_->ReInit(t, z_.data(), &stats_);
     SetRootDirections();
+    return true;
+  }
+
+  /// plant.joint_limits = enforce: joints onto and off their stops (JointStops::Settle); each
+  /// change is an event for the guards.
+  bool SettleStops(const int* found, double t, IntegrationSummary* sum) {
+    const int changes = limits_.Settle(found, t, z_.data(), &seg_);
+    for (int k = 0; k < changes; ++k) {
+      stats_.events += 1;
+      if (!guard_.Count(t, stats_.events, sum)) return false;
+    }
     return true;
   }
 
@@ -354,7 +373,8 @@ class Runner final : public OdeSystem {
   void ProjectOnSurface(Channel c, double t) {
     double* z = z_.data();
     const Channel coulomb = CoulombOf(JointOf(c));
-    if (loop_.IsHeld(coulomb) && seg_.mode[coulomb] == 0.0) return;  // stuck
+    if (loop_.IsHeld(coulomb) && seg_.mode[coulomb] == 0.0) return;    // stuck
+    if (seg_.stop[static_cast<std::size_t>(JointOf(c))] != 0) return;  // at its stop
     z[loop_.num_joints() + JointOf(c)] = loop_.SurfaceVelocity(c, t, z);
   }
 
@@ -397,6 +417,7 @@ class Runner final : public OdeSystem {
       for (int j = 0; j < loop_.num_joints(); ++j) {
         const Channel c = CoulombOf(j);
         if (!loop_.IsHeld(c) || seg_.mode[c] != 0.0) continue;
+        if (seg_.stop[static_cast<std::size_t>(j)] != 0) continue;  // JointStops decides
         const double f = loop_.StickTorque(j, t, z_.data(), seg_);
         if (std::abs(f) > loop_.CoulombLimit(j, f) && !SetMode(c, f < 0.0 ? -1.0 : 1.0, t, sum)) {
           return false;
@@ -430,7 +451,10 @@ class Runner final : public OdeSystem {
     if (loop_.sampled() && static_cast<double>(sample_next_) * opt_.Ts <= t + Tol(t)) {
       TakeSample(t);
     }
-    if (!SettleStick(t, sum) || !SettleSliding(t, sum) || !SettleStick(t, sum)) return false;
+    if (!SettleStops(nullptr, t, sum) || !SettleStick(t, sum) || !SettleSliding(t, sum) ||
+        !SettleStick(t, sum)) {
+      return false;
+    }
     if (t < T - Tol(T)) {
       solver_->ReInit(t, z_.data(), &stats_);
       SetRootDirections();
@@ -492,7 +516,7 @@ class Runner final : public OdeSystem {
   double next_report_{0.0};  ///< simulated time of the next progress event
   double bad_rhs_t_{0.0};
   int bad_rhs_index_{-1};
-  LimitRoots limits_;
+  JointStops limits_;
   EventGuard guard_;
   VecN last_applied_{ZeroJoints()};  ///< The last sample's torque as the plant received it.
 };

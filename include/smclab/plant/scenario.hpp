@@ -19,10 +19,14 @@ namespace smclab::plant {
 
 /// What the plant does at a joint's position limit (plant.joint_limits; docs/robots.md): warn
 /// (the run goes on; a warning names the joint and the first time, the metrics say how far and
-/// how long) | stop (the run ends there, located as an event, status "joint-limit").
-enum class JointLimitMode { kWarn, kStop };
-inline constexpr core::NameTable<JointLimitMode, 2> kJointLimitModeNames{
-    {{JointLimitMode::kWarn, "warn"}, {JointLimitMode::kStop, "stop"}}};
+/// how long) | stop (the run ends there, located as an event, status "joint-limit") | enforce
+/// (a mechanical stop: the joint is held there by an inelastic impact, event-located, until the
+/// net torque pulls it back; docs/design.md §3, "Joint stops").
+enum class JointLimitMode { kWarn, kStop, kEnforce };
+inline constexpr core::NameTable<JointLimitMode, 3> kJointLimitModeNames{
+    {{JointLimitMode::kWarn, "warn"},
+     {JointLimitMode::kStop, "stop"},
+     {JointLimitMode::kEnforce, "enforce"}}};
 
 /// Everything on the plant's side of a run: arm, m(t), τ_d(t), reference, Coulomb switching,
 /// initial state. Immutable and shareable across threads. Per-joint values have the arm's size

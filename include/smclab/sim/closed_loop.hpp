@@ -32,6 +32,9 @@ struct SegmentState {
   std::array<double, kNumChannels> mode{Ones()};
   std::array<bool, kNumChannels> locked{};  ///< Within a minimum dwell.
   VecN tau_held{ZeroJoints()};              ///< Sampled-data torque.
+  /// plant.joint_limits = enforce: +1 while joint i is held at its upper stop, −1 at its lower
+  /// one (q_i at the limit, q̇_i ≡ 0), 0 while it moves.
+  std::array<signed char, kMaxJoints> stop{};
 
  private:
   static constexpr std::array<double, kNumChannels> Ones() {
@@ -112,6 +115,14 @@ class ClosedLoop {
   double StickTorque(int joint, double t, const double* z, const SegmentState& seg) const;
   /// The Coulomb torque `joint` can give against a holding torque f (it sticks while |f| <= it).
   double CoulombLimit(int joint, double f) const { return scenario_->arm->CoulombLimit(joint, f); }
+  /// plant.joint_limits = enforce: the torque the stop (with the joint's Coulomb friction, which
+  /// cannot be told apart from it at rest) supplies to hold `joint` where it is, q̈ = 0, with the
+  /// other joints as seg says; sign as the torques on the joint (< 0 pushes toward q_min).
+  double StopTorque(int joint, double t, const double* z, const SegmentState& seg) const;
+  /// The inelastic impact of the joints held at their stops (seg.stop): the impulse that brings
+  /// their velocities to 0, M Δq̇ = Σ_H e_i λ_i with (q̇ + Δq̇)_H = 0, changes the other joints'
+  /// velocities as M⁻¹ couples them (docs/design.md §3, "Joint stops").
+  void ApplyStopImpact(double t, double* z, const SegmentState& seg) const;
   /// Controller output and what goes with it, at one instant (recording, sampling).
   LoopSample CalcSample(double t, const double* z, const SegmentState& seg, double* xdot_out) const;
 
@@ -120,6 +131,8 @@ class ClosedLoop {
   /// limit has its adaptation handled by the controller (continuous mode; in sampled-data mode
   /// that is done at the sample, CalcSample).
   void Saturate(LoopSolution* r, double* xdot, std::size_t nx) const;
+  /// The Coulomb switch values: the held mode of an exact sign, else the smooth stand-in.
+  VecN CoulombSwitches(const VecN& qdot, const SegmentState& seg) const;
   /// Continuous mode: the adaptation fades out over the last 2 % of τ_max.
   static constexpr double kSaturationFade = 0.02;
   const plant::Scenario* scenario_;
