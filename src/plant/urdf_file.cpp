@@ -450,6 +450,9 @@ RobotDescription ReadUrdf(const std::string& path, const std::string& text,
   if (!d.bodies.empty()) {  // what rides on the tip link
     const auto h = MergeBelow(path, t, opt, *link, pending, nullptr, &d.bodies.back());
     held.insert(held.end(), h.begin(), h.end());
+    // A tip named beyond the last moving joint (a flange link on fixed joints): its frame is
+    // where plant.tool and payload.com are measured.
+    d.tool = pending;
   }
   if (!held.empty()) {
     d.notes.push_back("robot model '" + path + "': joint(s) " + List(held) + " beyond the chain" +

@@ -84,11 +84,14 @@ TEST(Robot, PumaInertiaIsTheToolboxs) {
 }
 
 // The in-house RNEA/CRBA equal KDL's solvers over the same chain (rotor inertia as KDL's joint
-// inertia; no friction, which KDL does not model), for the two committed arms and a 12-joint
-// chain, at random states.
+// inertia; no friction, which KDL does not model), for the committed arms and a 12-joint chain,
+// at random states.
 TEST(Robot, TheRecursionsEqualKdl) {
   std::vector<RobotDescription> arms = {ReadRobotFile("data/robots/puma560.ini"),
-                                        ReadRobotFile("data/robots/panda.ini"), Synthetic(12, 3),
+                                        ReadRobotFile("data/robots/panda.ini"),
+                                        ReadRobotFile("data/robots/ur5e.ini"),
+                                        ReadRobotFile("data/robots/gen3.urdf"),
+                                        Synthetic(12, 3),
                                         Tilted(7, 4)};
   std::mt19937 rng(11);
   for (RobotDescription& d : arms) {
@@ -210,7 +213,8 @@ TEST(Robot, APayloadIsAPointMassAtTheFlange) {
 
 // The unforced, frictionless arm keeps its energy: RK4 at 0.1 ms for 0.5 s from a moving pose.
 TEST(Robot, TheUnforcedArmKeepsItsEnergy) {
-  for (const char* file : {"data/robots/puma560.ini", "data/robots/panda.ini"}) {
+  for (const char* file :
+       {"data/robots/puma560.ini", "data/robots/panda.ini", "data/robots/gen3.urdf"}) {
     RobotDescription d = ReadRobotFile(file);
     for (RobotBody& b : d.bodies) b.B = b.Tc_pos = b.Tc_neg = 0.0;
     const RobotModel m(d);
@@ -343,6 +347,40 @@ TEST(Robot, BadModelFilesAreRefusedNamingTheKey) {
       "</robot>";
   EXPECT_NE(Refusal("r9.urdf", urdf).find("joint 'slide' is not revolute"), std::string::npos);
   EXPECT_NE(Refusal("r10.urdf", "<robot><oops/></robot>").find("not a URDF"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace smclab::plant
+
+namespace smclab::plant {
+namespace {
+
+// The Kinova Gen3 as written (data/robots/gen3.urdf) against the maker's published figures: at
+// q = 0 the arm stands straight up and its reach, from the shoulder axis (joint 2) to the tool
+// flange, is Kinova's 902 mm; the moving links weigh 6.49 kg (Kinova's 8.2 kg arm less its
+// 1.697 kg base); the ranges and torque limits are the user guide's.
+TEST(Robot, TheGen3HasItsPublishedReachMassAndLimits) {
+  const RobotDescription d = ReadRobotFile("data/robots/gen3.urdf", {"end_effector_link", {}});
+  const RobotModel m(d);
+  ASSERT_EQ(m.num_joints(), 7);
+  const VecN q0 = VecN::Zero(7);
+  const std::vector<Eigen::Isometry3d> T = m.BodyPoses(q0);
+  const Eigen::Vector3d flange = (T.back() * d.tool).translation();
+  const Eigen::Vector3d shoulder = T[1].translation();
+  EXPECT_NEAR(flange.z() - shoulder.z(), 0.902, 1e-3);  // the spec gives whole mm
+  // Along the parallel axes of joints 2 and 4 at q = 0 the offsets of Kinova's DH table (d of
+  // 11.8 and 12.8 mm, and the wrist's 2 x 0.175 mm) put the flange 24.95 mm off the base axis;
+  // its z axis points up, out of the arm.
+  EXPECT_NEAR(Eigen::Vector2d(flange.x(), flange.y()).norm(), 0.0249, 5e-4);
+  EXPECT_NEAR((T.back() * d.tool).linear().col(2).z(), 1.0, 1e-9);
+  double mass = 0.0;
+  for (const RobotBody& b : d.bodies) mass += b.mass;
+  EXPECT_NEAR(mass + 1.697, 8.2, 0.05);
+  EXPECT_EQ(d.bodies[0].tau_max, 39.0);
+  EXPECT_EQ(d.bodies[6].tau_max, 9.0);
+  EXPECT_EQ(d.bodies[1].q_max, 2.41);
+  EXPECT_EQ(d.bodies[3].q_min, -2.66);
+  EXPECT_FALSE(std::isfinite(d.bodies[0].q_max));  // continuous
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "sim_test_util.hpp"
@@ -191,13 +192,19 @@ TEST(ArmLoop, CommittedGainsTrackEveryJoint) {
 }
 
 // Gains that mean the same on any arm: every built-in preset, with its hand gains and no per-arm
-// editing, tracks the PUMA 560, the Panda and the UR5e at 1 kHz sampled within the arms' torque
-// limits — no sampled-loop warning, under 1 % of the run at a limit, the window RMS within the
-// bounds docs/robots.md's table states (1e-2 rad for the NN-SMC presets, the baselines' from
-// the PUMA's drive friction and the UR5e wrist's payload). controller.gain_scale = none (the
-// paper arm's gains as written) is what the check warns about.
+// editing, tracks the PUMA 560, the Panda, the UR5e and the Kinova Gen3 at 1 kHz sampled within
+// the arms' torque limits — no sampled-loop warning, under 1 % of the run at a limit, the window
+// RMS within 1e-2 rad but in the cells docs/robots.md's table names with their reasons.
+// controller.gain_scale = none (the paper arm's gains as written) is what the check warns about.
 TEST(ArmLoop, EveryPresetTracksEveryArmSampled) {
-  for (const char* arm : {"puma560", "panda", "ur5e"}) {
+  // The cells of docs/robots.md's table above 1e-2 rad, each with the reason the table gives,
+  // at 1.25 times the RMS it states; every other cell is held to 1e-2.
+  const std::map<std::string, double> beyond = {
+      {"puma560 pd-gravity", 1.9e-2},   {"puma560 computed-torque", 1.9e-2},
+      {"panda nnbbtsmc", 1.4e-2},       {"ur5e nnbbtsmc", 3.0e-2},
+      {"ur5e computed-torque", 1.4e-2}, {"gen3 nnbsmc", 1.8e-2},
+      {"gen3 nnbtsmc", 1.9e-2},         {"gen3 nnbbtsmc", 3.4e-2}};
+  for (const char* arm : {"puma560", "panda", "ur5e", "gen3"}) {
     const std::string scenario = std::string("data/scenarios/") + arm + ".ini";
     for (const char* preset : {"nnbsmc", "nnbtsmc", "nnbbtsmc", "pd-gravity", "computed-torque"}) {
       const exp::RunSetup s = FromFiles(preset, {scenario});
@@ -207,11 +214,12 @@ TEST(ArmLoop, EveryPresetTracksEveryArmSampled) {
       ASSERT_EQ(s.sim.mode, SimOptions::Mode::kSampled);
       const exp::RunResult r = exp::Execute(s);
       ASSERT_TRUE(r.sim.summary.ok) << arm << " " << preset << ": " << r.sim.summary.message;
-      const bool nn = std::string(preset) == "nnbsmc" || std::string(preset) == "nnbtsmc";
+      const auto cell = beyond.find(std::string(arm) + " " + preset);
+      const double bound = cell != beyond.end() ? cell->second : 1e-2;
       for (std::size_t j = 0; j < r.metrics.joint.size(); ++j) {
         const metrics::JointMetrics& m = r.metrics.joint[j];
         EXPECT_LT(m.sat_share, 0.01) << arm << " " << preset << " joint " << j + 1;
-        EXPECT_LE(m.rms_window, nn ? 1e-2 : 2.5e-2) << arm << " " << preset << " joint " << j + 1;
+        EXPECT_LE(m.rms_window, bound) << arm << " " << preset << " joint " << j + 1;
       }
     }
   }
