@@ -230,6 +230,30 @@ TEST(ArmLoop, EveryPresetTracksEveryArmSampled) {
   EXPECT_NE(raw.warnings.back().find("joint 7"), std::string::npos) << raw.warnings.back();
 }
 
+// The sampled-loop check looks along the reference path, not only at the start: the Gen3 with
+// its shoulder about Kinova's 15 degrees (the committed scenario's centre moved to 0.7 rad for
+// this) passes q2 = 0, where joints 1 and 3 align; the warning names the time and the two joints.
+TEST(ArmLoop, TheSampledLoopCheckFollowsTheReferencePath) {
+  const std::string home =
+      "0, 0.2617993877991494, 3.141592653589793, -2.2689280275926285, 0, "
+      "0.9599310885968813, 1.5707963267948966";
+  const exp::RunSetup s =
+      FromFiles("nnbsmc", {"data/scenarios/gen3.ini"}, {"plant.q0=" + home, "ref.centre=" + home});
+  std::string warning;
+  for (const std::string& w : s.warnings) {
+    if (w.find("sampled velocity loop") != std::string::npos) warning = w;
+  }
+  ASSERT_FALSE(warning.empty());
+  EXPECT_NE(warning.find("on the reference path at t = 7."), std::string::npos) << warning;
+  EXPECT_NE(warning.find("joint 1 (joint_1) and joint 3 (joint_3)"), std::string::npos) << warning;
+  // At the start alone it is stable: a run of 1 s stays inside the safe part of the path.
+  const exp::RunSetup early = FromFiles("nnbsmc", {"data/scenarios/gen3.ini"},
+                                        {"plant.q0=" + home, "ref.centre=" + home, "sim.T=1"});
+  for (const std::string& w : early.warnings) {
+    EXPECT_EQ(w.find("sampled velocity loop"), std::string::npos) << w;
+  }
+}
+
 // The scaling itself: the paper's arm keeps its gains; a model-file arm's preset gains are read
 // per unit of each joint's effective inertia (b per unit of its disturbance bound); gains the
 // user gives stay as given.
