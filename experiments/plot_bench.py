@@ -1,10 +1,12 @@
 #!/usr/bin/python3
-"""Pareto plot of the controller benchmark: mean RMS over the joints against chattering (TV/s),
-one point per configuration x switching option, the Pareto front joined.
+"""Figures of the controller benchmark: the Pareto plot, mean RMS over the joints against
+chattering (TV/s), one point per configuration x switching option, the Pareto front joined; and
+every joint's RMS per row (joints.png), so the joint that tracks worst is seen on any arm.
 
 usage: experiments/plot_bench.py OUT_DIR
 
-Reads OUT_DIR/bench.csv written by `smclab bench`; writes OUT_DIR/pareto.png atomically.
+Reads OUT_DIR/bench.csv written by `smclab bench`; writes OUT_DIR/pareto.png and
+OUT_DIR/joints.png atomically.
 Deterministic: no dates in the file. Needs Debian's python3-matplotlib and python3-numpy.
 """
 import csv
@@ -64,6 +66,37 @@ def main(out):
     ax.legend(fontsize=8)
     fig.tight_layout()
     figio.save(fig, out, "pareto", dpi=110)
+    joints_figure(rows, out)
+
+
+def joint_count(r):
+    """How many rmsK columns the table has (one per joint of the arm)."""
+    n = 0
+    while ("rms%d" % (n + 1)) in r:
+        n += 1
+    return n
+
+
+def joints_figure(rows, out):
+    """Every joint's mean RMS over the seeds per row, grouped bars, log scale."""
+    n = joint_count(rows[0]) if rows else 0
+    fig, ax = plt.subplots(figsize=(max(8.0, 0.32 * n * len(rows) + 2.0), 5.5))
+    width = 0.8 / max(n, 1)
+    cmap = plt.get_cmap("tab10" if n <= 10 else "tab20")
+    for j in range(n):
+        x = [k + (j - 0.5 * (n - 1)) * width for k in range(len(rows))]
+        y = [float(r["rms%d" % (j + 1)]) for r in rows]
+        ax.bar(x, y, width, color=cmap(j % cmap.N), label="joint %d" % (j + 1))
+    ax.set_xticks(range(len(rows)))
+    ax.set_xticklabels(["%s (%s)" % (r["config"], r["switching"]) for r in rows], rotation=35,
+                       ha="right", fontsize=7)
+    ax.set_yscale("log")
+    ax.set_ylabel("RMS error over the metrics window [rad], mean of the seeds")
+    ax.set_title("Controller benchmark: every joint's tracking")
+    ax.grid(True, axis="y", which="both", lw=0.3)
+    ax.legend(fontsize=7, ncol=min(n, 7))
+    fig.tight_layout()
+    figio.save(fig, out, "joints", dpi=110)
 
 
 if __name__ == "__main__":

@@ -37,7 +37,7 @@ int BenchCommand(int argc, char** argv) {
     if (!parsed.Has("quiet")) {
       std::cout << "\n"
                 << report.markdown << "\nwrote " << request.out
-                << "/bench_runs.csv, bench.csv, bench.md" << (request.plots ? ", pareto.png" : "")
+                << "/bench_runs.csv, bench.csv, bench.md" << (request.plots ? ", pareto.png, joints.png" : "")
                 << "\n";
     }
   } catch (...) {

@@ -154,7 +154,20 @@ int CheckArm(const BenchRequest& spec, const RunSetup& run, const std::string& r
 
 }  // namespace
 
-std::vector<BenchTask> PlanBench(const BenchRequest& spec) {
+BenchRequest WithArmDefaults(const BenchRequest& request) {
+  if (!request.suite.empty() && !request.profiles.empty()) return request;
+  BenchRequest r = request;
+  const bool arm = ResolveConfig("nnbsmc", r.config, r.set).GetString("plant.model") != "paper";
+  if (r.suite.empty()) r.suite = arm ? "data/bench_suite_arm.csv" : "data/bench_suite.csv";
+  if (r.profiles.empty()) {
+    r.profiles = arm ? std::vector<std::string>{"configured"}
+                     : std::vector<std::string>{"constant", "payload", "heavy", "sinusoid"};
+  }
+  return r;
+}
+
+std::vector<BenchTask> PlanBench(const BenchRequest& request) {
+  const BenchRequest spec = WithArmDefaults(request);
   return PlanBench(spec, LoadRows(plant::ResolveDataPath(spec.suite), ""));
 }
 
@@ -281,7 +294,8 @@ void PlanRow(const BenchRequest& spec, const RowSpec& row, const std::string& ga
 
 }  // namespace
 
-std::vector<BenchTask> PlanBench(const BenchRequest& spec, const std::vector<RowSpec>& rows) {
+std::vector<BenchTask> PlanBench(const BenchRequest& request, const std::vector<RowSpec>& rows) {
+  const BenchRequest spec = WithArmDefaults(request);
   CheckBenchRequest(spec, rows);
   std::vector<BenchTask> tasks;
   for (const RowSpec& row : rows) {
@@ -493,8 +507,9 @@ BenchResult RunBench(const BenchRequest& spec, const core::StudyHooks& hooks) {
   return RunBench(spec, PlanBench(spec), hooks);
 }
 
-BenchResult RunBench(const BenchRequest& spec, const std::vector<BenchTask>& tasks,
+BenchResult RunBench(const BenchRequest& request, const std::vector<BenchTask>& tasks,
                      const core::StudyHooks& hooks) {
+  const BenchRequest spec = WithArmDefaults(request);
   const int threads = core::ResolveThreads(spec.threads);
   const int record = RecordSize(tasks.empty() ? 2 : tasks.front().joints);
   const tune::Cluster& cluster = tune::Cluster::Get();

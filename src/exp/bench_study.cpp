@@ -19,7 +19,10 @@ core::FieldList<BenchRequest> MakeBenchFields() {
   using core::ValueField;
   return core::FieldList<R>({
       ValueField("out", "out,o", "output folder", &R::out, false),
-      ValueField("suite", "suite", "configurations: CSV name,preset,gains,sets,what", &R::suite),
+      ValueField("suite", "suite",
+                 "configurations: CSV name,preset,gains,sets,what (default: data/bench_suite.csv; "
+                 "on an arm from a model file data/bench_suite_arm.csv)",
+                 &R::suite),
       ItemsField("configs", "configs", "comma list of suite names to run (default: all)",
                  &R::configs),
       ValueField("seeds", "seeds", "noise seeds per scenario", &R::seeds),
@@ -27,7 +30,8 @@ core::FieldList<BenchRequest> MakeBenchFields() {
                  &R::first_seed),
       ItemsField("profiles", "profiles",
                  "comma list: constant | payload (default table) | heavy | sinusoid | configured "
-                 "(the configuration's own; the only one for an arm from a model file)",
+                 "(the configuration's own; the only one, and the default, for an arm from a model "
+                 "file; default on the paper's arm: constant,payload,heavy,sinusoid)",
                  &R::profiles),
       ListField("config", "config",
                 "INI file(s) for every run, e.g. an arm's scenario data/scenarios/puma560.ini",
@@ -50,7 +54,8 @@ core::FieldList<BenchRequest> MakeBenchFields() {
       ValueField("max_runs", "max-runs",
                  "largest number of runs planned before the first (docs/reliability.md)",
                  &R::max_runs, false),
-      FlagField("plots", "no-plots", "skip pareto.png (no matplotlib needed)", &R::plots, false),
+      FlagField("plots", "no-plots", "skip pareto.png and joints.png (no matplotlib needed)",
+                &R::plots, false),
   });
 }
 
@@ -59,7 +64,9 @@ core::FieldList<BenchRequest> MakeBenchFields() {
 core::OutputSet BenchOutputs(const std::string& out) {
   core::OutputSet set = core::OutputSet::Folder(out);
   for (const char* f : {"/bench_runs.csv", "/bench.csv", "/bench.md"}) set.Declare(out + f);
-  set.DeclareReplaced(out + "/pareto.png");  // drawn from these tables, or gone
+  for (const char* f : {"/pareto.png", "/joints.png"}) {
+    set.DeclareReplaced(out + f);  // drawn from these tables, or gone
+  }
   return set;
 }
 
@@ -70,7 +77,8 @@ const core::FieldList<BenchRequest>& BenchRequestFields() {
   return fields;
 }
 
-BenchReport Bench(const BenchRequest& request, const core::StudyHooks& hooks) {
+BenchReport Bench(const BenchRequest& asked, const core::StudyHooks& hooks) {
+  const BenchRequest request = WithArmDefaults(asked);
   const std::vector<BenchTask> tasks = PlanBench(request);  // every bad input, before any work
   const bool root = tune::Cluster::Get().root();
   const bool write = root && !request.out.empty();
@@ -91,7 +99,10 @@ BenchReport Bench(const BenchRequest& request, const core::StudyHooks& hooks) {
                   {out + "/bench.md", report.markdown}},
                  draw);
   report.written = {out + "/bench_runs.csv", out + "/bench.csv", out + "/bench.md"};
-  if (request.plots) report.written.push_back(out + "/pareto.png");
+  if (request.plots) {
+    report.written.push_back(out + "/pareto.png");
+    report.written.push_back(out + "/joints.png");
+  }
   return report;
 }
 

@@ -8,7 +8,8 @@
 
 namespace smclab::exp {
 
-std::string BenchMarkdown(const BenchRequest& spec, const BenchResult& r) {
+std::string BenchMarkdown(const BenchRequest& request, const BenchResult& r) {
+  const BenchRequest spec = WithArmDefaults(request);
   std::ostringstream md;
   std::string profiles, options;
   for (const auto& p : spec.profiles) profiles += (profiles.empty() ? "" : ", ") + p;

@@ -127,6 +127,28 @@ TEST(Bench, SameResultsOnOneAndTwoThreadsAndParetoIsConsistent) {
 
 // On a sampled scenario every row runs sampled at the scenario's T_s (or the --ts axis), says
 // so, and no row is a copy of another; options with no sampled meaning are refused.
+// With no suite and no profiles given, a bench takes its arm's defaults: the paper's suite and
+// four mass profiles on the paper's arm; on an arm from a model file the rows that take any arm
+// and its configured profile (the paper arm's tuned gains do not fit a 7-joint arm).
+TEST(Bench, AnArmTakesItsOwnSuiteAndProfileByDefault) {
+  BenchRequest paper;
+  const BenchRequest p = WithArmDefaults(paper);
+  EXPECT_EQ(p.suite, "data/bench_suite.csv");
+  EXPECT_EQ(p.profiles, (std::vector<std::string>{"constant", "payload", "heavy", "sinusoid"}));
+  BenchRequest arm;
+  arm.config = {"data/scenarios/gen3.ini"};
+  arm.seeds = 1;
+  const BenchRequest a = WithArmDefaults(arm);
+  EXPECT_EQ(a.suite, "data/bench_suite_arm.csv");
+  EXPECT_EQ(a.profiles, std::vector<std::string>{"configured"});
+  const std::vector<BenchTask> tasks = PlanBench(arm);
+  ASSERT_FALSE(tasks.empty());
+  for (const BenchTask& t : tasks) EXPECT_EQ(t.joints, 7) << t.config;
+  BenchRequest given = arm;  // what is given stays given
+  given.suite = "data/bench_suite_puma560.csv";
+  EXPECT_EQ(WithArmDefaults(given).suite, "data/bench_suite_puma560.csv");
+}
+
 TEST(Bench, ASampledScenarioRunsEveryRowInItsTimeModel) {
   BenchRequest s;
   s.suite = "data/bench_suite_puma560.csv";
@@ -272,8 +294,9 @@ TEST(Bench, AnArmFromAModelFile) {
   s.seeds = 1;
   s.switching = {"smooth"};
   s.set = {"sim.T=0.5"};
-  EXPECT_THROW(PlanBench(s), core::FieldError) << "the default profiles are the paper's";
-  s.profiles = {"configured"};
+  s.profiles = {"payload"};
+  EXPECT_THROW(PlanBench(s), core::FieldError) << "a paper's mass profile, given, is refused";
+  s.profiles = {};  // the arm's default: configured
   const BenchResult r = RunBench(s);
   EXPECT_EQ(r.joints, 6);
   ASSERT_EQ(r.summary.size(), 2u);

@@ -25,14 +25,17 @@ namespace smclab::exp {
 /// A benchmark as it is asked for: `smclab bench`'s options and smclab.bench()'s keywords. Its
 /// fields are listed once, in BenchRequestFields(); defaults are the command's.
 struct BenchRequest {
-  std::string suite{"data/bench_suite.csv"};
+  /// The rows; empty = the arm's default: data/bench_suite.csv on the paper's arm,
+  /// data/bench_suite_arm.csv (the rows that take any arm) on an arm from a model file.
+  std::string suite;
   std::vector<std::string> configs;  ///< Configuration names to keep; empty = all.
   int seeds{3};
   std::uint64_t first_seed{3001};  ///< Held out from tuning (training 1, held-out 1001-1010).
   /// constant | payload (the default table) | heavy (data/mass_profile_heavy.csv) | sinusoid:
   /// the paper's arm's link masses; configured: the configuration's own (an arm from a model
-  /// file, whose masses do not vary, takes only this one).
-  std::vector<std::string> profiles{"constant", "payload", "heavy", "sinusoid"};
+  /// file, whose masses do not vary, takes only this one). Empty = the arm's default: all four
+  /// of the paper's on its arm, configured on a model-file arm.
+  std::vector<std::string> profiles;
   /// Configuration files for every run (e.g. an arm's scenario, data/scenarios/puma560.ini),
   /// after the preset and before a row's gains file.
   std::vector<std::string> config;
@@ -117,6 +120,9 @@ struct BenchTask {
 };
 /// The matrix, checked: throws core::FieldError (a bad field), ConfigError/InputError (a bad
 /// suite, key or file) before any run.
+/// The request with its arm's defaults filled in (an empty suite or profile list; see the
+/// fields), as every function here reads it.
+BenchRequest WithArmDefaults(const BenchRequest& request);
 std::vector<BenchTask> PlanBench(const BenchRequest& request);
 /// The same on rows already read (request.suite names them in messages).
 std::vector<BenchTask> PlanBench(const BenchRequest& request, const std::vector<RowSpec>& rows);
