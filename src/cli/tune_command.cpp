@@ -105,6 +105,9 @@ int ReportGa(const exp::Tuning& tuning, const exp::TuneReport& o, bool quiet) {
     std::printf("  held-out (%zu scenarios): %.6g +- %.3g, worst %.6g, %d failed%s\n", held_out,
                 o.holdout.mean, o.holdout.stddev, o.holdout.worst, o.holdout.failures, why.c_str());
   }
+  for (const std::string& line : o.comments) {
+    if (line.rfind("on a bound: ", 0) == 0) std::printf("  %s\n", line.c_str());
+  }
   std::printf("  wrote %s, %s (checkpoint %s), %.1f s\n", o.paths.gains.c_str(),
               o.paths.history.c_str(), o.paths.checkpoint.c_str(), o.wall_seconds);
   return ReportVerdict(o, quiet);

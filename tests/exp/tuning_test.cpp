@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "smclab/core/error.hpp"
+#include "smclab/core/format.hpp"
 #include "smclab/exp/checkpoint.hpp"
 #include "smclab/exp/run.hpp"
 #include "smclab/exp/tune.hpp"
@@ -30,6 +31,29 @@ TEST(TuningProblem, BlowUpCandidateIsPenalisedNotFatal) {
   EXPECT_TRUE(std::isfinite(e.cost));
   EXPECT_GT(e.cost, 10.0);  // penalty·(1 + unfinished share)
   EXPECT_LT(e.cost, 20.0);
+}
+
+// The genes that end on a bound of the box are named, with the bound and which one; a gene
+// inside it (or just inside the tolerance) is not.
+TEST(TuningProblem, GenesOnABoundAreNamed) {
+  const TuningProblem p(Spec("nnbsmc", {"sim.T=1"}));
+  std::vector<double> u(p.genes().size(), 0.5);
+  EXPECT_EQ(OnBoundsLine(p, u), "");
+  u[0] = 1.0;
+  u[1] = 1e-7;
+  u[2] = 1e-5;  // inside: not on a bound
+  const std::string line = OnBoundsLine(p, u);
+  EXPECT_EQ(line.rfind("on a bound: 2 of " + std::to_string(u.size()) + " genes (", 0), 0u) << line;
+  EXPECT_NE(line.find(p.genes()[0].name + " = " + core::FormatNumber("%.6g", p.genes()[0].hi) +
+                      " (upper)"),
+            std::string::npos)
+      << line;
+  EXPECT_NE(line.find(p.genes()[1].name + " = " + core::FormatNumber("%.6g", p.genes()[1].lo) +
+                      " (lower)"),
+            std::string::npos)
+      << line;
+  EXPECT_EQ(line.find(p.genes()[2].name + " ="), std::string::npos) << line;
+  EXPECT_NE(line.find("docs/practical.md"), std::string::npos);
 }
 
 TEST(TuningProblem, BaseGenesReproduceTheBaseConfiguration) {

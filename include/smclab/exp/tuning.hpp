@@ -228,6 +228,12 @@ class TuningProblem {
 /// The INI file `smclab simulate --config FILE` takes: the tuned controller.* values (17
 /// significant digits, so a rerun gives the tuned score exactly) after comment lines. A frozen
 /// format (docs/formats.md, "Gains files"): every committed and user's gains file is one.
+/// "on a bound: Kv1 = 500 (upper), Lambda2 = 20 (upper); ..." for the genes of `u` within
+/// kOnBoundTol of a bound of the box (in the unit space the search runs in), with the hint to
+/// widen the box or score a practical objective; "" when none is.
+std::string OnBoundsLine(const TuningProblem& problem, const std::vector<double>& u);
+inline constexpr double kOnBoundTol = 1e-6;
+
 /// The keys and values of the gains at `u`, in the order GainsIni writes them.
 std::vector<std::pair<std::string, std::string>> GainsAt(const TuningProblem& problem,
                                                          const std::vector<double>& u);

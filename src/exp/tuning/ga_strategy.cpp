@@ -63,6 +63,9 @@ void WriteGaFiles(const Campaign& c, TuneReport* out) {
     comments.push_back("held-out score over " + HeldOutWhat(spec) + ": " + held);
     comments.push_back("verdict: " + o.verdict.Line());
   }
+  if (std::string b = OnBoundsLine(c.problem(), o.refine.x); !b.empty()) {
+    comments.push_back(std::move(b));
+  }
   comments.push_back("use: " + c.UseLine(c.paths().gains));
   nlohmann::ordered_json history;
   history["request"] = nlohmann::ordered_json::parse(TuneRequestJson(c.tuning().request()));

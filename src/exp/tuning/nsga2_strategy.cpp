@@ -130,6 +130,8 @@ std::vector<std::string> MemberComments(const Campaign& c, const TuneReport& o, 
   if (static_cast<int>(p) == o.knee && o.verdict.outcome != TuneVerdict::Outcome::kNone) {
     lines.insert(lines.end() - 1, "verdict: " + o.verdict.Line());
   }
+  const std::string bounds = OnBoundsLine(c.problem(), o.front.population[o.front.front[p]]);
+  if (!bounds.empty()) lines.insert(lines.end() - 1, bounds);
   return lines;
 }
 

@@ -526,6 +526,25 @@ std::map<std::string, std::map<std::string, std::string>> GainSections(
 }
 }  // namespace
 
+std::string OnBoundsLine(const TuningProblem& problem, const std::vector<double>& u) {
+  std::string list;
+  int count = 0;
+  const std::vector<control::Gene>& genes = problem.genes();
+  for (std::size_t i = 0; i < genes.size() && i < u.size(); ++i) {
+    const bool lower = u[i] <= kOnBoundTol, upper = u[i] >= 1.0 - kOnBoundTol;
+    if (!lower && !upper) continue;
+    list += (list.empty() ? "" : ", ") + genes[i].name + " = " +
+            core::FormatNumber("%.6g", lower ? genes[i].lo : genes[i].hi) +
+            (lower ? " (lower)" : " (upper)");
+    ++count;
+  }
+  if (count == 0) return "";
+  return "on a bound: " + std::to_string(count) + " of " + std::to_string(genes.size()) +
+         " genes (" + list +
+         "); the score may improve beyond the box: widen it (--bound NAME=LO:HI) or score a "
+         "practical objective (docs/practical.md)";
+}
+
 std::vector<std::pair<std::string, std::string>> GainsAt(const TuningProblem& problem,
                                                          const std::vector<double>& u) {
   std::vector<std::pair<std::string, std::string>> out;
