@@ -99,6 +99,7 @@ void BM_ClosedLoopRhs(benchmark::State& state) {
   const sim::ClosedLoop loop(setup.scenario, *setup.controller, false);
   std::vector<double> z(static_cast<std::size_t>(loop.num_states()), 0.1), zd(z.size());
   sim::SegmentState seg;
+  loop.StoreDisturbance(&seg);  // as the driver does at each interval of a held τ_d
   double t = 0.0;
   for (auto _ : state) {
     loop.CalcRhs(t, z.data(), seg, zd.data());

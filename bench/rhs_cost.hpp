@@ -18,6 +18,7 @@ inline double MeasureRhsNs(const exp::RunSetup& setup) {
   const sim::ClosedLoop loop(setup.scenario, *setup.controller, false);
   std::vector<double> z(static_cast<std::size_t>(loop.num_states()), 0.1), zd(z.size());
   sim::SegmentState seg;
+  loop.StoreDisturbance(&seg);  // as the driver does at each interval of a held τ_d
   std::vector<double> ns;
   constexpr int kBatch = 100000;
   // Three batches to warm up (the clock and the caches: the first ones at start-up ran ~30 %

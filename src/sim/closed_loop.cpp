@@ -89,6 +89,28 @@ void ClosedLoop::SetInitialState(double* z) const {
 control::ControlInput ClosedLoop::MakeInput(double t, const double* z,
                                             const SegmentState& seg) const {
   control::ControlInput in;
+  FillInput(t, z, seg, &in);
+  return in;
+}
+
+VecN ClosedLoop::DisturbanceAt(double t, const SegmentState& seg) const {
+  if (seg.tau_d_k == seg.noise_k) return seg.tau_d_held;
+  return scenario_->disturbance.At(t, seg.noise_k);
+}
+
+void ClosedLoop::StoreDisturbance(SegmentState* seg) const {
+  const plant::Disturbance& d = scenario_->disturbance;
+  if (d.params().kind != plant::DisturbanceKind::kHeld) {
+    seg->tau_d_k = -1;
+    return;
+  }
+  seg->tau_d_held = d.At(0.0, seg->noise_k);  // t does not enter a held sample
+  seg->tau_d_k = seg->noise_k;
+}
+
+void ClosedLoop::FillInput(double t, const double* z, const SegmentState& seg,
+                           control::ControlInput* out) const {
+  control::ControlInput& in = *out;
   in.t = t;
   in.q = Eigen::Map<const VecN>(z, n_);
   in.qdot = Eigen::Map<const VecN>(z + n_, n_);
@@ -97,7 +119,6 @@ control::ControlInput ClosedLoop::MakeInput(double t, const double* z,
   in.robust_sign.resize(n_);
   for (int i = 0; i < n_; ++i) in.robust_sign[i] = seg.mode[RobustOf(i)];
   in.friction = scenario_->arm->Friction(in.qdot, CoulombSwitches(in.qdot, seg));
-  return in;
 }
 
 VecN ClosedLoop::CoulombSwitches(const VecN& qdot, const SegmentState& seg) const {
@@ -113,7 +134,7 @@ LoopSolution ClosedLoop::Solve(double t, const double* z, const SegmentState& se
                                double* xdot) const {
   LoopSolution r;
   control::ControlInput& in = r.input;
-  in = MakeInput(t, z, seg);
+  FillInput(t, z, seg, &in);
   const auto nx = static_cast<std::size_t>(controller_->num_states());
   // Not value-initialised: the controller (or the sampled branch) writes all nx entries, and the
   // RHS passes its own ż, so zeroing up to 6 KiB per evaluation would be work on the hot path.
@@ -137,7 +158,7 @@ LoopSolution ClosedLoop::Solve(double t, const double* z, const SegmentState& se
   } else {
     controller_->Calc(in, {z + 2 * n_, nx}, {xd, nx}, &r.control);
   }
-  const VecN tau_d = scenario_->disturbance.At(t, seg.noise_k);
+  const VecN tau_d = DisturbanceAt(t, seg);
   const VecN c = stick_slip ? CoulombSwitches(in.qdot, seg) : VecN();
   // q̈(τ) for this segment's active set (affine in τ), and the stuck joints' Coulomb torques.
   const plant::Scenario& sc = *scenario_;
@@ -308,14 +329,14 @@ LoopSample ClosedLoop::CalcSample(double t, const double* z, const SegmentState&
     }
     out.ref = in.ref;
     out.masses = in.masses;
-    out.tau_d = scenario_->disturbance.At(t, seg.noise_k);
+    out.tau_d = DisturbanceAt(t, seg);
     return out;
   }
   const LoopSolution r = Solve(t, z, seg, xdot_out);
   out.control = r.control;
   out.ref = r.input.ref;
   out.masses = r.input.masses;
-  out.tau_d = scenario_->disturbance.At(t, seg.noise_k);
+  out.tau_d = DisturbanceAt(t, seg);
   return out;
 }
 

@@ -66,6 +66,7 @@ class Runner final : public OdeSystem {
     loop_.SetInitialState(z);
     const plant::Scenario& sc = loop_.scenario();
     seg_.noise_k = 0;
+    loop_.StoreDisturbance(&seg_);
     seg_.mass_piece = sc.masses->PieceAt(0.0);
     for (Channel c : root_channel_) {
       const double v = loop_.SwitchValue(c, 0.0, z);
@@ -292,8 +293,7 @@ class Runner final : public OdeSystem {
     return true;
   }
 
-  /// plant.joint_limits = enforce: joints onto and off their stops (JointStops::Settle); each
-  /// change is an event for the guards.
+  /// Joints onto and off their stops (JointStops::Settle); each change is an event.
   bool SettleStops(const int* found, double t, IntegrationSummary* sum) {
     const int changes = limits_.Settle(found, t, z_.data(), &seg_);
     for (int k = 0; k < changes; ++k) {
@@ -431,6 +431,7 @@ class Runner final : public OdeSystem {
     const plant::Scenario& sc = loop_.scenario();
     if (sc.disturbance.has_breakpoints()) {
       while (sc.disturbance.BreakTime(seg_.noise_k + 1) <= t + Tol(t)) ++seg_.noise_k;
+      loop_.StoreDisturbance(&seg_);
     }
     const auto& bps = sc.masses->breakpoints();
     while (mass_idx_ < bps.size() && bps[mass_idx_] <= t + Tol(t)) {

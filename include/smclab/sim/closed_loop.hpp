@@ -32,6 +32,11 @@ struct SegmentState {
   std::array<double, kNumChannels> mode{Ones()};
   std::array<bool, kNumChannels> locked{};  ///< Within a minimum dwell.
   VecN tau_held{ZeroJoints()};              ///< Sampled-data torque.
+  /// τ_d of a held disturbance (noise.kind = held) for interval tau_d_k, which the driver stores
+  /// when noise_k changes: it is constant over the interval, and drawing it (a counter-based
+  /// generator per joint) was a twentieth of an RHS. tau_d_k != noise_k: not stored.
+  VecN tau_d_held{ZeroJoints()};
+  long tau_d_k{-1};
   /// plant.joint_limits = enforce: +1 while joint i is held at its upper stop, −1 at its lower
   /// one (q_i at the limit, q̇_i ≡ 0), 0 while it moves.
   std::array<signed char, kMaxJoints> stop{};
@@ -123,6 +128,8 @@ class ClosedLoop {
   /// their velocities to 0, M Δq̇ = Σ_H e_i λ_i with (q̇ + Δq̇)_H = 0, changes the other joints'
   /// velocities as M⁻¹ couples them (docs/design.md §3, "Joint stops").
   void ApplyStopImpact(double t, double* z, const SegmentState& seg) const;
+  /// seg's stored τ_d for its interval, when the disturbance is held over it (see SegmentState).
+  void StoreDisturbance(SegmentState* seg) const;
   /// Controller output and what goes with it, at one instant (recording, sampling).
   LoopSample CalcSample(double t, const double* z, const SegmentState& seg, double* xdot_out) const;
 
@@ -131,6 +138,11 @@ class ClosedLoop {
   /// limit has its adaptation handled by the controller (continuous mode; in sampled-data mode
   /// that is done at the sample, CalcSample).
   void Saturate(LoopSolution* r, double* xdot, std::size_t nx) const;
+  /// MakeInput, written in place (Solve's input is part of its result: no copy).
+  void FillInput(double t, const double* z, const SegmentState& seg,
+                 control::ControlInput* in) const;
+  /// The disturbance τ_d(t) of the segment (stored in it, or drawn).
+  VecN DisturbanceAt(double t, const SegmentState& seg) const;
   /// The Coulomb switch values: the held mode of an exact sign, else the smooth stand-in.
   VecN CoulombSwitches(const VecN& qdot, const SegmentState& seg) const;
   /// Continuous mode: the adaptation fades out over the last 2 % of τ_max.
