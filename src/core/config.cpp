@@ -195,12 +195,12 @@ void Config::MergeIniTextImpl(const std::string& text, const std::string& source
   for (const auto& [key, value] : own) Set(key, value, source);
 }
 
-void Config::MergeAssignment(const std::string& assignment) {
+void Config::MergeAssignment(const std::string& assignment, const std::string& origin) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw FieldError("set", assignment, "must be key=value, e.g. solver.rtol=1e-8");
   }
-  Set(Trim(assignment.substr(0, eq)), assignment.substr(eq + 1), "--set");
+  Set(Trim(assignment.substr(0, eq)), assignment.substr(eq + 1), origin);
 }
 
 const std::string& Config::GetString(const std::string& key) const {

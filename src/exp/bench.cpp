@@ -108,7 +108,7 @@ std::pair<std::string, std::vector<std::string>> SwitchingSets(const std::string
 core::Config TaskConfig(const BenchTask& t) {
   std::vector<std::string> files = t.files;
   if (!t.gains.empty()) files.push_back(t.gains);
-  return ResolveConfig(t.preset, files, t.sets);
+  return ResolveConfig(t.preset, t.config, t.row_sets, files, t.sets);
 }
 
 double Mean(const std::vector<double>& v) {
@@ -228,8 +228,9 @@ std::vector<double> SampleTimes(const BenchRequest& spec, const std::string& opt
 /// × limits × profiles × seeds, appended to `tasks`.
 void PlanRow(const BenchRequest& spec, const RowSpec& row, const std::string& gains,
              std::vector<BenchTask>* tasks) {
-  const std::vector<std::string> base = Concat(row.sets, spec.set);
+  const std::vector<std::string>& base = spec.set;
   BenchTask probe;
+  probe.row_sets = row.sets;
   probe.config = row.name;
   probe.preset = row.preset;
   probe.gains = gains;

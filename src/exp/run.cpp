@@ -43,8 +43,16 @@ const core::ParamRegistry& AllParams() {
 
 core::Config ResolveConfig(const std::string& preset, const std::vector<std::string>& files,
                            const std::vector<std::string>& assignments) {
+  return ResolveConfig(preset, "", {}, files, assignments);
+}
+
+core::Config ResolveConfig(const std::string& preset, const std::string& row,
+                           const std::vector<std::string>& preset_sets,
+                           const std::vector<std::string>& files,
+                           const std::vector<std::string>& assignments) {
   core::Config config(AllParams());
   control::ApplyPreset(control::FindPreset(preset), &config);
+  for (const auto& a : preset_sets) config.MergeAssignment(a, "preset " + preset + " + " + row);
   // A data/... file (gains, scenarios) is found as tables are: from the working folder, else
   // the source tree, else the installed data (plant::ResolveDataPath).
   for (const auto& f : files) config.MergeIniFile(plant::ResolveDataPath(f));

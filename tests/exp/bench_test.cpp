@@ -149,6 +149,28 @@ TEST(Bench, AnArmTakesItsOwnSuiteAndProfileByDefault) {
   EXPECT_EQ(WithArmDefaults(given).suite, "data/bench_suite_puma560.csv");
 }
 
+// A suite row's own settings complete its preset: on an arm from a model file its gains are
+// read per unit of inertia as the preset's are (the arm suite's Kv = 500 for the non-singular
+// surface, as given, puts the Gen3's 0.0006 kg m^2 wrist at gain*Ts/m = 92 and holds three
+// joints at their torque limits); on the paper's arm they are the values as written.
+TEST(Bench, ARowsOwnGainsAreReadAsItsPresetsOnAnArm) {
+  const std::vector<std::string> row = {"controller.surface=nonsingular-terminal",
+                                        "controller.Kv=500", "controller.beta=5",
+                                        "controller.gamma=1.5"};
+  const auto loop_warnings = [](const RunSetup& s) {
+    return std::count_if(s.warnings.begin(), s.warnings.end(), [](const std::string& w) {
+      return w.find("sampled velocity loop") != std::string::npos;
+    });
+  };
+  const std::vector<std::string> gen3 = {"data/scenarios/gen3.ini"};
+  EXPECT_EQ(loop_warnings(BuildRun(ResolveConfig("nnbtsmc", "NNBNTSMC", row, gen3, {}))), 0);
+  EXPECT_EQ(loop_warnings(BuildRun(ResolveConfig("nnbtsmc", gen3, row))), 1);
+  const core::Config paper_row = ResolveConfig("nnbtsmc", "NNBNTSMC", row, {}, {});
+  const core::Config paper_set = ResolveConfig("nnbtsmc", {}, row);
+  EXPECT_EQ(paper_row.values(), paper_set.values());
+  EXPECT_EQ(paper_row.Origin("controller.Kv"), "preset nnbtsmc + NNBNTSMC");
+}
+
 TEST(Bench, ASampledScenarioRunsEveryRowInItsTimeModel) {
   BenchRequest s;
   s.suite = "data/bench_suite_puma560.csv";

@@ -73,8 +73,8 @@ class Config {
   /// The same on text in memory (includes relative to the working folder); `source` names it.
   void MergeIniText(const std::string& text, const std::string& source);
   static constexpr std::size_t kMaxIncludeDepth = 16;
-  /// Merges one "key=value" (the CLI's --set).
-  void MergeAssignment(const std::string& assignment);
+  /// Merges one "key=value" (the CLI's --set), recorded with `origin`.
+  void MergeAssignment(const std::string& assignment, const std::string& origin = "--set");
 
   const std::string& GetString(const std::string& key) const;
   const std::string& Origin(const std::string& key) const;

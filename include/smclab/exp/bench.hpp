@@ -114,15 +114,18 @@ struct BenchTask {
   std::string mode{"continuous"};  ///< The time model the run is in (BenchRun::mode).
   double ts{0.0};
   std::uint64_t seed{0};
-  std::vector<std::string> sets;
+  /// The row's own settings (the suite's sets column): they complete its preset (origin
+  /// "preset P + NAME", read per unit of inertia on a model-file arm, before the files).
+  std::vector<std::string> row_sets;
+  std::vector<std::string> sets;   ///< The request's, the profile's and the axes' settings.
   std::vector<std::string> files;  ///< BenchRequest::config.
   int joints{2};                   ///< The arm's.
 };
-/// The matrix, checked: throws core::FieldError (a bad field), ConfigError/InputError (a bad
-/// suite, key or file) before any run.
 /// The request with its arm's defaults filled in (an empty suite or profile list; see the
 /// fields), as every function here reads it.
 BenchRequest WithArmDefaults(const BenchRequest& request);
+/// The matrix, checked: throws core::FieldError (a bad field), ConfigError/InputError (a bad
+/// suite, key or file) before any run.
 std::vector<BenchTask> PlanBench(const BenchRequest& request);
 /// The same on rows already read (request.suite names them in messages).
 std::vector<BenchTask> PlanBench(const BenchRequest& request, const std::vector<RowSpec>& rows);

@@ -23,6 +23,14 @@ const core::ParamRegistry& AllParams();
 /// Throws ConfigError/InputError for an unknown preset, file or key.
 core::Config ResolveConfig(const std::string& preset, const std::vector<std::string>& files,
                            const std::vector<std::string>& assignments);
+/// The same with settings that complete the preset (a benchmark row's own: a named
+/// configuration as a preset is), applied after it and before the files with the origin
+/// "preset P + ROW": on an arm from a model file their gains are read per unit of inertia as
+/// the preset's are (controller.gain_scale).
+core::Config ResolveConfig(const std::string& preset, const std::string& row,
+                           const std::vector<std::string>& preset_sets,
+                           const std::vector<std::string>& files,
+                           const std::vector<std::string>& assignments);
 
 /// Everything one run needs, built and validated from a configuration before any work.
 struct RunSetup {
