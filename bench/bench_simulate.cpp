@@ -4,7 +4,8 @@
 // Counters per run: steps, RHS evaluations (integrator; Jacobian difference quotients apart),
 // events, restarts; err_q = max |q − q_ref| against CVODE BDF at rtol 1e-11 (the peer benchmarks
 // only, so ratios compare equal accuracy); rhs_floor_ms = every RHS evaluation × the cost of one
-// (measured here at start-up), the floor that the model's own work sets.
+// and floor_ms = that plus one controller evaluation per sample and recorded grid point, both
+// costs measured beside each benchmark's runs in thread CPU time (Floors).
 //
 // Run on one core: taskset -c 0 ./build/bench/smclab_bench --benchmark_repetitions=3
 //   --benchmark_report_aggregates_only=true      (docs/speed.md quotes medians)
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 
@@ -45,8 +47,6 @@ void Counters(benchmark::State& state, const sim::SimulationResult& r) {
   state.counters["rhs_jac"] = static_cast<double>(st.jac_rhs_evals);
   state.counters["events"] = static_cast<double>(st.events);
   state.counters["restarts"] = static_cast<double>(st.restarts);
-  state.counters["rhs_floor_ms"] =
-      static_cast<double>(st.rhs_evals + st.jac_rhs_evals) * g_rhs_ns * 1e-6;
 }
 
 /// The benchmark's loop over one setup: the last run, with its counters set.
@@ -62,35 +62,43 @@ sim::SimulationResult TimeRuns(benchmark::State& state, const exp::RunSetup& set
   return last;
 }
 
+/// The floor of `setup`'s run, its costs measured beside it in thread CPU time (rhs_cost.hpp):
+/// every RHS evaluation at this loop's own RHS cost (rhs_ns; a sampled loop's RHS holds τ and
+/// evaluates no controller), and one controller evaluation (sample_ns) per sample of a sampled
+/// loop and per recorded grid point.
+void Floors(benchmark::State& state, const exp::RunSetup& setup,
+            const sim::SimulationResult& last) {
+  const double rhs_ns = MeasureRhsNs(setup), sample_ns = bench::MeasureSampleNs(setup);
+  const sim::SolverStats& st = last.summary.stats;
+  const double evals = static_cast<double>(st.rhs_evals + st.jac_rhs_evals);
+  const bool sampled = setup.sim.mode == sim::SimOptions::Mode::kSampled;
+  const double samples = sampled ? std::floor(setup.sim.t_final / setup.sim.Ts + 1e-9) + 1 : 0;
+  const double grid = setup.sim.record_trajectory ? static_cast<double>(last.trajectory.size()) : 0;
+  state.counters["rhs_ns"] = rhs_ns;
+  state.counters["sample_ns"] = sample_ns;
+  state.counters["rhs_floor_ms"] = evals * rhs_ns * 1e-6;
+  state.counters["floor_ms"] = (evals * rhs_ns + (samples + grid) * sample_ns) * 1e-6;
+}
+
 void RunPaper(benchmark::State& state, const std::string& preset,
               const std::vector<std::string>& sets, bool with_error, bool record = true,
               const std::vector<std::string>& files = {}) {
   exp::RunSetup setup = Make(preset, sets, files);
   setup.sim.record_trajectory = record;
   const sim::SimulationResult last = TimeRuns(state, setup);
-  // The floor: every RHS evaluation, and one controller evaluation per recorded grid point
-  // (the torque and s the trajectory holds), at the measured RHS cost.
-  const double grid = record ? static_cast<double>(last.trajectory.size()) : 0.0;
-  state.counters["floor_ms"] = state.counters["rhs_floor_ms"] + grid * g_rhs_ns * 1e-6;
+  Floors(state, setup, last);
   if (with_error) state.counters["err_q"] = exp::MaxJointError(last.trajectory, g_reference);
 }
 
 /// A committed arm's scenario with its tuned gains (data/scenarios/ARM.ini,
-/// data/gains/ARM/LAW.ini), beside its floor at that loop's own RHS cost (rhs_ns, measured here):
-/// every RHS evaluation plus one per recorded grid point.
+/// data/gains/ARM/LAW.ini), beside its floor (Floors).
 void RunArm(benchmark::State& state, const std::string& arm, const std::string& law) {
   const std::string root = SMCLAB_SOURCE_DIR;
   const exp::RunSetup setup = Make(
       law, {},
       {root + "/data/scenarios/" + arm + ".ini", root + "/data/gains/" + arm + "/" + law + ".ini"});
-  const double rhs_ns = MeasureRhsNs(setup);
   const sim::SimulationResult last = TimeRuns(state, setup);
-  const sim::SolverStats& st = last.summary.stats;
-  const double evals = static_cast<double>(st.rhs_evals + st.jac_rhs_evals);
-  state.counters["rhs_ns"] = rhs_ns;
-  state.counters["rhs_floor_ms"] = evals * rhs_ns * 1e-6;
-  state.counters["floor_ms"] =
-      (evals + static_cast<double>(last.trajectory.size())) * rhs_ns * 1e-6;
+  Floors(state, setup, last);
 }
 
 // One evaluation of the closed-loop right-hand side (7 neurons, 18 states).
@@ -134,7 +142,7 @@ double Rk4StepFor(double target) {
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   g_rhs_ns = MeasureRhsNs();
-  std::fprintf(stderr, "one RHS evaluation: %.1f ns (median of 7 batches)\n", g_rhs_ns);
+  std::fprintf(stderr, "one RHS evaluation: %.1f ns (thread CPU, median of 7 batches)\n", g_rhs_ns);
   {
     const exp::RunSetup ref = Make("nnbtsmc", {"controller.switching=tanh", "solver.rtol=1e-11",
                                                "solver.atol=1e-13", "solver.max_steps=1000000"});
