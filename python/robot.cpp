@@ -27,6 +27,24 @@ VecN Joints(const plant::RobotModel& m, const Eigen::VectorXd& v, const char* na
   return v;
 }
 
+/// A body named by its 0-based index or by its joint's name, or ValueError naming `frame`.
+int BodyIndex(const plant::RobotModel& m, const py::object& frame) {
+  const auto& bodies = m.description().bodies;
+  if (py::isinstance<py::str>(frame)) {
+    const std::string name = frame.cast<std::string>();
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      if (bodies[i].name == name) return static_cast<int>(i);
+    throw py::value_error("frame: '" + name + "' is not one of the arm's joints");
+  }
+  if (py::isinstance<py::int_>(frame) && !py::isinstance<py::bool_>(frame)) {
+    const long i = frame.cast<long>();
+    if (i >= 0 && i < m.num_joints()) return static_cast<int>(i);
+    throw py::value_error("frame: " + std::to_string(i) + " is not a body index 0 to " +
+                          std::to_string(m.num_joints() - 1));
+  }
+  throw py::value_error("frame: must be None (the tool), a body index or a joint name");
+}
+
 }  // namespace
 
 void DefineRobot(py::module_& m) {
@@ -100,7 +118,42 @@ void DefineRobot(py::module_& m) {
                 r.InverseDynamics(Joints(r, q, "q"), Joints(r, qd, "qd"), Joints(r, qdd, "qdd")));
           },
           py::arg("q"), py::arg("qd"), py::arg("qdd"),
-          "tau = M(q) qdd + C(q, qd) qd + g(q), friction excluded (RNEA) [N m]");
+          "tau = M(q) qdd + C(q, qd) qd + g(q), friction excluded (RNEA) [N m]")
+      .def(
+          "fkine",
+          [](const RobotModel& r, const Eigen::VectorXd& q, py::object frame) {
+            const VecN qq = Joints(r, q, "q");
+            if (frame.is_none()) return Eigen::Matrix4d(r.ToolPose(qq).matrix());
+            return Eigen::Matrix4d(r.LinkPose(qq, BodyIndex(r, frame)).matrix());
+          },
+          py::arg("q"), py::arg("frame") = py::none(),
+          "the 4x4 pose in the base frame of the tool frame (frame=None) or of a body, by its "
+          "0-based index or its joint's name [m]")
+      .def(
+          "jacobian",
+          [](const RobotModel& r, const Eigen::VectorXd& q, const std::string& axes) {
+            if (axes != "base" && axes != "tool") {
+              throw py::value_error("axes: '" + axes + "' is not one of base, tool");
+            }
+            return Eigen::MatrixXd(r.Jacobian(Joints(r, q, "q"), axes == "tool"
+                                                                     ? RobotModel::Axes::kTool
+                                                                     : RobotModel::Axes::kBase));
+          },
+          py::arg("q"), py::arg("axes") = "base",
+          "the tool frame's 6 x n geometric Jacobian [v; w] in the base's or the tool's axes")
+      .def(
+          "jacobian_dot_qd",
+          [](const RobotModel& r, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+            return Eigen::VectorXd(r.JacobianDotTimesQd(Joints(r, q, "q"), Joints(r, qd, "qd")));
+          },
+          py::arg("q"), py::arg("qd"),
+          "dJ/dt qd in the base's axes (the tool's twist rate at qdd = 0)")
+      .def(
+          "manipulability",
+          [](const RobotModel& r, const Eigen::VectorXd& q) {
+            return r.Manipulability(Joints(r, q, "q"));
+          },
+          py::arg("q"), "Yoshikawa's sqrt(det(J J^T)), 0 at a singular pose");
   m.def(
       "robot",
       [](const std::string& path, const std::vector<std::string>& sets) {

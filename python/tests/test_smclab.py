@@ -4,7 +4,6 @@ ValueError naming the key, and a Ctrl-C stops a long call the way SIGINT stops t
 Run by ctest (Python.Tests) with PYTHONPATH=build/python and SMCLAB_BINARY set."""
 
 import os
-import shutil
 import signal
 import subprocess
 import threading
@@ -283,6 +282,36 @@ def test_robot_takes_the_models_keys_and_gives_the_inverse_dynamics():
         smclab.robot(path, sets={"plant.tip": "x"})
     with pytest.raises(ValueError, match="not a key of the model"):
         smclab.robot(path, sets={"sim.T": 1})
+
+
+def test_robot_gives_the_tool_pose_and_the_jacobian():
+    path = os.path.join(SOURCE, "data", "robots", "puma560.ini")
+    puma = smclab.robot(path)
+    # the Robotics Toolbox's p560.fkine(qr): the arm straight up
+    qr = np.array([0, np.pi / 2, -np.pi / 2, 0, 0, 0])
+    T = puma.fkine(qr)
+    assert T.shape == (4, 4)
+    np.testing.assert_allclose(T[:3, 3], [0.0203, -0.15005, 0.8636], atol=1e-12)
+    # a body's pose: the flange's is the tool's without a tool; by index or by joint name
+    np.testing.assert_allclose(puma.fkine(qr, frame=5), T, atol=1e-15)
+    np.testing.assert_allclose(puma.fkine(qr, frame="joint2"), puma.fkine(qr, 1), atol=0)
+    q, qd = np.linspace(-1, 1, 6), np.linspace(0.5, -0.5, 6)
+    J, h = puma.jacobian(q), 1e-6
+    assert J.shape == (6, 6)
+    v = (puma.fkine(q + h * qd)[:3, 3] - puma.fkine(q - h * qd)[:3, 3]) / (2 * h)
+    np.testing.assert_allclose(J[:3] @ qd, v, atol=1e-8)
+    R = puma.fkine(q)[:3, :3]
+    np.testing.assert_allclose(R @ puma.jacobian(q, axes="tool")[3:], J[3:], atol=1e-13)
+    Jdot = (puma.jacobian(q + h * qd) - puma.jacobian(q - h * qd)) / (2 * h)
+    np.testing.assert_allclose(puma.jacobian_dot_qd(q, qd), Jdot @ qd, atol=1e-7)
+    assert abs(puma.manipulability(q) - np.prod(np.linalg.svd(J, compute_uv=False))) < 1e-12
+    assert puma.manipulability(qr) < 1e-12
+    with pytest.raises(ValueError, match="frame: 'x' is not one of the arm's joints"):
+        puma.fkine(qr, frame="x")
+    with pytest.raises(ValueError, match="frame: 6 is not a body index 0 to 5"):
+        puma.fkine(qr, frame=6)
+    with pytest.raises(ValueError, match="axes: 'world' is not one of base, tool"):
+        puma.jacobian(qr, axes="world")
 
 
 def test_an_arm_from_a_model_file_in_the_closed_loop():

@@ -1,5 +1,6 @@
-// smclab robot: what a model file describes — its joints, limits, masses, and M(q), g(q) at a
-// pose. A face over exp::DescribeRobot: the options are exp::RobotRequestFields().
+// smclab robot: what a model file describes — its joints, limits, masses, and M(q), g(q), the
+// tool pose and Jacobian at a pose. A face over exp::DescribeRobot: the options are
+// exp::RobotRequestFields().
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -17,6 +18,26 @@ std::string Limit(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.4g", x);
   return std::isfinite(x) ? buf : "-";
+}
+
+/// The tool frame's pose, its Jacobian and the manipulability at the report's pose.
+void DescribeKinematics(const exp::RobotReport& r) {
+  const Eigen::Vector3d p = r.tool_pose.translation();
+  const Eigen::Quaterniond e(r.tool_pose.linear());
+  std::printf("tool frame in the base frame: position %.6f %.6f %.6f m, ", p.x(), p.y(), p.z());
+  std::printf("quaternion (w x y z) %.6f %.6f %.6f %.6f\n", e.w(), e.x(), e.y(), e.z());
+  std::printf("R =\n");
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) std::printf(" %10.6f", r.tool_pose.linear()(i, j));
+    std::printf("\n");
+  }
+  std::printf("J(q), the tool frame's, base axes: rows vx vy vz [m/rad], wx wy wz [-]\n");
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < r.jacobian.cols(); ++j) std::printf(" %10.4f", r.jacobian(i, j));
+    std::printf("\n");
+  }
+  std::printf("manipulability sqrt(det(J J^T)) %.6g%s\n", r.manipulability,
+              r.manipulability < 1e-6 ? " (a singular pose)" : "");
 }
 
 void Describe(const exp::RobotReport& r) {
@@ -58,6 +79,7 @@ void Describe(const exp::RobotReport& r) {
   std::printf("g(q) [N m] (the torque that holds the arm still)\n");
   for (int i = 0; i < g.size(); ++i) std::printf(" %10.4f", g[i]);
   std::printf("\n");
+  DescribeKinematics(r);
 }
 
 }  // namespace

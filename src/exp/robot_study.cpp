@@ -59,6 +59,9 @@ RobotReport DescribeRobot(const RobotRequest& request) {
   r.description = m.description();
   r.mass_matrix = m.MassMatrix(r.q);
   r.gravity = m.Gravity(r.q);
+  r.tool_pose = m.ToolPose(r.q);
+  r.jacobian = m.Jacobian(r.q);
+  r.manipulability = m.Manipulability(r.q);
   return r;
 }
 

@@ -4,7 +4,10 @@
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainfdsolver_recursive_newton_euler.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
+#include <kdl/chainjnttojacdotsolver.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/jntarray.hpp>
 #include <kdl/jntspaceinertiamatrix.hpp>
 
@@ -46,16 +49,31 @@ VecN FromKdl(const KDL::JntArray& a) { return a.data; }
 
 }  // namespace
 
+/// The chain with the tool frame as a last, fixed and massless segment (for kinematics).
+KDL::Chain WithTool(const RobotDescription& d) {
+  KDL::Chain chain = MakeChain(d);
+  chain.addSegment(KDL::Segment("tool", KDL::Joint(KDL::Joint::None), ToKdl(d.tool)));
+  return chain;
+}
+
 struct RobotKdl::Impl {
   explicit Impl(const RobotDescription& d)
       : chain(MakeChain(d)),
+        tooled(WithTool(d)),
         dyn(chain, ToKdl(d.gravity)),
         id(chain, ToKdl(d.gravity)),
-        fd(chain, ToKdl(d.gravity)) {}
+        fd(chain, ToKdl(d.gravity)),
+        fk(tooled),
+        jac(tooled),
+        jacdot(tooled) {}
   KDL::Chain chain;
+  KDL::Chain tooled;
   mutable KDL::ChainDynParam dyn;
   mutable KDL::ChainIdSolver_RNE id;
   mutable KDL::ChainFdSolver_RNE fd;
+  mutable KDL::ChainFkSolverPos_recursive fk;
+  mutable KDL::ChainJntToJacSolver jac;
+  mutable KDL::ChainJntToJacDotSolver jacdot;
 };
 
 RobotKdl::RobotKdl(const RobotDescription& d) : impl_(std::make_unique<Impl>(d)) {}
@@ -93,6 +111,32 @@ VecN RobotKdl::ForwardDynamics(const VecN& q, const VecN& qd, const VecN& tau) c
   const KDL::Wrenches none(impl_->chain.getNrOfSegments(), KDL::Wrench::Zero());
   impl_->fd.CartToJnt(ToKdl(q), ToKdl(qd), ToKdl(tau), none, qdd);
   return FromKdl(qdd);
+}
+
+Eigen::Isometry3d RobotKdl::ToolPose(const VecN& q) const {
+  KDL::Frame F;
+  impl_->fk.JntToCart(ToKdl(q), F);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) T.linear()(r, c) = F.M(r, c);
+    T.translation()[r] = F.p[r];
+  }
+  return T;
+}
+
+Eigen::MatrixXd RobotKdl::Jacobian(const VecN& q) const {
+  KDL::Jacobian J(static_cast<unsigned>(q.size()));
+  impl_->jac.JntToJac(ToKdl(q), J);
+  return J.data;
+}
+
+Eigen::Matrix<double, 6, 1> RobotKdl::JacobianDotTimesQd(const VecN& q, const VecN& qd) const {
+  KDL::JntArrayVel v(ToKdl(q), ToKdl(qd));
+  KDL::Twist t;
+  impl_->jacdot.JntToJacDot(v, t);
+  Eigen::Matrix<double, 6, 1> out;
+  for (int i = 0; i < 6; ++i) out[i] = t(i);
+  return out;
 }
 
 }  // namespace smclab::plant

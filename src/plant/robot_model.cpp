@@ -117,11 +117,6 @@ Vec6 CrossForce(const Vec6& v, const Vec6& f) {
   return out;
 }
 
-/// The body frame relative to its parent at joint angle q.
-Eigen::Isometry3d JointPose(const RobotBody& b, double q) {
-  return b.before * Eigen::AngleAxisd(q, b.axis) * b.after;
-}
-
 /// A rotation taking the z axis to `axis` (unit): every joint turns about z in its own frame.
 Mat3 ZToAxis(const Vec3& axis) {
   if (axis == Vec3::UnitZ()) return Mat3::Identity();
@@ -431,21 +426,11 @@ double RobotModel::PotentialEnergy(const VecN& q, double payload) const {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   for (int i = 0; i < num_joints(); ++i) {
     const RobotBody& b = d_.bodies[static_cast<std::size_t>(i)];
-    T = T * JointPose(b, q[i]);
+    T = T * b.Pose(q[i]);
     U -= b.mass * d_.gravity.dot(T * b.com);
   }
   if (payload != 0.0) U -= payload * d_.gravity.dot(T * d_.payload_com);
   return U;
-}
-
-std::vector<Eigen::Isometry3d> RobotModel::BodyPoses(const VecN& q) const {
-  std::vector<Eigen::Isometry3d> out;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  for (int i = 0; i < num_joints(); ++i) {
-    T = T * JointPose(d_.bodies[static_cast<std::size_t>(i)], q[i]);
-    out.push_back(T);
-  }
-  return out;
 }
 
 }  // namespace smclab::plant

@@ -127,6 +127,10 @@ TEST(Allocation, NJointDynamicsAllocateNothing) {
     sink += panda.MassMatrix(q)(1, 2) + panda.Coriolis(q, qd)[3] + panda.Gravity(q)[1] +
             panda.ForwardDynamics(q, qd, tau)[6] + panda.InverseDynamics(q, qd, tau)[0] +
             panda.KineticEnergy(q, qd) + panda.PotentialEnergy(q);
+    // The kinematics too (the task-space law and outputs call them per step).
+    sink += panda.ToolPose(q).translation().x() + panda.LinkPose(q, 3)(0, 1) +
+            panda.Jacobian(q)(2, 4) + panda.Jacobian(q, plant::RobotModel::Axes::kTool)(4, 1) +
+            panda.JacobianDotTimesQd(q, qd)[5] + panda.Manipulability(q);
   }
   EXPECT_EQ(Allocations() - before, 0);
   EXPECT_TRUE(std::isfinite(sink));

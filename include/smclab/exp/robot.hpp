@@ -20,13 +20,17 @@ struct RobotRequest {
 };
 const core::FieldList<RobotRequest>& RobotRequestFields();
 
-/// The model's description (joints, limits, masses) and M(q), g(q) at the pose.
+/// The model's description (joints, limits, masses) and M(q), g(q), the tool pose and Jacobian
+/// at the pose.
 struct RobotReport {
   plant::RobotDescription description;
   int joints{0};
   VecN q;
   MatN mass_matrix;
-  VecN gravity;  ///< The torque that holds the arm still [N m].
+  VecN gravity;                 ///< The torque that holds the arm still [N m].
+  Eigen::Isometry3d tool_pose;  ///< The tool frame in the base frame.
+  plant::Jacobian6 jacobian;    ///< The tool frame's, base axes, [v; ω].
+  double manipulability{0.0};   ///< √det(J Jᵀ).
 };
 
 /// A model file read with the model's keys (`set`: key=value of plant.tip, plant.lock,

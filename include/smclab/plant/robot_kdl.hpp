@@ -26,6 +26,12 @@ class RobotKdl {
   VecN InverseDynamics(const VecN& q, const VecN& qd, const VecN& qdd) const;
   /// ChainFdSolver_RNE: M⁻¹(τ − C q̇ − g), no friction.
   VecN ForwardDynamics(const VecN& q, const VecN& qd, const VecN& tau) const;
+  /// ChainFkSolverPos_recursive: the tool frame (description().tool after the flange).
+  Eigen::Isometry3d ToolPose(const VecN& q) const;
+  /// ChainJntToJacSolver: the tool frame's Jacobian, base frame, [v; ω].
+  Eigen::MatrixXd Jacobian(const VecN& q) const;
+  /// ChainJntToJacDotSolver, hybrid representation (base axes, the tool's origin): J̇ q̇.
+  Eigen::Matrix<double, 6, 1> JacobianDotTimesQd(const VecN& q, const VecN& qd) const;
 
  private:
   struct Impl;

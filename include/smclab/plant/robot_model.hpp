@@ -10,6 +10,9 @@
 
 namespace smclab::plant {
 
+/// A 6 × n Jacobian of at most kMaxJoints columns (fixed maximum size: no allocation).
+using Jacobian6 = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>;
+
 // VecN, MatN and kMaxJoints (smclab/core/types.hpp): per-joint values of fixed maximum size, so
 // that the dynamics allocate nothing (docs/design.md §9).
 
@@ -33,6 +36,8 @@ struct RobotBody {
   /// Inertia added to M's diagonal as it is, beside G²Jm (plant.armature, a URDF's
   /// <dynamics>-less drives) [kg m²].
   double armature{0.0};
+  /// This body's frame relative to its parent's at joint angle q: before · Rot(axis, q) · after.
+  Eigen::Isometry3d Pose(double q) const { return before * Eigen::AngleAxisd(q, axis) * after; }
   double q_min{-std::numeric_limits<double>::infinity()};
   double q_max{std::numeric_limits<double>::infinity()};
   double tau_max{std::numeric_limits<double>::infinity()};  ///< |τ| the actuator can give [N m].
@@ -99,8 +104,29 @@ class RobotModel {
   /// ½ q̇ᵀ M q̇ [J] and the potential energy −Σ m_i gᵀ c_i [J], whose gradient is g(q).
   double KineticEnergy(const VecN& q, const VecN& qd, double payload = 0.0) const;
   double PotentialEnergy(const VecN& q, double payload = 0.0) const;
+  // Kinematics (src/plant/robot_kinematics.cpp), all in the base frame (description().base
+  // places the base in the world) and allocation-free but for BodyPoses.
+
   /// Each body's frame in the base frame at q (forward kinematics); the last is the flange.
   std::vector<Eigen::Isometry3d> BodyPoses(const VecN& q) const;
+  /// Body `link`'s frame (0-based; num_joints() − 1 is the flange) in the base frame at q.
+  Eigen::Isometry3d LinkPose(const VecN& q, int link) const;
+  /// The tool frame (the flange's · plant.tool) in the base frame at q.
+  Eigen::Isometry3d ToolPose(const VecN& q) const;
+  /// Where a Jacobian's rows are expressed: the base's axes or the tool frame's. Either way the
+  /// velocity is the tool frame origin's and the angular velocity the tool's.
+  enum class Axes { kBase, kTool };
+  /// The tool frame's geometric Jacobian at q: rows 0–2 the linear velocity of the tool frame's
+  /// origin, rows 3–5 the angular velocity (KDL's ChainJntToJacSolver convention); in the base's
+  /// axes column i is [z_i × (p_tool − p_i); z_i] for revolute joint i with axis z_i through p_i.
+  Jacobian6 Jacobian(const VecN& q, Axes axes = Axes::kBase) const;
+  /// J̇(q, q̇) q̇ in the base's axes: the tool origin's acceleration and the tool's angular
+  /// acceleration at q̈ = 0, so that [p̈; ω̇] = J q̈ + J̇ q̇ (KDL's ChainJntToJacDotSolver, hybrid).
+  Eigen::Matrix<double, 6, 1> JacobianDotTimesQd(const VecN& q, const VecN& qd) const;
+  /// Yoshikawa's manipulability √det(J Jᵀ) of the base-axes Jacobian (√det(Jᵀ J) for fewer than
+  /// six joints): the product of J's singular values, 0 at a singular pose. Mixed units (m and
+  /// rad), as the Robotics Toolbox's maniplty gives it.
+  double Manipulability(const VecN& q) const;
 
  private:
   /// Every joint's twist and body's inertia in one frame at q (defined in the source file).
