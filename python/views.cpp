@@ -50,6 +50,14 @@ std::array<std::pair<const sim::JointSeries*, const char*>, 8> Series(const sim:
            {&tr.w_norm, "W"}}};
 }
 
+/// The index of a task-space column (sim::kTaskColumns) in a trajectory that has them, or -1.
+int TaskColumn(const sim::Trajectory& tr, const std::string& name) {
+  if (!tr.has_task()) return -1;
+  for (std::size_t c = 0; c < sim::kTaskColumns.size(); ++c)
+    if (name == sim::kTaskColumns[c]) return static_cast<int>(c);
+  return -1;
+}
+
 /// The joint (0-based) a column name "<stem><j>" names, or -1.
 int JointIn(const std::string& name, const std::string& stem, int joints) {
   if (name.rfind(stem, 0) != 0 || name.size() == stem.size()) return -1;
@@ -69,25 +77,14 @@ double ColumnValue(const sim::Trajectory& tr, const std::string& name, std::size
   if (name == "m1") return tr.m[k].m1;
   if (name == "m2") return tr.m[k].m2;
   if (name == "mp") return tr.m[k].payload;
+  if (const int c = TaskColumn(tr, name); c >= 0) return tr.task_row(k)[c];
   const int j = JointIn(name, "e", n);
   return tr.q_ref[k][j] - tr.q[k][j];
 }
 
 }  // namespace
 
-std::vector<std::string> ColumnNames(const sim::Trajectory& tr) {
-  std::vector<std::string> out{"t"};
-  for (const char* stem : {"q", "qd", "dq", "dqd", "e", "tau", "s", "taud"}) {
-    for (int j = 1; j <= tr.joints(); ++j) out.push_back(stem + std::to_string(j));
-  }
-  if (tr.has_masses()) {
-    out.push_back("m1");
-    out.push_back("m2");
-  }
-  if (tr.has_payload()) out.push_back("mp");
-  for (int j = 1; j <= tr.joints(); ++j) out.push_back("W" + std::to_string(j));
-  return out;
-}
+std::vector<std::string> ColumnNames(const sim::Trajectory& tr) { return tr.ColumnNames(); }
 
 py::array Column(const py::object& self, const std::string& name) {
   const Run& run = self.cast<const Run&>();
@@ -113,6 +110,10 @@ py::array Column(const py::object& self, const std::string& name) {
     return View(tr.m, name == "m1" ? &plant::Masses::m1 : &plant::Masses::m2, self);
   }
   if (tr.has_payload() && name == "mp") return View(tr.m, &plant::Masses::payload, self);
+  if (const int c = TaskColumn(tr, name); c >= 0) {
+    return ReadOnlyView(tr.task.data() + c, tr.size(), sim::kTaskColumns.size() * sizeof(double),
+                        self);
+  }
   if (const int j = JointIn(name, "e", n); j >= 0) {  // computed, as the CSV does: q_d − q
     py::array_t<double> a(static_cast<py::ssize_t>(tr.size()));
     auto m = a.mutable_unchecked<1>();

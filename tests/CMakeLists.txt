@@ -10,7 +10,7 @@ add_executable(smclab_tests
   control/rbf_network_test.cpp control/surface_test.cpp control/controller_contract_test.cpp
   control/unused_keys_test.cpp control/law_registry_test.cpp control/super_twisting_law.cpp
   sim/simulate_test.cpp sim/discontinuity_test.cpp sim/integrator_test.cpp
-  sim/filippov_test.cpp sim/actuator_test.cpp sim/arm_loop_test.cpp
+  sim/filippov_test.cpp sim/actuator_test.cpp sim/arm_loop_test.cpp sim/task_space_test.cpp
  sim/joint_stops_test.cpp
   metrics/metrics_test.cpp
   tune/ga_test.cpp tune/nsga2_test.cpp
@@ -74,7 +74,8 @@ if(SMCLAB_HAVE_MPI AND MPIEXEC_EXECUTABLE)
   target_link_libraries(smclab_mpi_tests PRIVATE GTest::gtest_main)
   smclab_link_without_lto(smclab_mpi_tests)
   target_compile_definitions(smclab_mpi_tests PRIVATE
-    SMCLAB_BINARY="$<TARGET_FILE:smclab_cli>" SMCLAB_MPIRUN="${MPIEXEC_EXECUTABLE}")
+    SMCLAB_BINARY="$<TARGET_FILE:smclab_cli>" SMCLAB_MPIRUN="${MPIEXEC_EXECUTABLE}"
+    SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(smclab_mpi_tests smclab_cli)
   # RUN_SERIAL: each case starts two ranks; next to other tests they would oversubscribe 2 cores.
   gtest_discover_tests(smclab_mpi_tests DISCOVERY_TIMEOUT 60

@@ -113,7 +113,8 @@ class Result:
 
     def metrics_record(self):
         """One flat dict of the run: status, the per-joint metrics as ``rms1``, ``rms2``,
-        ``tv_per_s1``, ... (bench_runs.csv's names), effort and the solver's counters."""
+        ``tv_per_s1``, ... (bench_runs.csv's names), effort, an arm's task-space metrics as
+        ``task_position_rms``, ... and the solver's counters."""
         rec = {"controller": self._run.controller, "ok": self.ok, "status": self.status}
         m = self.metrics or {}
         for j in range(1, self.num_joints + 1):
@@ -122,6 +123,8 @@ class Result:
         for k, v in m.items():
             if not k.startswith("joint") and isinstance(v, (int, float)):
                 rec[k] = v
+        for k, v in (m.get("task") or {}).items():
+            rec["task_" + k] = v
         for k, v in self.solver.items():
             if isinstance(v, (int, float)) and not isinstance(v, bool):
                 rec["solver_" + k] = v

@@ -325,9 +325,20 @@ def test_an_arm_from_a_model_file_in_the_closed_loop():
     assert "m1" not in dir(r) and "W6" in dir(r)
     assert r.mp[0] == 0.5 and r.mp[-1] == 2.5  # the scenario's payload steps: 2.5 kg from 5 s
     assert sorted(r.metrics) == sorted(["window", "hf_cutoff_hz", "settle_tol_rad", "grid_dt",
-                                        "duration", "effort"] +
+                                        "duration", "effort", "task"] +
                                        ["joint%d" % j for j in range(1, 7)])
+    # the tool's pose at q and at q_d, and its tracking in metres and radians
+    puma = smclab.robot(SOURCE + "/data/robots/puma560.ini")
+    k = len(r) // 2
+    q = np.array([r.q[k, j] for j in range(6)])
+    np.testing.assert_allclose([r.px[k], r.py[k], r.pz[k]], puma.fkine(q)[:3, 3], atol=1e-15)
+    ep = np.sqrt((r.pxd - r.px) ** 2 + (r.pyd - r.py) ** 2 + (r.pzd - r.pz) ** 2)
+    window = r.t >= r.metrics["window"]["start"] - 1e-12
+    assert abs(r.metrics["task"]["position_max"] - ep[window].max()) < 1e-15
+    assert r.metrics_record()["task_position_rms"] == r.metrics["task"]["position_rms"]
+    assert r.columns()["oz"] is not None and "ozd" in dir(r)
     assert max(r.metrics["joint%d" % j]["rms_window"] for j in range(1, 7)) < 0.01
     paper = smclab.simulate("nnbsmc", sim_T=0.5)
     assert paper.num_joints == 2 and paper.q.shape == (len(paper), 2)
+    assert "task" not in paper.metrics and "px" not in dir(paper)
     assert np.array_equal(paper.q[:, 0], paper.q1)

@@ -242,6 +242,7 @@ void PlanRow(const BenchRequest& spec, const RowSpec& row, const std::string& ga
   const RunSetup probe_run = BuildRun(TaskConfig(probe));
   const bool has_robust = probe_run.controller->robust_switch() != core::SwitchKind::kNone;
   probe.joints = CheckArm(spec, probe_run, row.name, *tasks);
+  probe.task = probe_run.scenario.arm->model() != nullptr;
   const TimeModel tm{probe_run.sim.mode == sim::SimOptions::Mode::kSampled, probe_run.sim.Ts};
   const std::string robust = has_robust ? "sign" : "none";
   const std::vector<std::string> options =
@@ -320,7 +321,7 @@ std::vector<BenchTask> PlanBench(const BenchRequest& request, const std::vector<
 namespace {
 /// A run's identity: which cell of the matrix it is.
 /// The metrics a run's record keeps, NaN for a failed run.
-void SetMetrics(const metrics::Metrics* from, int joints, metrics::Metrics* to) {
+void SetMetrics(const metrics::Metrics* from, int joints, bool task, metrics::Metrics* to) {
   const std::vector<double> v = metrics::MetricValues(from, joints);
   to->joint.assign(static_cast<std::size_t>(joints), metrics::JointMetrics{});
   std::size_t k = 0;
@@ -328,6 +329,11 @@ void SetMetrics(const metrics::Metrics* from, int joints, metrics::Metrics* to) 
     for (metrics::JointMetrics& j : to->joint) j.*f.field = v[k++];
   }
   to->effort = v[k];
+  to->has_task = task;
+  if (!task) return;
+  const std::vector<double> t = metrics::TaskMetricValues(from);
+  k = 0;
+  for (const metrics::TaskMetricField& f : metrics::kTaskMetricFields) to->task.*f.field = t[k++];
 }
 
 BenchRun RunOf(const BenchTask& t) {
@@ -357,7 +363,7 @@ BenchRun RunBenchTask(const BenchTask& t) {
   // a failure in the means.
   const bool measured =
       r.has_metrics && (b.ok || r.sim.summary.status == sim::RunStatus::kLostReference);
-  SetMetrics(measured ? &r.metrics : nullptr, setup.scenario.num_joints(), &b.m);
+  SetMetrics(measured ? &r.metrics : nullptr, setup.scenario.num_joints(), t.task, &b.m);
   for (metrics::JointMetrics& j : b.m.joint) {
     // Never settled counts as the whole run (stated in bench.md).
     if (measured && std::isnan(j.settling_time)) j.settling_time = r.metrics.duration;
@@ -381,6 +387,7 @@ double JointMean(const std::vector<metrics::JointMetrics>& j, double metrics::Jo
 BenchResult Summarize(const std::vector<BenchTask>& tasks, std::vector<BenchRun> runs) {
   BenchResult out;
   out.joints = tasks.empty() ? 2 : tasks.front().joints;
+  out.task = !tasks.empty() && tasks.front().task;
   const auto n = static_cast<std::size_t>(out.joints);
   using JM = metrics::JointMetrics;
   std::map<std::pair<std::string, std::string>, std::size_t> index;
@@ -406,7 +413,7 @@ BenchResult Summarize(const std::vector<BenchTask>& tasks, std::vector<BenchRun>
   for (std::size_t g = 0; g < groups.size(); ++g) {
     BenchSummary& s = out.summary[g];
     std::vector<std::vector<double>> rms(n);
-    std::vector<double> tv, hf, flips, effort, settle, steps, rhs, events, sat;
+    std::vector<double> tv, hf, flips, effort, settle, steps, rhs, events, sat, task;
     std::map<std::string, std::vector<double>> by_profile;
     s.peak = 0.0;
     for (const BenchRun* r : groups[g]) {
@@ -424,6 +431,7 @@ BenchResult Summarize(const std::vector<BenchTask>& tasks, std::vector<BenchRun>
       hf.push_back(JointMean(j, &JM::hf_ratio));
       flips.push_back(JointMean(j, &JM::switch_rate));
       effort.push_back(r->m.effort);
+      if (r->m.has_task) task.push_back(r->m.task.position_rms);
       settle.push_back(JointMean(j, &JM::settling_time));
       double worst_sat = 0.0;
       for (const JM& jm : j) {
@@ -450,6 +458,7 @@ BenchResult Summarize(const std::vector<BenchTask>& tasks, std::vector<BenchRun>
     s.rhs = Mean(rhs);
     s.events = Mean(events);
     s.sat = Mean(sat);
+    if (out.task) s.task_position = Mean(task);
   }
   // Pareto front in (mean RMS over the links, TV/s), lower better in both, among the rows of
   // one time model: a sampled row and a continuous one compare implementations, not laws.
@@ -471,8 +480,10 @@ namespace {
 // status, the metrics in metrics::MetricColumns' order, the solver's counts. Every field is a
 // double or an integer below 2^53, so the round trip is exact: one process and K ranks give the
 // same bytes.
-int RecordSize(int joints) {
-  return 2 + static_cast<int>(metrics::MetricColumns(joints).size()) + 3;
+int RecordSize(int joints, bool task) {
+  const std::size_t metrics =
+      metrics::MetricColumns(joints).size() + (task ? metrics::kTaskMetricFields.size() : 0);
+  return 2 + static_cast<int>(metrics) + 3;
 }
 
 void Pack(const BenchRun& b, double* r) {
@@ -481,6 +492,9 @@ void Pack(const BenchRun& b, double* r) {
   r[1] = st ? static_cast<double>(*st) : -1.0;
   int k = 2;
   for (double v : metrics::MetricValues(&b.m, static_cast<int>(b.m.joint.size()))) r[k++] = v;
+  if (b.m.has_task) {
+    for (double v : metrics::TaskMetricValues(&b.m)) r[k++] = v;
+  }
   r[k++] = static_cast<double>(b.steps);
   r[k++] = static_cast<double>(b.rhs);
   r[k++] = static_cast<double>(b.events);
@@ -496,6 +510,10 @@ BenchRun Unpack(const BenchTask& t, const double* r) {
     for (metrics::JointMetrics& j : b.m.joint) j.*f.field = r[k++];
   }
   b.m.effort = r[k++];
+  b.m.has_task = t.task;
+  if (t.task) {
+    for (const metrics::TaskMetricField& f : metrics::kTaskMetricFields) b.m.task.*f.field = r[k++];
+  }
   b.steps = static_cast<long>(r[k++]);
   b.rhs = static_cast<long>(r[k++]);
   b.events = static_cast<long>(r[k++]);
@@ -512,7 +530,8 @@ BenchResult RunBench(const BenchRequest& request, const std::vector<BenchTask>& 
                      const core::StudyHooks& hooks) {
   const BenchRequest spec = WithArmDefaults(request);
   const int threads = core::ResolveThreads(spec.threads);
-  const int record = RecordSize(tasks.empty() ? 2 : tasks.front().joints);
+  const int record =
+      tasks.empty() ? RecordSize(2, false) : RecordSize(tasks.front().joints, tasks.front().task);
   const tune::Cluster& cluster = tune::Cluster::Get();
   const double total = static_cast<double>(tasks.size());
   const std::string where = "on " + std::to_string(cluster.size()) + " rank(s) x " +

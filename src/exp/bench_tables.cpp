@@ -32,15 +32,20 @@ std::string BenchMarkdown(const BenchRequest& request, const BenchResult& r) {
      << " that never settles counts as the whole run. Solver cost: steps and RHS evaluations "
         "(Jacobian difference quotients included) per run. sat: the most saturated joint's share "
         "of the run at its actuator limit. beyond q: the largest excess over a position limit. "
-        "Time model: the row's "
+     << (r.task ? "tool RMS: the tool frame origin's distance from its reference, RMS after the "
+                  "transient. "
+                : "")
+     << "Time model: the row's "
         "(continuous, or sampled at T_s with zero-order hold); every row runs its scenario's "
         "own. P: on the Pareto front of (mean RMS, TV/s) among the rows of its time model.\n\n"
      << "| configuration | switching | time model | ok/runs |";
   for (int j = 1; j <= r.joints; ++j) md << " RMS" << j << " [rad] |";
-  md << " worst profile [rad] | TV/s [N·m/s] | HF | flips/s | effort | settling [s] | peak tau "
+  md << " worst profile [rad] |" << (r.task ? " tool RMS [mm] |" : "")
+     << " TV/s [N·m/s] | HF | flips/s | effort | settling [s] | peak tau "
         "[N·m] | sat [%] | beyond q [rad] | steps | RHS | events | P |\n"
      << "|---|---|---|---|";
   for (int j = 1; j <= r.joints; ++j) md << "---|";
+  if (r.task) md << "---|";
   md << "---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const BenchSummary& s : r.summary) {
     md << "| " << s.config << " | " << s.switching << " | "
@@ -50,8 +55,9 @@ std::string BenchMarkdown(const BenchRequest& request, const BenchResult& r) {
       md << " " << core::FormatNumber("%.4g", s.rms[j]) << " ± "
          << core::FormatNumber("%.2g", s.rms_sd[j]) << " |";
     }
-    md << " " << core::FormatNumber("%.4g", s.rms_worst_profile) << " | "
-       << core::FormatNumber("%.4g", s.tv) << " | " << core::FormatNumber("%.3g", s.hf) << " | "
+    md << " " << core::FormatNumber("%.4g", s.rms_worst_profile) << " | ";
+    if (r.task) md << core::FormatNumber("%.4g", 1e3 * s.task_position) << " | ";
+    md << core::FormatNumber("%.4g", s.tv) << " | " << core::FormatNumber("%.3g", s.hf) << " | "
        << core::FormatNumber("%.3g", s.flips) << " | " << core::FormatNumber("%.3g", s.effort)
        << " | " << core::FormatNumber("%.3g", s.settle) << " | "
        << core::FormatNumber("%.3g", s.peak) << " | " << core::FormatNumber("%.3g", 100.0 * s.sat)
@@ -66,6 +72,9 @@ std::pair<std::string, std::string> BenchCsvTables(const BenchResult& r) {
   std::vector<std::string> columns = {"config",  "preset", "switching", "mode",  "Ts",
                                       "profile", "seed",   "ok",        "status"};
   for (const std::string& c : metrics::MetricColumns(r.joints)) columns.push_back(c);
+  if (r.task) {
+    for (const std::string& c : metrics::TaskMetricColumns()) columns.push_back(c);
+  }
   for (const char* c : {"steps", "rhs", "events"}) columns.push_back(c);
   core::CsvTable runs(columns);
   for (const BenchRun& b : r.runs) {
@@ -73,6 +82,9 @@ std::pair<std::string, std::string> BenchCsvTables(const BenchResult& r) {
     runs.Text(b.profile);
     runs.Integer(static_cast<long long>(b.seed)).Integer(b.ok ? 1 : 0).Text(b.status);
     for (double v : metrics::MetricValues(&b.m, r.joints)) runs.Number(v);
+    if (r.task) {
+      for (double v : metrics::TaskMetricValues(&b.m)) runs.Number(v);
+    }
     runs.Integer(b.steps).Integer(b.rhs).Integer(b.events);
   }
   std::vector<std::string> sum_columns = {"config", "switching", "mode", "Ts", "runs", "failed"};
@@ -80,8 +92,10 @@ std::pair<std::string, std::string> BenchCsvTables(const BenchResult& r) {
     sum_columns.push_back("rms" + std::to_string(j));
     sum_columns.push_back("rms" + std::to_string(j) + "_sd");
   }
-  for (const char* c : {"rms_worst_profile", "tv", "hf", "switch_rate", "effort", "settle",
-                        "peak_tau", "sat", "beyond", "steps", "rhs", "events", "pareto"}) {
+  sum_columns.push_back("rms_worst_profile");
+  if (r.task) sum_columns.push_back("task_position_rms");
+  for (const char* c : {"tv", "hf", "switch_rate", "effort", "settle", "peak_tau", "sat", "beyond",
+                        "steps", "rhs", "events", "pareto"}) {
     sum_columns.push_back(c);
   }
   core::CsvTable sum(sum_columns);
@@ -89,8 +103,10 @@ std::pair<std::string, std::string> BenchCsvTables(const BenchResult& r) {
     sum.Row().Text(s.config).Text(s.switching).Text(s.mode).Number(s.ts);
     sum.Integer(s.runs).Integer(s.failed);
     for (std::size_t j = 0; j < s.rms.size(); ++j) sum.Number(s.rms[j]).Number(s.rms_sd[j]);
-    for (double v : {s.rms_worst_profile, s.tv, s.hf, s.flips, s.effort, s.settle, s.peak, s.sat,
-                     s.beyond, s.steps, s.rhs, s.events}) {
+    sum.Number(s.rms_worst_profile);
+    if (r.task) sum.Number(s.task_position);
+    for (double v : {s.tv, s.hf, s.flips, s.effort, s.settle, s.peak, s.sat, s.beyond, s.steps,
+                     s.rhs, s.events}) {
       sum.Number(v);
     }
     sum.Integer(s.pareto ? 1 : 0);

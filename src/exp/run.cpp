@@ -102,7 +102,8 @@ RunSetup BuildRun(const core::Config& config) {
   }
   // The trajectory is held whole: sim.max_rows caps what is planned, this what the machine has.
   core::CheckFitsInMemory((std::floor(setup.sim.t_final / setup.sim.dt_out) + 1.0) *
-                              sim::Trajectory::RowBytes(setup.scenario.num_joints()),
+                              sim::Trajectory::RowBytes(setup.scenario.num_joints(),
+                                                        setup.scenario.arm->model() != nullptr),
                           "sim.dt_out", config.GetString("sim.dt_out"),
                           "the trajectory of sim.T / sim.dt_out output rows",
                           "use a coarser sim.dt_out or a shorter sim.T");
@@ -176,6 +177,9 @@ void LimitNotes(const plant::Scenario& sc, const sim::Trajectory& traj, const me
 RunResult Execute(const RunSetup& setup) {
   RunResult r;
   r.sim = sim::Simulate(setup.scenario, *setup.controller, setup.sim);
+  if (const plant::RobotModel* model = setup.scenario.arm->model()) {
+    sim::AddTaskSpace(*model, &r.sim.trajectory);
+  }
   if (r.sim.trajectory.size() >= 2) {
     r.metrics = metrics::ComputeMetrics(r.sim.trajectory, setup.metrics);
     r.has_metrics = true;
@@ -244,6 +248,12 @@ std::string MetricsJson(const core::Config& config, const RunSetup& setup,
         q[f.name] = Num(m.joint[i].*f.field);
       }
       mj["joint" + std::to_string(i + 1)] = q;
+    }
+    if (m.has_task) {  // the tool's, in m and rad
+      ordered_json t;
+      for (const metrics::TaskMetricField& f : metrics::kTaskMetricFields)
+        t[f.name] = Num(m.task.*f.field);
+      mj["task"] = t;
     }
     j["metrics"] = mj;
   } else {

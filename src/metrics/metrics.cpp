@@ -1,5 +1,6 @@
 #include "smclab/metrics/metrics.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -66,6 +67,30 @@ void Limits(const sim::Trajectory& traj, const MetricsOptions& opt, int i, Joint
     if (saturates && std::abs(traj.tau[k][i]) >= tau_max * (1.0 - 1e-9)) ++at_limit;
   }
   jm->sat_share = n > 1 ? static_cast<double>(at_limit) / static_cast<double>(n - 1) : 0.0;
+}
+
+/// The tool's position and orientation errors over the window from row w0 (the RMS over rows
+/// k >= max(w0, 1), as rms_window).
+TaskMetrics TaskSpace(const sim::Trajectory& traj, std::size_t w0) {
+  TaskMetrics tm;
+  double sum_p = 0.0, sum_o = 0.0;
+  const std::size_t n = traj.size();
+  for (std::size_t k = w0; k < n; ++k) {
+    const double* r = traj.task_row(k);
+    const double ep =
+        (Eigen::Map<const Eigen::Vector3d>(r + 7) - Eigen::Map<const Eigen::Vector3d>(r)).norm();
+    const Eigen::Quaterniond a(r[3], r[4], r[5], r[6]), d(r[10], r[11], r[12], r[13]);
+    const double eo = a.angularDistance(d);
+    tm.position_max = std::max(tm.position_max, ep);
+    tm.orientation_max = std::max(tm.orientation_max, eo);
+    if (k == 0) continue;
+    sum_p += ep * ep;
+    sum_o += eo * eo;
+  }
+  const auto rows = static_cast<double>(n - std::max<std::size_t>(w0, 1));
+  tm.position_rms = std::sqrt(sum_p / rows);
+  tm.orientation_rms = std::sqrt(sum_o / rows);
+  return tm;
 }
 
 }  // namespace
@@ -137,6 +162,10 @@ Metrics ComputeMetrics(const sim::Trajectory& traj, const MetricsOptions& opt) {
     Limits(traj, opt, i, &jm);
   }
 
+  if (traj.has_task()) {
+    m.has_task = true;
+    m.task = TaskSpace(traj, w0);
+  }
   for (std::size_t k = 1; k < n; ++k) {
     const double dt = traj.t[k] - traj.t[k - 1];
     m.effort += 0.5 * dt * (traj.tau[k].squaredNorm() + traj.tau[k - 1].squaredNorm());
@@ -185,6 +214,20 @@ std::vector<double> MetricValues(const Metrics* m, int joints) {
     }
   }
   out.push_back(m != nullptr ? m->effort : nan);
+  return out;
+}
+
+std::vector<std::string> TaskMetricColumns() {
+  std::vector<std::string> out;
+  for (const TaskMetricField& f : kTaskMetricFields) out.push_back(std::string("task_") + f.name);
+  return out;
+}
+
+std::vector<double> TaskMetricValues(const Metrics* m) {
+  std::vector<double> out;
+  const bool have = m != nullptr && m->has_task;
+  for (const TaskMetricField& f : kTaskMetricFields)
+    out.push_back(have ? m->task.*f.field : std::numeric_limits<double>::quiet_NaN());
   return out;
 }
 

@@ -140,6 +140,7 @@ class ChainArm final : public Manipulator {
   double PotentialEnergy(const VecN& q, const Masses& m) const override {
     return model_->PotentialEnergy(q, m.payload);
   }
+  const RobotModel* model() const override { return model_.get(); }
 
  private:
   const RobotBody& Body(int i) const {

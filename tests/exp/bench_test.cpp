@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "smclab/core/error.hpp"
+#include "smclab/exp/run.hpp"
 
 namespace smclab::exp {
 namespace {
@@ -326,9 +327,22 @@ TEST(Bench, AnArmFromAModelFile) {
     EXPECT_EQ(row.failed, 0) << row.config;
     ASSERT_EQ(row.rms.size(), 6u);
     EXPECT_GT(row.rms[5], 0.0);
+    // the tool's position error: a mean of the runs' own
+    EXPECT_GT(row.task_position, 0.0);
+    double sum = 0.0;
+    int n = 0;
+    for (const BenchRun& b : r.runs) {
+      if (b.config != row.config) continue;
+      ASSERT_TRUE(b.m.has_task);
+      sum += b.m.task.position_rms;
+      ++n;
+    }
+    EXPECT_DOUBLE_EQ(row.task_position, sum / n);
   }
+  EXPECT_TRUE(r.task);
   const std::string md = BenchMarkdown(s, r);
   EXPECT_NE(md.find("| RMS6 [rad] |"), std::string::npos);
+  EXPECT_NE(md.find("| tool RMS [mm] |"), std::string::npos);
   EXPECT_NE(md.find("summed over the joints"), std::string::npos);
   const std::string out = ::testing::TempDir() + "/bench_arm";
   s.out = out;
@@ -339,10 +353,14 @@ TEST(Bench, AnArmFromAModelFile) {
   std::ifstream f(out + "/bench.csv");
   std::string header;
   std::getline(f, header);
-  EXPECT_NE(header.find(",rms6,rms6_sd,rms_worst_profile,"), std::string::npos) << header;
+  EXPECT_NE(header.find(",rms6,rms6_sd,rms_worst_profile,task_position_rms,tv,"), std::string::npos)
+      << header;
   std::ifstream g(out + "/bench_runs.csv");
   std::getline(g, header);
-  EXPECT_NE(header.find(",limit_time6,effort,"), std::string::npos) << header;
+  EXPECT_NE(header.find(",limit_time6,effort,task_position_rms,task_position_max,"
+                        "task_orientation_rms,task_orientation_max,steps,"),
+            std::string::npos)
+      << header;
 }
 
 }  // namespace

@@ -76,6 +76,22 @@ TEST(Mpi, BenchOnTwoRanksGivesTheBytesOfOneProcess) {
   EXPECT_FALSE(Slurp(two / "bench_runs.csv").empty());
 }
 
+// An arm from a model file: its records carry the task-space metrics across ranks too.
+TEST(Mpi, AnArmsBenchOnTwoRanksGivesTheBytesOfOneProcess) {
+  const fs::path one = FreshDir("mpi_arm_one"), two = FreshDir("mpi_arm_two");
+  const std::string b = "bench --config " + std::string(SMCLAB_SOURCE_DIR) +
+                        "/data/scenarios/puma560.ini --configs pd-gravity,computed-torque "
+                        "--seeds 2 --set sim.T=0.5 --threads 1 --no-plots --quiet --out ";
+  Outcome r = RunSmclab(b + one.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Mpi(b + two.string());
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  for (const char* f : {"bench_runs.csv", "bench.csv", "bench.md"}) {
+    EXPECT_EQ(Slurp(one / f), Slurp(two / f)) << f;
+  }
+  EXPECT_NE(Slurp(two / "bench_runs.csv").find("task_orientation_max"), std::string::npos);
+}
+
 TEST(Mpi, OtherCommandsRefuseSeveralRanks) {
   const fs::path out = FreshDir("mpi_sim");
   const Outcome r = Mpi("simulate --controller nnbsmc --out " + out.string());

@@ -97,12 +97,16 @@ struct BenchSummary {
   /// Mean over runs of the largest joint's share of the run at its actuator limit, and the
   /// largest distance any joint went beyond its position limits [rad].
   double sat{0.0}, beyond{0.0};
+  /// Mean over runs of the tool's position RMS over the metrics window [m] (an arm from a model
+  /// file; NaN for the paper's).
+  double task_position{std::numeric_limits<double>::quiet_NaN()};
   /// Not dominated in (mean RMS over links, TV/s) by a row of the same time model (mode, T_s).
   bool pareto{false};
 };
 
 struct BenchResult {
   int joints{2};               ///< Of the arm every run drives.
+  bool task{false};            ///< The arm has a tool (a model file's): task-space metrics.
   std::vector<BenchRun> runs;  ///< In matrix order: config, switching, profile, seed.
   std::vector<BenchSummary> summary;
 };
@@ -120,6 +124,7 @@ struct BenchTask {
   std::vector<std::string> sets;   ///< The request's, the profile's and the axes' settings.
   std::vector<std::string> files;  ///< BenchRequest::config.
   int joints{2};                   ///< The arm's.
+  bool task{false};                ///< The arm is a model file's: its runs have task metrics.
 };
 /// The request with its arm's defaults filled in (an empty suite or profile list; see the
 /// fields), as every function here reads it.

@@ -67,13 +67,37 @@ inline constexpr std::array<JointMetricField, 13> kJointMetricFields{{
     {"limit_time", "limit_time", &JointMetrics::limit_time},
 }};
 
+/// The tool's tracking in task space (an arm from a model file: Trajectory::task), over the
+/// window [window_start, T] as rms_window is.
+struct TaskMetrics {
+  double position_rms{0};     ///< sqrt(mean ‖p_d − p‖²) [m].
+  double position_max{0};     ///< max ‖p_d − p‖ [m].
+  double orientation_rms{0};  ///< sqrt(mean θ²), θ the angle of the rotation R_dᵀ R [rad].
+  double orientation_max{0};  ///< max θ [rad].
+};
+
+/// Each task-space metric: its name in metrics.json, the Python result and the bench tables'
+/// columns (task_<name>), and the field.
+struct TaskMetricField {
+  const char* name;
+  double TaskMetrics::*field;
+};
+inline constexpr std::array<TaskMetricField, 4> kTaskMetricFields{{
+    {"position_rms", &TaskMetrics::position_rms},
+    {"position_max", &TaskMetrics::position_max},
+    {"orientation_rms", &TaskMetrics::orientation_rms},
+    {"orientation_max", &TaskMetrics::orientation_max},
+}};
+
 struct Metrics {
   std::vector<JointMetrics> joint;  ///< One per joint of the arm.
-  double effort{0};                 ///< ∫ τᵀτ dt over the run (trapezoid) [N²·m²·s].
-  double duration{0};               ///< T covered by the trajectory [s].
-  double window_start{0};           ///< Effective window start [s].
-  double window_length{0};          ///< [s]
-  double dt{0};                     ///< Grid spacing [s]; switch_rate can't see above 1/(2 dt).
+  bool has_task{false};             ///< The trajectory had task-space columns.
+  TaskMetrics task;
+  double effort{0};         ///< ∫ τᵀτ dt over the run (trapezoid) [N²·m²·s].
+  double duration{0};       ///< T covered by the trajectory [s].
+  double window_start{0};   ///< Effective window start [s].
+  double window_length{0};  ///< [s]
+  double dt{0};             ///< Grid spacing [s]; switch_rate can't see above 1/(2 dt).
   MetricsOptions options;
 };
 
@@ -93,6 +117,11 @@ std::vector<std::string> MetricColumns(int joints = 2, const std::string& prefix
 /// The values of MetricColumns(joints) in its order (NaN for a run without metrics when `m` is
 /// null).
 std::vector<double> MetricValues(const Metrics* m, int joints = 2);
+
+/// The task-space metrics' table columns, task_position_rms ... task_orientation_max
+/// (kTaskMetricFields' order), and their values (NaN where `m` is null or has none).
+std::vector<std::string> TaskMetricColumns();
+std::vector<double> TaskMetricValues(const Metrics* m);
 
 void RegisterMetricsParams(core::ParamRegistry* registry);
 MetricsOptions MetricsOptionsFromConfig(const core::Config& config);

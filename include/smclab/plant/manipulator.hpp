@@ -88,6 +88,9 @@ class Manipulator {
   /// ½ q̇ᵀM q̇ and the potential energy whose gradient is g(q) [J].
   virtual double KineticEnergy(const VecN& q, const VecN& qdot, const Masses& m) const;
   virtual double PotentialEnergy(const VecN& q, const Masses& m) const = 0;
+  /// The model file's arm behind this one, for its kinematics (the tool's pose, the Jacobian);
+  /// null for the paper's arm, which has none.
+  virtual const RobotModel* model() const { return nullptr; }
 };
 
 /// A model read from a file (plant::ReadRobotFile) as a Manipulator: its fast dynamics
