@@ -112,6 +112,7 @@ smclab_module(plant
           src/plant/disturbance.cpp src/plant/reference.cpp src/plant/plant_config.cpp
           src/plant/manipulator.cpp src/plant/robot_model.cpp src/plant/robot_kinematics.cpp
           src/plant/robot_file.cpp src/plant/urdf_file.cpp src/plant/robot_kdl.cpp
+          src/plant/cartesian_reference.cpp
   DEPS smclab_core ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
 smclab_module(control
   SOURCES src/control/rbf_network.cpp src/control/surface.cpp src/control/controller.cpp

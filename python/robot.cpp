@@ -10,6 +10,7 @@
 
 #include "smclab/core/error.hpp"
 #include "smclab/exp/robot.hpp"
+#include "smclab/plant/cartesian_reference.hpp"
 #include "smclab/plant/robot_model.hpp"
 
 namespace py = pybind11;
@@ -45,12 +46,10 @@ int BodyIndex(const plant::RobotModel& m, const py::object& frame) {
   throw py::value_error("frame: must be None (the tool), a body index or a joint name");
 }
 
-}  // namespace
-
-void DefineRobot(py::module_& m) {
+/// The model's dynamics: M, C, g, friction, forward and inverse dynamics.
+void DefineDynamics(py::class_<plant::RobotModel>& cls) {
   using plant::RobotModel;
-  py::class_<RobotModel>(m, "Robot", "An n-joint arm's rigid-body model (smclab.robot(path)).")
-      .def_property_readonly("num_joints", &RobotModel::num_joints)
+  cls.def_property_readonly("num_joints", &RobotModel::num_joints)
       .def_property_readonly("name", [](const RobotModel& r) { return r.description().name; })
       .def_property_readonly("joint_names",
                              [](const RobotModel& r) {
@@ -118,17 +117,22 @@ void DefineRobot(py::module_& m) {
                 r.InverseDynamics(Joints(r, q, "q"), Joints(r, qd, "qd"), Joints(r, qdd, "qdd")));
           },
           py::arg("q"), py::arg("qd"), py::arg("qdd"),
-          "tau = M(q) qdd + C(q, qd) qd + g(q), friction excluded (RNEA) [N m]")
-      .def(
-          "fkine",
-          [](const RobotModel& r, const Eigen::VectorXd& q, py::object frame) {
-            const VecN qq = Joints(r, q, "q");
-            if (frame.is_none()) return Eigen::Matrix4d(r.ToolPose(qq).matrix());
-            return Eigen::Matrix4d(r.LinkPose(qq, BodyIndex(r, frame)).matrix());
-          },
-          py::arg("q"), py::arg("frame") = py::none(),
-          "the 4x4 pose in the base frame of the tool frame (frame=None) or of a body, by its "
-          "0-based index or its joint's name [m]")
+          "tau = M(q) qdd + C(q, qd) qd + g(q), friction excluded (RNEA) [N m]");
+}
+
+/// The model's kinematics: poses, Jacobians, manipulability, inverse kinematics.
+void DefineKinematics(py::class_<plant::RobotModel>& cls) {
+  using plant::RobotModel;
+  cls.def(
+         "fkine",
+         [](const RobotModel& r, const Eigen::VectorXd& q, py::object frame) {
+           const VecN qq = Joints(r, q, "q");
+           if (frame.is_none()) return Eigen::Matrix4d(r.ToolPose(qq).matrix());
+           return Eigen::Matrix4d(r.LinkPose(qq, BodyIndex(r, frame)).matrix());
+         },
+         py::arg("q"), py::arg("frame") = py::none(),
+         "the 4x4 pose in the base frame of the tool frame (frame=None) or of a body, by its "
+         "0-based index or its joint's name [m]")
       .def(
           "jacobian",
           [](const RobotModel& r, const Eigen::VectorXd& q, const std::string& axes) {
@@ -153,7 +157,33 @@ void DefineRobot(py::module_& m) {
           [](const RobotModel& r, const Eigen::VectorXd& q) {
             return r.Manipulability(Joints(r, q, "q"));
           },
-          py::arg("q"), "Yoshikawa's sqrt(det(J J^T)), 0 at a singular pose");
+          py::arg("q"), "Yoshikawa's sqrt(det(J J^T)), 0 at a singular pose")
+      .def(
+          "ik",
+          [](const RobotModel& r, const Eigen::Matrix4d& T, const Eigen::VectorXd& q0,
+             bool orientation) {
+            VecN lo(r.num_joints()), hi(r.num_joints());
+            for (int i = 0; i < r.num_joints(); ++i) {
+              lo[i] = r.description().bodies[static_cast<std::size_t>(i)].q_min;
+              hi[i] = r.description().bodies[static_cast<std::size_t>(i)].q_max;
+            }
+            Eigen::Isometry3d target;
+            target.matrix() = T;
+            const plant::IkSolution s =
+                plant::InverseKinematics(r, target, Joints(r, q0, "q0"), lo, hi, orientation);
+            return py::make_tuple(Eigen::VectorXd(s.q), s.residual);
+          },
+          py::arg("T"), py::arg("q0"), py::arg("orientation") = true,
+          "joint angles whose fkine is T (4x4, world frame; its position only without "
+          "orientation), by Levenberg-Marquardt from q0 within the joint limits: (q, residual)");
+}
+}  // namespace
+
+void DefineRobot(py::module_& m) {
+  using plant::RobotModel;
+  py::class_<RobotModel> cls(m, "Robot", "An n-joint arm's rigid-body model (smclab.robot(path)).");
+  DefineDynamics(cls);
+  DefineKinematics(cls);
   m.def(
       "robot",
       [](const std::string& path, const std::vector<std::string>& sets) {

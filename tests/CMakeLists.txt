@@ -6,7 +6,7 @@ add_executable(smclab_tests
   core/config_test.cpp core/switching_test.cpp core/csv_test.cpp core/gene_test.cpp
   plant/two_link_arm_test.cpp plant/mass_profile_test.cpp plant/disturbance_test.cpp
   plant/reference_test.cpp plant/robot_test.cpp plant/urdf_test.cpp
-  plant/kinematics_test.cpp
+  plant/kinematics_test.cpp plant/cartesian_reference_test.cpp
   control/rbf_network_test.cpp control/surface_test.cpp control/controller_contract_test.cpp
   control/unused_keys_test.cpp control/law_registry_test.cpp control/super_twisting_law.cpp
   sim/simulate_test.cpp sim/discontinuity_test.cpp sim/integrator_test.cpp

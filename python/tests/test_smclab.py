@@ -306,6 +306,14 @@ def test_robot_gives_the_tool_pose_and_the_jacobian():
     np.testing.assert_allclose(puma.jacobian_dot_qd(q, qd), Jdot @ qd, atol=1e-7)
     assert abs(puma.manipulability(q) - np.prod(np.linalg.svd(J, compute_uv=False))) < 1e-12
     assert puma.manipulability(qr) < 1e-12
+    # inverse kinematics back to a pose near the start
+    q1 = q + 0.05
+    sol, residual = puma.ik(puma.fkine(q1), q)
+    assert residual < 1e-12
+    np.testing.assert_allclose(puma.fkine(sol), puma.fkine(q1), atol=1e-11)
+    far = puma.fkine(q1)
+    far[0, 3] = 3.0
+    assert puma.ik(far, q)[1] > 1.0  # out of reach: what is left says so
     with pytest.raises(ValueError, match="frame: 'x' is not one of the arm's joints"):
         puma.fkine(qr, frame="x")
     with pytest.raises(ValueError, match="frame: 6 is not a body index 0 to 5"):

@@ -6,6 +6,7 @@
 #include "smclab/core/data_path.hpp"
 #include "smclab/core/error.hpp"
 #include "smclab/core/format.hpp"
+#include "smclab/plant/cartesian_reference.hpp"
 #include "smclab/plant/robot_file.hpp"
 #include "smclab/plant/robot_model.hpp"
 #include "smclab/plant/scenario.hpp"
@@ -103,7 +104,8 @@ void RegisterPlantParams(core::ParamRegistry* r) {
           "reference: paper (Table 2, two joints) | setpoint | sinusoid (per joint, "
           "ref.centre + ref.amp sin(ref.omega t + ref.phase)) | quintic (plant.q0 to "
           "ref.setpoint over ref.duration, at rest at both ends, as the toolbox's jtraj) | table "
-          "(ref.table)"});
+          "(ref.table) | cartesian (the tool's path ref.path, by inverse kinematics; a model "
+          "file's arm)"});
   r->Add({"ref.setpoint", "1.5707963267948966,0", "rad",
           "set point for ref.kind=setpoint, the end pose for quintic"});
   r->Add({"ref.centre", "0", "rad", "sinusoid: centre per joint"});
@@ -114,6 +116,21 @@ void RegisterPlantParams(core::ParamRegistry* r) {
   r->Add({"ref.table", "", "-",
           "table: CSV 't,q1..qn' of poses, interpolated with continuous q, qdot, qddot (at rest "
           "at the first and last rows, held before and after)"});
+  r->Add({"ref.path", "line", "-",
+          "cartesian: line (from the tool's pose at plant.q0 to ref.to over ref.duration) | "
+          "circle (about ref.circle_centre, axis ref.circle_normal, at ref.circle_rate) | "
+          "waypoints (ref.waypoints); the orientation held but between waypoints"});
+  r->Add({"ref.to", "", "m", "cartesian line: the end position x,y,z in the world frame"});
+  r->Add({"ref.circle_centre", "", "m", "cartesian circle: a point x,y,z on its axis (world)"});
+  r->Add({"ref.circle_normal", "0,0,1", "-", "cartesian circle: its axis (world)"});
+  r->Add({"ref.circle_rate", "0.5", "rad/s", "cartesian circle: the angular rate about the axis"});
+  r->Add({"ref.waypoints", "", "-",
+          "cartesian waypoints: CSV 't,x,y,z' or 't,x,y,z,qw,qx,qy,qz' (world frame), quintic "
+          "at rest at each"});
+  r->Add({"ref.orientation", "track", "-",
+          "cartesian: track (the tool's pose, 6 joints or more) | free (its position only)"});
+  r->Add({"ref.ik_dt", "0.005", "s",
+          "cartesian: the grid the inverse kinematics is solved on (quintic Hermite between)"});
 }
 
 std::string ResolveDataPath(const std::string& path) {
@@ -164,12 +181,14 @@ constexpr core::NameTable<MassProfileKind, 4> kMassProfileNames{
      {MassProfileKind::kConstant, "constant"},
      {MassProfileKind::kSinusoid, "sinusoid"},
      {MassProfileKind::kSteps, "steps"}}};
-enum class ReferenceKind { kPaper, kSetpoint, kSinusoid, kQuintic, kTable };
-constexpr core::NameTable<ReferenceKind, 5> kReferenceNames{{{ReferenceKind::kPaper, "paper"},
-                                                             {ReferenceKind::kSetpoint, "setpoint"},
-                                                             {ReferenceKind::kSinusoid, "sinusoid"},
-                                                             {ReferenceKind::kQuintic, "quintic"},
-                                                             {ReferenceKind::kTable, "table"}}};
+enum class ReferenceKind { kPaper, kSetpoint, kSinusoid, kQuintic, kTable, kCartesian };
+constexpr core::NameTable<ReferenceKind, 6> kReferenceNames{
+    {{ReferenceKind::kPaper, "paper"},
+     {ReferenceKind::kSetpoint, "setpoint"},
+     {ReferenceKind::kSinusoid, "sinusoid"},
+     {ReferenceKind::kQuintic, "quintic"},
+     {ReferenceKind::kTable, "table"},
+     {ReferenceKind::kCartesian, "cartesian"}}};
 
 std::shared_ptr<const MassProfile> MassesFromConfig(const core::Config& c) {
   const MassProfileKind kind =
@@ -341,15 +360,76 @@ std::shared_ptr<const Manipulator> ArmFromConfig(const core::Config& c,
   return MakeChainArm(std::make_shared<RobotModel>(std::move(d)));
 }
 
-/// The reference of ref.kind for an arm of n joints.
-std::shared_ptr<const Reference> ReferenceFromConfig(const core::Config& c, int n) {
+/// Three numbers x,y,z of a key.
+Eigen::Vector3d Point(const core::Config& c, const std::string& key) {
+  const std::vector<double> v = c.GetList(key);
+  if (v.size() != 3) throw ConfigError(key, c.GetString(key), "must be three numbers x,y,z");
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+/// ref.kind = cartesian: the tool's path from its pose at plant.q0, by inverse kinematics. A
+/// pose the arm cannot take is a ConfigError of the key that put it there.
+std::shared_ptr<const Reference> CartesianFromConfig(const core::Config& c,
+                                                     const Manipulator& arm) {
+  const RobotModel* model = arm.model();
+  if (model == nullptr) {
+    throw ConfigError("ref.kind", "cartesian", "needs an arm from a model file (plant.model)");
+  }
+  const int n = arm.num_joints();
+  const VecN q0 = ZeroByDefault(c, "plant.q0", n);
+  const Eigen::Isometry3d start = model->description().base * model->ToolPose(q0);
+  const std::string& kind = c.GetString("ref.path");
+  std::shared_ptr<const CartesianPath> path;
+  std::string key;
+  if (kind == "line") {
+    key = "ref.to";
+    path = std::make_shared<LinePath>(start, Point(c, key),
+                                      c.GetDouble("ref.duration", Range::Positive()));
+  } else if (kind == "circle") {
+    key = "ref.circle_centre";
+    const Eigen::Vector3d axis = Point(c, "ref.circle_normal");
+    if (!(axis.norm() > 0.0)) {
+      throw ConfigError("ref.circle_normal", c.GetString("ref.circle_normal"), "must not be 0");
+    }
+    path = std::make_shared<CirclePath>(start, Point(c, key), axis,
+                                        c.GetDouble("ref.circle_rate", Range::Any()));
+  } else if (kind == "waypoints") {
+    key = "ref.waypoints";
+    if (c.GetString(key).empty()) {
+      throw ConfigError(key, "", "must name a CSV file 't,x,y,z' or 't,x,y,z,qw,qx,qy,qz'");
+    }
+    path = WaypointPath::FromCsv(PathOfKey(c, key), start);
+  } else {
+    throw ConfigError("ref.path", kind, "must be one of line, circle, waypoints");
+  }
+  InverseKinematicsOptions opt;
+  opt.dt = c.GetDouble("ref.ik_dt", Range{0.0, 1.0, false, true});
+  opt.t_final = c.GetDouble("sim.T", Range::Positive());
+  const std::string& orientation = c.GetString("ref.orientation");
+  if (orientation != "track" && orientation != "free") {
+    throw ConfigError("ref.orientation", orientation, "must be track or free");
+  }
+  opt.orientation = orientation == "track";
+  const JointRatings r = arm.Ratings();
+  try {
+    return CartesianReference(*model, *path, q0, r.q_min, r.q_max, opt);
+  } catch (const core::InputError& e) {
+    throw ConfigError(key, c.GetString(key),
+                      std::string("gives a path the arm cannot follow: ") + e.what());
+  }
+}
+
+/// The reference of ref.kind for the arm.
+std::shared_ptr<const Reference> ReferenceFromConfig(const core::Config& c,
+                                                     const Manipulator& arm) {
+  const int n = arm.num_joints();
   const ReferenceKind kind = core::ParseName(kReferenceNames, "ref.kind", c.GetString("ref.kind"));
   switch (kind) {
     case ReferenceKind::kPaper:
       if (n != 2) {
         throw ConfigError("ref.kind", "paper",
                           "is the paper's two-joint reference; an arm of " + std::to_string(n) +
-                              " joints takes setpoint, sinusoid, quintic or table");
+                              " joints takes setpoint, sinusoid, quintic, table or cartesian");
       }
       return std::make_shared<PaperReference>();
     case ReferenceKind::kSetpoint:
@@ -370,6 +450,8 @@ std::shared_ptr<const Reference> ReferenceFromConfig(const core::Config& c, int 
       return std::make_shared<QuinticReference>(ZeroByDefault(c, "plant.q0", n),
                                                 c.GetJoints("ref.setpoint", n),
                                                 c.GetDouble("ref.duration", Range::Positive()));
+    case ReferenceKind::kCartesian:
+      return CartesianFromConfig(c, arm);
   }
   return nullptr;
 }
@@ -466,7 +548,7 @@ Scenario ScenarioFromConfig(const core::Config& c) {
   const int n = arm->num_joints();
   if (bounds.size() > 1)
     noise.joint_bound = ToVector(c.GetJoints("noise.bound", n, Range::NonNegative()));
-  Scenario s{arm, ProfileFor(c, *arm), Disturbance(noise, n), ReferenceFromConfig(c, n)};
+  Scenario s{arm, ProfileFor(c, *arm), Disturbance(noise, n), ReferenceFromConfig(c, *arm)};
   s.notes = std::move(notes);
   s.payload = !arm->uses_masses() && c.GetString("payload.profile") != "none";
   s.coulomb = core::ParseSwitchKind("plant.coulomb", c.GetString("plant.coulomb"));

@@ -134,6 +134,24 @@ TableReference::TableReference(std::vector<double> t, std::vector<VecN> q, std::
   }
 }
 
+TableReference::TableReference(std::vector<double> t, std::vector<VecN> q, std::vector<VecN> v,
+                               std::vector<VecN> a, std::string name)
+    : t_(std::move(t)),
+      q_(std::move(q)),
+      v_(std::move(v)),
+      a_(std::move(a)),
+      name_(std::move(name)) {
+  const std::size_t rows = t_.size();
+  if (rows < 2 || q_.size() != rows || v_.size() != rows || a_.size() != rows) {
+    throw core::InputError("reference '" + name_ + "': needs at least 2 rows of q, v and a");
+  }
+  for (std::size_t k = 1; k < rows; ++k) {
+    if (!(t_[k] > t_[k - 1])) {
+      throw core::InputError("reference '" + name_ + "': t must be strictly increasing");
+    }
+  }
+}
+
 std::shared_ptr<const TableReference> TableReference::FromCsv(const std::string& path, int joints) {
   std::vector<std::string> header{"t"};
   for (int j = 1; j <= joints; ++j) header.push_back("q" + std::to_string(j));

@@ -85,7 +85,7 @@ Jacobian6 RobotModel::Jacobian(const VecN& q, Axes axes) const {
 // d/dt of column i, [z_i × (p_t − p_i); z_i], with the axis turning at the angular velocity of
 // the bodies before it, ż_i = ω_{<i} × z_i, and the points moving as ṗ = ω × p − Σ q̇_j z_j × p_j
 // (the velocity of a point fixed in body i − 1, or in the tool for p_t).
-Vec6 RobotModel::JacobianDotTimesQd(const VecN& q, const VecN& qd) const {
+Jacobian6 RobotModel::JacobianDot(const VecN& q, const VecN& qd) const {
   const int n = num_joints();
   const JointLines a = JointAxes(d_, q);
   std::array<Vec3, kMaxJoints> zdot, pdot;
@@ -99,13 +99,17 @@ Vec6 RobotModel::JacobianDotTimesQd(const VecN& q, const VecN& qd) const {
   }
   const Vec3 tip = a.tool.translation();
   const Vec3 tipdot = w.cross(tip) - m;
-  Vec6 out = Vec6::Zero();
+  Jacobian6 Jd(6, n);
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    out.head<3>() += qd[i] * (zdot[k].cross(tip - a.p[k]) + a.z[k].cross(tipdot - pdot[k]));
-    out.tail<3>() += qd[i] * zdot[k];
+    Jd.block<3, 1>(0, i) = zdot[k].cross(tip - a.p[k]) + a.z[k].cross(tipdot - pdot[k]);
+    Jd.block<3, 1>(3, i) = zdot[k];
   }
-  return out;
+  return Jd;
+}
+
+Vec6 RobotModel::JacobianDotTimesQd(const VecN& q, const VecN& qd) const {
+  return JacobianDot(q, qd) * qd;
 }
 
 // As the product of J's singular values rather than √det(J Jᵀ): the same number, but accurate

@@ -102,7 +102,8 @@ TEST(Kinematics, ThePumaAtTheToolboxsPoses) {
   EXPECT_LT(m.Manipulability(q), 1e-12);
 }
 
-// J̇q̇ is KDL's (hybrid representation) and the derivative of J along q̇ (central differences).
+// J̇q̇ is KDL's (hybrid representation), and J̇ the derivative of J along q̇ (central
+// differences).
 TEST(Kinematics, JacobianDotTimesQdIsKdlsAndTheDerivativeOfJ) {
   std::mt19937 rng(7);
   for (const RobotDescription& d : Arms()) {
@@ -118,6 +119,8 @@ TEST(Kinematics, JacobianDotTimesQdIsKdlsAndTheDerivativeOfJ) {
       const Eigen::Matrix<double, 6, 1> fd =
           (m.Jacobian(up) - m.Jacobian(down)) * Eigen::VectorXd(qd) / (2 * h);
       EXPECT_LT((a - fd).cwiseAbs().maxCoeff(), 1e-7) << d.source;
+      const Eigen::MatrixXd Jd = (m.Jacobian(up) - m.Jacobian(down)) / (2 * h);
+      EXPECT_LT((Eigen::MatrixXd(m.JacobianDot(q, qd)) - Jd).cwiseAbs().maxCoeff(), 1e-7);
     }
   }
 }

@@ -78,12 +78,18 @@ class TableReference final : public Reference {
   TableReference(std::vector<double> t, std::vector<VecN> q, std::string source);
   /// Reads a CSV with header t,q1..qn (n = joints). Throws core::InputError naming the file.
   static std::shared_ptr<const TableReference> FromCsv(const std::string& path, int joints);
+  /// Rows with their velocities v and accelerations a given: the quintic Hermite interpolant of
+  /// (q, v, a) between rows; before the first row and after the last their pose is held at rest
+  /// (so a grid should cover the run). `name` is what name() returns.
+  TableReference(std::vector<double> t, std::vector<VecN> q, std::vector<VecN> v,
+                 std::vector<VecN> a, std::string name);
   RefSample Eval(double t) const override;
-  std::string name() const override { return "table"; }
+  std::string name() const override { return name_; }
 
  private:
   std::vector<double> t_;
   std::vector<VecN> q_, v_, a_;  ///< Per row: the pose, its velocity and acceleration.
+  std::string name_{"table"};
 };
 
 }  // namespace smclab::plant

@@ -123,6 +123,8 @@ class RobotModel {
   /// J̇(q, q̇) q̇ in the base's axes: the tool origin's acceleration and the tool's angular
   /// acceleration at q̈ = 0, so that [p̈; ω̇] = J q̈ + J̇ q̇ (KDL's ChainJntToJacDotSolver, hybrid).
   Eigen::Matrix<double, 6, 1> JacobianDotTimesQd(const VecN& q, const VecN& qd) const;
+  /// J̇(q, q̇) itself, in the base's axes (JacobianDotTimesQd is J̇ q̇).
+  Jacobian6 JacobianDot(const VecN& q, const VecN& qd) const;
   /// Yoshikawa's manipulability √det(J Jᵀ) of the base-axes Jacobian (√det(Jᵀ J) for fewer than
   /// six joints): the product of J's singular values, 0 at a singular pose. Mixed units (m and
   /// rad), as the Robotics Toolbox's maniplty gives it.

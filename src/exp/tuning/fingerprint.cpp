@@ -49,7 +49,15 @@ std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
                             "plant.armature",
                             "plant.joint_limits",
                             "metrics.lost_tol",
-                            "controller.gain_scale"}) {
+                            "controller.gain_scale",
+                            "ref.path",
+                            "ref.to",
+                            "ref.circle_centre",
+                            "ref.circle_normal",
+                            "ref.circle_rate",
+                            "ref.waypoints",
+                            "ref.orientation",
+                            "ref.ik_dt"}) {
     const core::ParamSpec* p = base_.registry().Find(added);
     if (p != nullptr && config.count(added) && config[added] == p->default_value) {
       config.erase(added);
