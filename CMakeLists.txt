@@ -118,6 +118,7 @@ smclab_module(control
   SOURCES src/control/rbf_network.cpp src/control/surface.cpp src/control/controller.cpp
           src/control/nn_smc_controller.cpp src/control/baselines.cpp src/control/controller_spec.cpp
           src/control/presets.cpp src/control/gain_scale.cpp src/control/law.cpp src/control/laws.cpp
+          src/control/task_space_law.cpp
   DEPS smclab_plant)
 smclab_module(sim
   SOURCES src/sim/cvode_handles.cpp src/sim/integrator_cvode.cpp src/sim/integrator_odeint.cpp

@@ -9,6 +9,7 @@ add_executable(smclab_tests
   plant/kinematics_test.cpp plant/cartesian_reference_test.cpp
   control/rbf_network_test.cpp control/surface_test.cpp control/controller_contract_test.cpp
   control/unused_keys_test.cpp control/law_registry_test.cpp control/super_twisting_law.cpp
+  control/task_space_law_test.cpp
   sim/simulate_test.cpp sim/discontinuity_test.cpp sim/integrator_test.cpp
   sim/filippov_test.cpp sim/actuator_test.cpp sim/arm_loop_test.cpp sim/task_space_test.cpp
  sim/joint_stops_test.cpp

@@ -1,6 +1,7 @@
 // The built-in control laws, registered as any law is (law.hpp, docs/laws.md): the RBF-NN
 // sliding-mode law of the paper (nn-smc, with its presets nnbsmc, nnbtsmc and nnbbtsmc) and the
-// model-based baselines (pd-gravity, computed-torque). A law added to the library is one file
+// model-based baselines (pd-gravity, computed-torque), and the task-space sliding-mode law of an
+// arm from a model file (task-smc). A law added to the library is one file
 // and one line in BuiltinLaws() below.
 #include <string>
 #include <vector>
@@ -13,6 +14,8 @@ namespace smclab::control {
 
 void AddGene(std::vector<Gene>* genes, const std::string& name, const std::string& key,
              int component, double lo, double hi, bool log, core::Range domain, GeneField field);
+
+LawDefinition TaskSpaceSmcLaw();  // src/control/task_space_law.cpp
 
 namespace {
 
@@ -311,6 +314,7 @@ std::vector<LawDefinition> BuiltinLaws() {
        {{"controller.kind", "computed-torque"},
         {"controller.Kp", "100"},
         {"controller.Kd", "20"}}}));
+  laws.push_back(TaskSpaceSmcLaw());
   return laws;
 }
 

@@ -403,7 +403,7 @@ std::shared_ptr<const Reference> CartesianFromConfig(const core::Config& c,
     throw ConfigError("ref.path", kind, "must be one of line, circle, waypoints");
   }
   InverseKinematicsOptions opt;
-  opt.dt = c.GetDouble("ref.ik_dt", Range{0.0, 1.0, false, true});
+  opt.dt = c.GetDouble("ref.ik_dt", Range{0.0, 1.0, true, false});
   opt.t_final = c.GetDouble("sim.T", Range::Positive());
   const std::string& orientation = c.GetString("ref.orientation");
   if (orientation != "track" && orientation != "free") {

@@ -1,8 +1,10 @@
 // Contract over every preset: the same checks for every controller (Crocoddyl's habit).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
+#include "smclab/control/law.hpp"
 #include "smclab/control/nn_smc_controller.hpp"
 #include "smclab/control/presets.hpp"
 #include "smclab/core/error.hpp"
@@ -11,10 +13,32 @@
 namespace smclab::control {
 namespace {
 
+/// The scenario a preset runs on here: the paper's, or the PUMA's for a law that needs a model
+/// file's arm (LawDefinition::needs_model).
+std::vector<std::string> ScenarioFor(const std::string& preset) {
+  for (const Preset& p : Presets()) {
+    if (p.name != preset) continue;
+    for (const auto& [key, value] : p.values) {
+      if (key == "controller.kind" && FindLaw(value)->needs_model) {
+        return {"data/scenarios/puma560.ini"};
+      }
+    }
+  }
+  return {};
+}
+
+VecN RandomJoints(int n, std::mt19937_64* gen) {
+  std::uniform_real_distribution<double> u(-2, 2);
+  VecN v(n);
+  for (int i = 0; i < n; ++i) v[i] = u(*gen);
+  return v;
+}
+
 class ControllerContract : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
-    config_ = std::make_unique<core::Config>(exp::ResolveConfig(GetParam(), {}, {}));
+    config_ =
+        std::make_unique<core::Config>(exp::ResolveConfig(GetParam(), ScenarioFor(GetParam()), {}));
     setup_ = exp::BuildRun(*config_);
   }
   std::unique_ptr<core::Config> config_;
@@ -41,9 +65,12 @@ TEST_P(ControllerContract, FiniteOutputsOverRandomStatesIncludingZeroError) {
     ControlInput in;
     in.t = std::abs(u(gen)) * 5;
     in.ref = setup_.scenario.reference->Eval(in.t);
-    in.q = trial % 4 == 0 ? in.ref.q : VecN(Vec2(u(gen), u(gen)));  // e = 0 every fourth trial
-    in.qdot = trial % 4 == 0 ? in.ref.qd : VecN(Vec2(u(gen), u(gen)));
-    in.robust_sign = Vec2(trial % 2 ? 1.0 : -1.0, 1.0);
+    const int n = c.num_joints();
+    in.q = trial % 4 == 0 ? in.ref.q : RandomJoints(n, &gen);  // e = 0 every fourth trial
+    in.qdot = trial % 4 == 0 ? in.ref.qd : RandomJoints(n, &gen);
+    in.robust_sign = VecN::Ones(n);
+    in.robust_sign[0] = trial % 2 ? 1.0 : -1.0;
+    in.friction = VecN::Zero(n);
     for (double& w : x) w = u(gen);
     ControlOutput out;
     c.Calc(in, x, xd, &out);
@@ -60,9 +87,10 @@ TEST_P(ControllerContract, StateNormIsPerJointColumnNorm) {
   const Controller& c = *setup_.controller;
   std::vector<double> x(c.num_states());
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = (i < x.size() / 2 ? 1.0 : -2.0) * (i + 1);
-  const Vec2 norm = c.CalcStateNorm(x);
+  const VecN norm = c.CalcStateNorm(x);
+  ASSERT_EQ(norm.size(), c.num_joints());
   const std::size_t n = x.size() / 2;
-  for (int j = 0; j < 2; ++j) {
+  for (int j = 0; j < std::min(2, c.num_joints()); ++j) {
     double acc = 0.0;
     for (std::size_t i = 0; i < n; ++i) acc += x[j * n + i] * x[j * n + i];
     EXPECT_DOUBLE_EQ(norm[j], std::sqrt(acc)) << "joint " << j + 1;

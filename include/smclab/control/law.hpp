@@ -70,6 +70,9 @@ struct LawDefinition {
   std::string summary;  ///< One line, for `smclab list` and the docs.
   std::vector<LawParam> params;
   std::vector<Preset> presets;  ///< Named starting points (controller.kind set in each).
+  /// The law reads a model file's kinematics or dynamics (plant::Manipulator::model()): it
+  /// refuses the paper's arm, and the contract tests run it on the PUMA 560.
+  bool needs_model{false};
   LawFactory make;
 
   // The built-in laws' own hooks (empty for a law defined by params and make):
