@@ -61,35 +61,36 @@ TEST(Mpi, NsgaTwoOnTwoRanksGivesTheBytesOfOneProcess) {
   EXPECT_EQ(c1, c2);
 }
 
-TEST(Mpi, BenchOnTwoRanksGivesTheBytesOfOneProcess) {
-  const fs::path one = FreshDir("mpi_bench_one"), two = FreshDir("mpi_bench_two");
-  const std::string b =
-      "bench --configs NNBSMC,pd-gravity --seeds 2 --profiles constant,heavy --switching "
-      "exact,smooth,sampled --set sim.T=1 --threads 1 --no-plots --quiet --out ";
+/// `bench ... --out` once in one process and once on two ranks: the same three files, whose
+/// bench_runs.csv is returned.
+std::string ExpectBenchBytesOnTwoRanks(const std::string& b, const std::string& name) {
+  const fs::path one = FreshDir(name + "_one"), two = FreshDir(name + "_two");
   Outcome r = RunSmclab(b + one.string());
-  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.code, 0) << r.err;
   r = Mpi(b + two.string());
-  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_EQ(r.code, 0) << r.err << r.out;
   for (const char* f : {"bench_runs.csv", "bench.csv", "bench.md"}) {
     EXPECT_EQ(Slurp(one / f), Slurp(two / f)) << f;
   }
-  EXPECT_FALSE(Slurp(two / "bench_runs.csv").empty());
+  return Slurp(two / "bench_runs.csv");
+}
+
+TEST(Mpi, BenchOnTwoRanksGivesTheBytesOfOneProcess) {
+  const std::string runs = ExpectBenchBytesOnTwoRanks(
+      "bench --configs NNBSMC,pd-gravity --seeds 2 --profiles constant,heavy --switching "
+      "exact,smooth,sampled --set sim.T=1 --threads 1 --no-plots --quiet --out ",
+      "mpi_bench");
+  EXPECT_FALSE(runs.empty());
 }
 
 // An arm from a model file: its records carry the task-space metrics across ranks too.
 TEST(Mpi, AnArmsBenchOnTwoRanksGivesTheBytesOfOneProcess) {
-  const fs::path one = FreshDir("mpi_arm_one"), two = FreshDir("mpi_arm_two");
-  const std::string b = "bench --config " + std::string(SMCLAB_SOURCE_DIR) +
-                        "/data/scenarios/puma560.ini --configs pd-gravity,computed-torque "
-                        "--seeds 2 --set sim.T=0.5 --threads 1 --no-plots --quiet --out ";
-  Outcome r = RunSmclab(b + one.string());
-  ASSERT_EQ(r.code, 0) << r.err;
-  r = Mpi(b + two.string());
-  ASSERT_EQ(r.code, 0) << r.err << r.out;
-  for (const char* f : {"bench_runs.csv", "bench.csv", "bench.md"}) {
-    EXPECT_EQ(Slurp(one / f), Slurp(two / f)) << f;
-  }
-  EXPECT_NE(Slurp(two / "bench_runs.csv").find("task_orientation_max"), std::string::npos);
+  const std::string runs = ExpectBenchBytesOnTwoRanks(
+      "bench --config " + std::string(SMCLAB_SOURCE_DIR) +
+          "/data/scenarios/puma560.ini --configs pd-gravity,computed-torque --seeds 2 --set "
+          "sim.T=0.5 --threads 1 --no-plots --quiet --out ",
+      "mpi_arm");
+  EXPECT_NE(runs.find("task_orientation_max"), std::string::npos);
 }
 
 TEST(Mpi, OtherCommandsRefuseSeveralRanks) {
