@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -172,6 +173,44 @@ TEST(CartesianReference, ThePandasPickAndPlaceIsTracked) {
   for (const double t : {4.5, 11.5}) {  // the pick and the place, at rest
     const VecN qd = setup.scenario.reference->Eval(t).q;
     EXPECT_LT(std::abs(m.ToolPose(qd).translation().z() - 0.42), 1e-9) << t;
+  }
+}
+
+// A line and a circle on the Panda (its scenario: payload steps, disturbance, 1 kHz sampled,
+// torque limits): the joint reference's forward kinematics is the path to 1e-9 m, and NN-SMC
+// (the tuned gains) and the task-space law (its hand gains) keep the tool within 1 mm RMS after
+// 2 s.
+TEST(CartesianReference, ALineAndACircleOnThePandaAreTrackedByBothLaws) {
+  const std::vector<std::vector<std::string>> paths = {
+      {"ref.path=line", "ref.to=0.45,0.25,0.45", "ref.duration=4"},
+      {"ref.path=circle", "ref.circle_centre=0.46442,0.1,0.700388", "ref.circle_rate=0.8"}};
+  for (const std::vector<std::string>& path : paths) {
+    std::vector<std::string> sets = path;
+    sets.insert(sets.end(), {"ref.kind=cartesian", "sim.T=10"});
+    for (const char* law : {"nnbsmc", "task-smc"}) {
+      std::vector<std::string> files = {"data/scenarios/panda.ini"};
+      if (std::string(law) == "nnbsmc") files.push_back("data/gains/panda/nnbsmc.ini");
+      const exp::RunSetup setup = exp::BuildRun(exp::ResolveConfig(law, files, sets));
+      const RobotModel& m = *setup.scenario.arm->model();
+      const auto& ref = *setup.scenario.reference;
+      const Eigen::Isometry3d start = m.ToolPose(setup.scenario.q0);
+      for (double t = 0.0007; t < 10.0; t += 0.0113) {  // off the inverse kinematics' grid
+        const Eigen::Vector3d p = m.ToolPose(ref.Eval(t).q).translation();
+        Eigen::Vector3d want;
+        if (path[0] == "ref.path=line") {
+          const double tau = std::min(t / 4.0, 1.0);
+          const double s = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
+          want = start.translation() + s * (Eigen::Vector3d(0.45, 0.25, 0.45) - start.translation());
+        } else {
+          const Eigen::Vector3d c(0.46442, 0.1, 0.700388);
+          want = c + Eigen::AngleAxisd(0.8 * t, Eigen::Vector3d::UnitZ()) * (start.translation() - c);
+        }
+        ASSERT_LT((p - want).norm(), 1e-9) << path[0] << " t = " << t;
+      }
+      const exp::RunResult r = exp::Execute(setup);
+      ASSERT_TRUE(r.sim.summary.ok) << law << " " << path[0] << ": " << r.sim.summary.message;
+      EXPECT_LT(r.metrics.task.position_rms, 1e-3) << law << " " << path[0];
+    }
   }
 }
 

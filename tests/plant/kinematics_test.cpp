@@ -1,5 +1,6 @@
 // The tool frame's pose and geometric Jacobian (RobotModel::ToolPose, ::Jacobian) against Orocos
-// KDL's solvers and against differences of the pose itself, on every committed arm.
+// KDL's solvers and against differences of the pose itself, on every committed arm and a random
+// 12-joint chain.
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
@@ -17,7 +18,7 @@ std::vector<RobotDescription> Arms() {
   std::vector<RobotDescription> arms = {
       ReadRobotFile("data/robots/puma560.ini"), ReadRobotFile("data/robots/panda.ini"),
       ReadRobotFile("data/robots/ur5e.ini"),
-      ReadRobotFile("data/robots/gen3.urdf", {"end_effector_link", {}})};
+      ReadRobotFile("data/robots/gen3.urdf", {"end_effector_link", {}}), SyntheticChain(12, 3)};
   // A tool off the flange, turned: the pose and the Jacobian's reference point move with it.
   RobotDescription tooled = arms[1];
   tooled.tool = Eigen::Translation3d(0.02, -0.01, 0.1) *
