@@ -200,10 +200,12 @@ TEST(CartesianReference, ALineAndACircleOnThePandaAreTrackedByBothLaws) {
         if (path[0] == "ref.path=line") {
           const double tau = std::min(t / 4.0, 1.0);
           const double s = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
-          want = start.translation() + s * (Eigen::Vector3d(0.45, 0.25, 0.45) - start.translation());
+          want =
+              start.translation() + s * (Eigen::Vector3d(0.45, 0.25, 0.45) - start.translation());
         } else {
           const Eigen::Vector3d c(0.46442, 0.1, 0.700388);
-          want = c + Eigen::AngleAxisd(0.8 * t, Eigen::Vector3d::UnitZ()) * (start.translation() - c);
+          want =
+              c + Eigen::AngleAxisd(0.8 * t, Eigen::Vector3d::UnitZ()) * (start.translation() - c);
         }
         ASSERT_LT((p - want).norm(), 1e-9) << path[0] << " t = " << t;
       }
