@@ -142,6 +142,13 @@ std::shared_ptr<const LawDefinition> FindLaw(const std::string& kind) {
                           "must be one of " + names + core::DidYouMean(kind, kinds));
 }
 
+bool PresetNeedsModel(const std::string& name) {
+  for (const auto& [key, value] : FindPreset(name).values) {
+    if (key == "controller.kind") return FindLaw(value)->needs_model;
+  }
+  return false;
+}
+
 bool IsAnotherLawsKey(const std::string& key, const std::string& kind) {
   const std::string section = key.substr(0, key.find('.'));
   if (section == kind || section == "controller") return false;

@@ -16,11 +16,10 @@ namespace smclab::control {
 
 namespace {
 
-using Vec3 = Eigen::Vector3d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using TaskM = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
-using TaskJ = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, kMaxJoints>;
-using TaskV = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+using TaskJ = plant::TaskJacobian;
+using TaskV = plant::TaskVector;
 
 /// With the tool's task error e = [p_d − p; log(R_d Rᵀ)] (m = 6 rows, or the 3 of the position),
 /// ė = ẋ_d − J q̇, the surface s = ė + Λ e and ẍ_r = ẍ_d + Λ ė:
@@ -57,11 +56,7 @@ class TaskSpaceSmc final : public Controller {
   void Errors(const ControlInput& in, TaskV* e, TaskV* ed, TaskV* xdd_d, TaskJ* J) const {
     const Eigen::Isometry3d T = model_.ToolPose(in.q), Td = model_.ToolPose(in.ref.q);
     const plant::Jacobian6 Jq = model_.Jacobian(in.q), Jd = model_.Jacobian(in.ref.q);
-    Vec6 err;
-    err << Td.translation() - T.translation(), [&] {
-      const Eigen::AngleAxisd aa(Td.linear() * T.linear().transpose());
-      return Vec3(aa.axis() * aa.angle());
-    }();
+    const Vec6 err = plant::PoseError(Td, T);
     const Vec6 rate = Jd * in.ref.qd - Jq * in.qdot;
     const Vec6 acc = Jd * in.ref.qdd + model_.JacobianDotTimesQd(in.ref.q, in.ref.qd);
     *e = err.head(rows_);
@@ -90,21 +85,14 @@ class TaskSpaceSmc final : public Controller {
     const VecN tau0 = -Dn_ * in.qdot;
     const VecN null = tau0 - J.transpose() * (Lx * (MinvJt.transpose() * tau0));
     out->tau = J.transpose() * F + bias + null;
-    out->s = JointImage(J, s);
-  }
-
-  /// The task surface seen in the joints: the minimum-norm q̇ with J q̇ = s (the s a joint-space
-  /// law's metrics read, one per joint).
-  static VecN JointImage(const TaskJ& J, const TaskV& s) {
-    const TaskM JJt = J * J.transpose();
-    return J.transpose() * JJt.ldlt().solve(s);
+    out->s = plant::MinimumNormSolve(J, s);  // the task surface seen in the joints
   }
 
   VecN DoCalcSurface(const ControlInput& in) const override {
     TaskV e, ed, xdd_d;
     TaskJ J;
     Errors(in, &e, &ed, &xdd_d, &J);
-    return JointImage(J, ed + Lambda_ * e);
+    return plant::MinimumNormSolve(J, ed + Lambda_ * e);
   }
 
   std::shared_ptr<const plant::Manipulator> arm_;  ///< Owns model_.

@@ -20,32 +20,6 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
-/// The quintic time law on [0, 1] at rest at both ends: s, ds/dτ, d²s/dτ².
-struct TimeLaw {
-  double s, ds, dds;
-};
-TimeLaw Quintic(double tau) {
-  if (tau <= 0.0) return {0.0, 0.0, 0.0};
-  if (tau >= 1.0) return {1.0, 0.0, 0.0};
-  const double t2 = tau * tau, t3 = t2 * tau;
-  return {t3 * (10.0 - 15.0 * tau + 6.0 * t2), 30.0 * t2 * (1.0 - 2.0 * tau + t2),
-          60.0 * tau * (1.0 - 3.0 * tau + 2.0 * t2)};
-}
-
-/// The rotation vector (axis · angle) of R.
-Vec3 Log(const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.axis() * aa.angle();
-}
-
-/// The pose error target − current in the base frame: [Δp; log(R_t Rᵀ)].
-Vec6 PoseError(const Eigen::Isometry3d& target, const Eigen::Isometry3d& current) {
-  Vec6 e;
-  e.head<3>() = target.translation() - current.translation();
-  e.tail<3>() = Log(target.linear() * current.linear().transpose());
-  return e;
-}
-
 }  // namespace
 
 std::string CartesianPath::Where(double t) const {
@@ -56,7 +30,7 @@ LinePath::LinePath(const Eigen::Isometry3d& start, const Eigen::Vector3d& to, do
     : start_(start), delta_(to - start.translation()), T_(duration) {}
 
 CartesianSample LinePath::Eval(double t) const {
-  const TimeLaw s = Quintic(t / T_);
+  const TimeLaw s = QuinticTimeLaw(t / T_);
   CartesianSample c;
   c.pose = start_;
   c.pose.translation() += s.s * delta_;
@@ -131,11 +105,11 @@ CartesianSample WaypointPath::Eval(double t) const {
   const auto k =
       static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
   const double h = t_[k + 1] - t_[k];
-  const TimeLaw s = Quintic((t - t_[k]) / h);
+  const TimeLaw s = QuinticTimeLaw((t - t_[k]) / h);
   const Eigen::Isometry3d& a = poses_[k];
   const Eigen::Isometry3d& b = poses_[k + 1];
   const Vec3 dp = b.translation() - a.translation();
-  const Vec3 turn = a.linear() * Log(a.linear().transpose() * b.linear());  // world axes
+  const Vec3 turn = PoseError(b, a).tail<3>();  // log(R_b R_aᵀ), world axes
   c.pose.translation() = a.translation() + s.s * dp;
   const double angle = turn.norm();
   c.pose.linear() = angle > 0.0
@@ -159,17 +133,10 @@ std::string WaypointPath::Where(double t) const {
 
 namespace {
 
-/// The rows of the task the inverse kinematics solves: 6 (pose) or 3 (position).
-using TaskJ = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, kMaxJoints>;
-using TaskV = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+using TaskJ = TaskJacobian;
+using TaskV = TaskVector;
 
 TaskJ Rows(const Jacobian6& J, int m) { return J.topRows(m); }
-
-/// J⁺ y = Jᵀ (J Jᵀ)⁻¹ y for J of full row rank (m ≤ n).
-VecN PseudoSolve(const TaskJ& J, const TaskV& y) {
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> JJt = J * J.transpose();
-  return J.transpose() * JJt.ldlt().solve(y);
-}
 
 /// q̈ = d/dt (J⁺ ẋ) = J⁺(ẍ − J̇ q̇) + (I − J⁺J) J̇ᵀ (J Jᵀ)⁻¹ ẋ, the derivative of the pseudo-inverse
 /// of a J of full row rank (its second term, in J's null space, is 0 for m = n).
@@ -178,9 +145,9 @@ VecN Acceleration(const RobotModel& model, const VecN& q, const VecN& qd, const 
   const int m = static_cast<int>(J.rows());
   const TaskJ Jd = Rows(model.JacobianDot(q, qd), m);
   const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> JJt = J * J.transpose();
-  const VecN row = PseudoSolve(J, xdd - Jd * qd);
+  const VecN row = MinimumNormSolve(J, xdd - Jd * qd);
   const VecN y = Jd.transpose() * JJt.ldlt().solve(xd);
-  return row + y - PseudoSolve(J, J * y);
+  return row + y - MinimumNormSolve(J, J * y);
 }
 
 /// Levenberg–Marquardt from q towards `target` (base frame), each step clamped to the limits.
@@ -264,7 +231,7 @@ std::shared_ptr<const Reference> CartesianReference(const RobotModel& model,
     vel << Rb * c.velocity.head<3>(), Rb * c.velocity.tail<3>();
     acc << Rb * c.acceleration.head<3>(), Rb * c.acceleration.tail<3>();
     q[k] = qk;
-    v[k] = PseudoSolve(J, vel.head(m));
+    v[k] = MinimumNormSolve(J, vel.head(m));
     a[k] = Acceleration(model, qk, v[k], J, vel.head(m), acc.head(m));
   }
   return std::make_shared<TableReference>(std::move(t), std::move(q), std::move(v), std::move(a),

@@ -46,14 +46,17 @@ RefSample SinusoidReference::Eval(double t) const {
 QuinticReference::QuinticReference(const VecN& q_a, const VecN& q_b, double duration)
     : qa_(q_a), dq_(q_b - q_a), T_(duration) {}
 
+TimeLaw QuinticTimeLaw(double tau) {
+  if (!(tau > 0.0)) return {0.0, 0.0, 0.0};
+  if (!(tau < 1.0)) return {1.0, 0.0, 0.0};
+  return {tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau)),
+          30.0 * tau * tau * (1.0 - tau) * (1.0 - tau),
+          60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau)};
+}
+
 RefSample QuinticReference::Eval(double t) const {
-  // s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on τ = t/T ∈ [0, 1]: s, s', s'' vanish at both ends but s(1) = 1.
-  const double tau = std::clamp(t / T_, 0.0, 1.0);
-  const double inside = t > 0.0 && t < T_ ? 1.0 : 0.0;
-  const double s = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
-  const double ds = inside * 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / T_;
-  const double dds = inside * 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (T_ * T_);
-  return {qa_ + s * dq_, ds * dq_, dds * dq_};
+  const TimeLaw s = QuinticTimeLaw(t / T_);
+  return {qa_ + s.s * dq_, (s.ds / T_) * dq_, (s.dds / (T_ * T_)) * dq_};
 }
 
 namespace {

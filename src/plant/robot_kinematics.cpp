@@ -2,6 +2,7 @@
 // geometric Jacobian, J̇q̇ and the manipulability (docs/design.md §9, docs/robots.md), on the
 // fixed-maximum-size types like the dynamics. Tested against Orocos KDL's solvers and against
 // differences of the pose (tests/plant/kinematics_test.cpp).
+#include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <array>
 #include <cmath>
@@ -38,6 +39,18 @@ JointLines JointAxes(const RobotDescription& d, const VecN& q) {
 }
 
 }  // namespace
+
+Vec6 PoseError(const Eigen::Isometry3d& target, const Eigen::Isometry3d& current) {
+  const Eigen::AngleAxisd turn(target.linear() * current.linear().transpose());
+  Vec6 e;
+  e << target.translation() - current.translation(), turn.axis() * turn.angle();
+  return e;
+}
+
+VecN MinimumNormSolve(const TaskJacobian& J, const TaskVector& y) {
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> JJt = J * J.transpose();
+  return J.transpose() * JJt.ldlt().solve(y);
+}
 
 std::vector<Eigen::Isometry3d> RobotModel::BodyPoses(const VecN& q) const {
   std::vector<Eigen::Isometry3d> out;

@@ -16,14 +16,7 @@ namespace {
 /// The scenario a preset runs on here: the paper's, or the PUMA's for a law that needs a model
 /// file's arm (LawDefinition::needs_model).
 std::vector<std::string> ScenarioFor(const std::string& preset) {
-  for (const Preset& p : Presets()) {
-    if (p.name != preset) continue;
-    for (const auto& [key, value] : p.values) {
-      if (key == "controller.kind" && FindLaw(value)->needs_model) {
-        return {"data/scenarios/puma560.ini"};
-      }
-    }
-  }
+  if (PresetNeedsModel(preset)) return {"data/scenarios/puma560.ini"};
   return {};
 }
 

@@ -120,13 +120,7 @@ class EveryPreset : public ::testing::TestWithParam<std::string> {};
 TEST_P(EveryPreset, SimulatesAndTracks) {
   // A law that needs a model file's arm runs the PUMA's scenario (LawDefinition::needs_model).
   std::vector<std::string> files;
-  for (const Preset& p : Presets()) {
-    for (const auto& [key, value] : p.values) {
-      if (p.name == GetParam() && key == "controller.kind" && FindLaw(value)->needs_model) {
-        files = {"data/scenarios/puma560.ini"};
-      }
-    }
-  }
+  if (PresetNeedsModel(GetParam())) files = {"data/scenarios/puma560.ini"};
   const core::Config c = exp::ResolveConfig(GetParam(), files, {"sim.T=4"});
   const exp::RunResult r = exp::Execute(exp::BuildRun(c));
   ASSERT_TRUE(r.sim.summary.ok) << r.sim.summary.message;

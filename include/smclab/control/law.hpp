@@ -96,6 +96,8 @@ void RegisterLaw(LawDefinition law);
 std::vector<std::shared_ptr<const LawDefinition>> Laws();
 /// The law of controller.kind `kind`; ConfigError("controller.kind", kind, "must be one of ...").
 std::shared_ptr<const LawDefinition> FindLaw(const std::string& kind);
+/// Whether preset `name`'s law needs an arm from a model file (LawDefinition::needs_model).
+bool PresetNeedsModel(const std::string& name);
 /// Changes every time a law is registered (the parameter registry is rebuilt from it).
 std::size_t LawGeneration();
 

@@ -15,6 +15,13 @@ struct RefSample {
   VecN qdd{ZeroJoints()};  ///< q̈_d [rad/s²]
 };
 
+/// The quintic rest-to-rest time law s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on τ ∈ [0, 1] and its first two
+/// derivatives in τ, which vanish at both ends; held at s = 0 before and s = 1 after.
+struct TimeLaw {
+  double s, ds, dds;
+};
+TimeLaw QuinticTimeLaw(double tau);
+
 /// A reference trajectory with analytic derivatives. Immutable.
 class Reference {
  public:

@@ -12,6 +12,17 @@ namespace smclab::plant {
 
 /// A 6 × n Jacobian of at most kMaxJoints columns (fixed maximum size: no allocation).
 using Jacobian6 = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>;
+/// A task's rows of it (6 for the pose, 3 for the position) and a task vector.
+using TaskJacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, kMaxJoints>;
+using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+
+/// The pose error target − current, [p_t − p; log(R_t Rᵀ)] (the rotation vector), in the axes
+/// both poses are given in: what the inverse kinematics drives to zero and the task-space law's
+/// surface is built on.
+Eigen::Matrix<double, 6, 1> PoseError(const Eigen::Isometry3d& target,
+                                      const Eigen::Isometry3d& current);
+/// J⁺ y = Jᵀ (J Jᵀ)⁻¹ y for a task Jacobian of full row rank: the minimum-norm q̇ with J q̇ = y.
+VecN MinimumNormSolve(const TaskJacobian& J, const TaskVector& y);
 
 // VecN, MatN and kMaxJoints (smclab/core/types.hpp): per-joint values of fixed maximum size, so
 // that the dynamics allocate nothing (docs/design.md §9).
