@@ -84,7 +84,8 @@ if(SMCLAB_SANITIZE OR SMCLAB_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_definitions(SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                        SMCLAB_DATA_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/share/smclab")
+                        SMCLAB_DATA_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/share/smclab"
+                        SMCLAB_VIEWER_BUNDLE="${PROJECT_BINARY_DIR}/viewer/arm_viewer.js")
 
 include(cmake/SmclabModule.cmake)
 
@@ -157,7 +158,7 @@ else()
 endif()
 smclab_module(exp
   SOURCES src/exp/run.cpp src/exp/loop_check.cpp src/exp/study_rows.cpp src/exp/plot_script.cpp src/exp/bench.cpp src/exp/bench_tables.cpp
-          src/exp/bench_study.cpp src/exp/robot_study.cpp
+          src/exp/bench_study.cpp src/exp/robot_study.cpp src/exp/animation.cpp
           src/exp/workprec.cpp
           src/exp/tuning/problem.cpp src/exp/tuning/scenario_sets.cpp
           src/exp/tuning/fingerprint.cpp src/exp/tuning/checkpoint.cpp
@@ -176,9 +177,13 @@ add_library(smclab::smclab ALIAS smclab)
 
 add_executable(smclab_cli src/cli/main.cpp src/cli/simulate_command.cpp src/cli/tune_args.cpp src/cli/tune_command.cpp
                           src/cli/reproduce_command.cpp src/cli/workprec_command.cpp
-                          src/cli/bench_command.cpp src/cli/robot_command.cpp)
+                          src/cli/bench_command.cpp src/cli/robot_command.cpp
+                          src/cli/animate_command.cpp)
 set_target_properties(smclab_cli PROPERTIES OUTPUT_NAME smclab)
 target_link_libraries(smclab_cli PRIVATE smclab Boost::program_options)
+
+# The arm viewer of `smclab animate` (viewer/: three.js from npm, bundled by esbuild).
+add_subdirectory(viewer)
 
 
 # Installed: the command, the library (its modules as static archives, exported as smclab::
@@ -214,7 +219,7 @@ install(DIRECTORY data DESTINATION share/smclab
         PATTERN "reproduction" EXCLUDE PATTERN "benchmarks" EXCLUDE)
 install(FILES experiments/figio.py experiments/plot_bench.py experiments/plot_paper.py
               experiments/plot_pareto.py experiments/plot_practical.py experiments/plot_run.py
-              experiments/plot_workprec.py
+              experiments/plot_workprec.py experiments/animate_arm.py
         DESTINATION share/smclab/plots)
 
 if(SMCLAB_BUILD_TESTS)

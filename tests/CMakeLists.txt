@@ -16,8 +16,11 @@ add_executable(smclab_tests
   metrics/metrics_test.cpp
   tune/ga_test.cpp tune/nsga2_test.cpp
   exp/run_test.cpp exp/tuning_test.cpp exp/reproduction_test.cpp exp/workprec_test.cpp
-  exp/bench_test.cpp exp/pareto_test.cpp exp/tune_request_test.cpp)
+  exp/bench_test.cpp exp/pareto_test.cpp exp/tune_request_test.cpp exp/animation_test.cpp)
 target_link_libraries(smclab_tests PRIVATE smclab GTest::gtest_main)
+if(SMCLAB_VIEWER)  # the page's test needs the bundled viewer (viewer/CMakeLists.txt)
+  target_compile_definitions(smclab_tests PRIVATE SMCLAB_TEST_VIEWER)
+endif()
 smclab_link_without_lto(smclab_tests)
 target_include_directories(smclab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(smclab_tests PRIVATE SMCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -43,7 +46,7 @@ gtest_discover_tests(smclab_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 
 # The command line, end to end: exit codes, messages, files written or not.
 add_executable(smclab_cli_tests cli/cli_test.cpp cli/bad_input_test.cpp cli/studies_cli_test.cpp
                                 cli/reliability_test.cpp cli/urdf_cli_test.cpp
-                                cli/hostile_matrix_test.cpp)
+                                cli/hostile_matrix_test.cpp cli/animate_cli_test.cpp)
 target_link_libraries(smclab_cli_tests PRIVATE GTest::gtest_main)
 smclab_link_without_lto(smclab_cli_tests)
 target_compile_definitions(smclab_cli_tests PRIVATE
@@ -53,6 +56,20 @@ if(SMCLAB_UNITY_TESTS)
   set_target_properties(smclab_cli_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
 endif()
 gtest_discover_tests(smclab_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+if(SMCLAB_VIEWER)
+  target_compile_definitions(smclab_cli_tests PRIVATE SMCLAB_TEST_VIEWER)
+endif()
+
+# The page of smclab animate in a real browser: headless Chromium (Debian's chromium, installed
+# by .ci/install-deps) driven by playwright-core (viewer/package.json). Not in the sanitizer
+# build: the page is the same bytes, and the C++ that writes it is tested there
+# (exp/animation_test.cpp, cli/animate_cli_test.cpp).
+if(SMCLAB_VIEWER AND NOT SMCLAB_SANITIZE)
+  add_test(NAME Viewer.Browser
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/run_browser_test.sh
+                   $<TARGET_FILE:smclab_cli> ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
+  set_tests_properties(Viewer.Browser PROPERTIES TIMEOUT 180)
+endif()
 
 # The installed library, linked by a CMake project outside the tree (tests/install/). Not in the
 # sanitizer build: its archives need the sanitizers' runtime, which an outside project does not

@@ -27,5 +27,7 @@ int WorkPrecCommand(int argc, char** argv);
 int BenchCommand(int argc, char** argv);
 /// smclab robot: what a robot model file describes (docs/robots.md).
 int RobotCommand(int argc, char** argv);
+/// smclab animate: a run folder drawn as the arm moving (docs/animate.md).
+int AnimateCommand(int argc, char** argv);
 
 }  // namespace smclab::cli

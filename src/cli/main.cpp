@@ -43,6 +43,7 @@ const char* kUsage =
     "  bench      the controller benchmark: presets and tuned gains over a scenario matrix\n"
     "  workprec   work-precision diagram of the integrators (CVODE and Boost.Odeint peers)\n"
     "  robot      describe an n-joint arm's model file (DH table or URDF): joints, M(q), g(q)\n"
+    "  animate    draw a run as the arm moving: a self-contained page (three.js), a GIF or MP4\n"
     "  list       list the controller presets and their defaults\n"
     "\n"
     "  smclab <command> --help   options of a command\n"
@@ -111,9 +112,10 @@ int Dispatch(int argc, char** argv) {
   if (cmd == "bench") return smclab::cli::BenchCommand(argc - 1, argv + 1);
   if (cmd == "workprec") return smclab::cli::WorkPrecCommand(argc - 1, argv + 1);
   if (cmd == "robot") return smclab::cli::RobotCommand(argc - 1, argv + 1);
-  std::cerr
-      << "smclab: error: unknown command '" << cmd
-      << "' (one of simulate, tune, reproduce, bench, workprec, robot, list; smclab --help)\n";
+  if (cmd == "animate") return smclab::cli::AnimateCommand(argc - 1, argv + 1);
+  std::cerr << "smclab: error: unknown command '" << cmd
+            << "' (one of simulate, tune, reproduce, bench, workprec, robot, animate, list; smclab "
+               "--help)\n";
   return kExitBadInput;
 }
 

@@ -328,11 +328,6 @@ RobotDescription DescriptionFromConfig(const core::Config& c) {
   return d;
 }
 
-namespace {
-
-/// The arm of plant.model: the paper's (plant.a1 ... plant.Fc) or a model file. A model file's
-/// arm has its own lengths, masses, gravity and friction: the paper's keys set by the user are
-/// refused, not ignored.
 std::shared_ptr<const Manipulator> ArmFromConfig(const core::Config& c,
                                                  std::vector<std::string>* notes) {
   const std::string& model = c.GetString("plant.model");
@@ -359,6 +354,8 @@ std::shared_ptr<const Manipulator> ArmFromConfig(const core::Config& c,
   *notes = d.notes;
   return MakeChainArm(std::make_shared<RobotModel>(std::move(d)));
 }
+
+namespace {
 
 /// Three numbers x,y,z of a key.
 Eigen::Vector3d Point(const core::Config& c, const std::string& key) {

@@ -83,6 +83,11 @@ Scenario ScenarioFromConfig(const core::Config& config);
 /// (as the file is read), plant.gravity, plant.base, plant.tool, plant.armature, payload.com.
 /// Throws ConfigError/InputError; for plant.model = paper, a ConfigError.
 RobotDescription DescriptionFromConfig(const core::Config& config);
+/// The arm of plant.model: the paper's (plant.a1 ... plant.Fc) or a model file. A model file's
+/// arm has its own lengths, masses, gravity and friction: the paper's keys set by the user are
+/// refused, not ignored (ConfigError). What reading the file decided is in *notes.
+std::shared_ptr<const Manipulator> ArmFromConfig(const core::Config& config,
+                                                 std::vector<std::string>* notes);
 /// The number of joints of the config's arm (plant.model): 2 for the paper's, else the model
 /// file's (read for it).
 int JointsFromConfig(const core::Config& config);
