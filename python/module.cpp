@@ -24,6 +24,7 @@
 #include "smclab/core/fields.hpp"
 #include "smclab/core/parallel.hpp"
 #include "smclab/core/version.hpp"
+#include "smclab/exp/animate.hpp"
 #include "smclab/exp/bench.hpp"
 #include "smclab/exp/reproduce.hpp"
 #include "smclab/exp/tune.hpp"
@@ -296,8 +297,9 @@ void DefineStudies(py::module_& m) {
         if (study == "bench") return FieldsOf(exp::BenchRequestFields());
         if (study == "workprec") return FieldsOf(exp::WorkPrecRequestFields());
         if (study == "reproduce") return FieldsOf(exp::ReproduceRequestFields());
+        if (study == "animate") return FieldsOf(exp::AnimateRequestFields());
         throw std::invalid_argument("study '" + study +
-                                    "': must be tune, bench, workprec or reproduce");
+                                    "': must be tune, bench, workprec, reproduce or animate");
       },
       py::arg("study"));
   DefineStudy<exp::BenchRequest>(
@@ -331,6 +333,16 @@ void DefineStudies(py::module_& m) {
         };
       },
       "reproduce stopped between simulations; no table written");
+  DefineStudy<exp::AnimateRequest>(
+      m, "animate", exp::AnimateRequestFields(),
+      [](const exp::AnimateRequest& r, const core::StudyHooks& h) {
+        const exp::AnimateReport report = exp::Animate(r, h);
+        return [report] {
+          return py::dict(py::arg("written") = report.written, py::arg("frames") = report.frames,
+                          py::arg("duration") = report.duration);
+        };
+      },
+      "animate stopped while drawing; nothing written");
 }
 
 }  // namespace

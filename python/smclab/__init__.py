@@ -36,7 +36,7 @@ __commit__ = _core.COMMIT
 __all__ = ["presets", "keys", "genes", "simulate", "simulate_many", "tune", "tune_fields",
            "fields", "bench", "workprec", "reproduce", "robot", "Result", "COLUMNS", "Param", "Law",
            "register_law", "closed_loop", "Loop", "problem", "Problem", "table", "load",
-           "data_path"]
+           "data_path", "animate"]
 
 #: The columns of timeseries.csv, in its order; each is an attribute of a Result.
 COLUMNS = tuple(_core.COLUMNS)
@@ -325,6 +325,15 @@ def reproduce(out="results/paper", progress=None, **options):
     sets={"sim.T": 2}, retune=False, plots=False, threads=2, ...``."""
     options = dict(options, out=_os.fspath(out))
     return _core.reproduce(_request_json("reproduce", options), progress)["table"]
+
+
+def animate(run, out, fps=25):
+    """A run drawn as the arm moving, as ``smclab animate`` (docs/animate.md): ``run`` is the
+    folder ``simulate(..., out=run)`` wrote; ``out`` an ``.html`` page (three.js and the frames
+    inside it, nothing fetched when it is opened), a ``.gif`` or an ``.mp4`` (matplotlib; ffmpeg
+    for .mp4). Returns ``{"written": out, "frames": ..., "duration": ...}``."""
+    options = {"run": _os.fspath(run), "out": _os.fspath(out), "fps": fps}
+    return _core.animate(_request_json("animate", options), None)
 
 
 def data_path(path):

@@ -350,3 +350,22 @@ def test_an_arm_from_a_model_file_in_the_closed_loop():
     assert paper.num_joints == 2 and paper.q.shape == (len(paper), 2)
     assert "task" not in paper.metrics and "px" not in dir(paper)
     assert np.array_equal(paper.q[:, 0], paper.q1)
+
+
+def test_animate_gives_the_bytes_of_the_command_line(tmp_path):
+    run = tmp_path / "run"
+    smclab.simulate("nnbsmc", {"sim.T": 0.3, "metrics.window_start": 0.1}, out=run)
+    page = tmp_path / "py.html"
+    viewer = os.path.exists(os.path.join(os.path.dirname(BINARY), "viewer", "arm_viewer.js"))
+    if viewer:
+        report = smclab.animate(run, page, fps=10)
+        assert report == {"written": str(page), "frames": 4, "duration": 0.3}
+        cli("animate", str(run), "--fps", "10", "--out", str(tmp_path / "cli.html"))
+        assert read(page) == read(tmp_path / "cli.html")
+    gif = smclab.animate(run, tmp_path / "arm.gif", fps=4)
+    assert gif["frames"] == 3 and read(tmp_path / "arm.gif")[:6] == b"GIF89a"
+    with pytest.raises(ValueError, match="fps"):
+        smclab.animate(run, tmp_path / "x.html", fps=0)
+    with pytest.raises(ValueError, match="must end in .html, .gif or .mp4"):
+        smclab.animate(run, tmp_path / "x.png")
+    assert not os.path.exists(tmp_path / "x.html")

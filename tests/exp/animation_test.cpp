@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -176,6 +177,34 @@ TEST(Animation, AGifIsDrawnByMatplotlib) {
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file() ? 1 : 0;
   EXPECT_EQ(files, 1);
+  fs::remove_all(run);
+  fs::remove_all(dir);
+}
+
+// An MP4 through ffmpeg where it is on the PATH; where it is not, refused before any work
+// naming --out (CI has no ffmpeg: the refusal is what runs there).
+TEST(Animation, AnMp4NeedsFfmpegAndSaysSo) {
+  const fs::path run =
+      SimulateInto("paper_mp4", "nnbsmc", {}, {"sim.T=0.5", "metrics.window_start=0.1"});
+  const fs::path dir = Fresh("paper_mp4_out");
+  AnimateRequest request;
+  request.run = run.string();
+  request.out = (dir / "arm.mp4").string();
+  request.fps = 4;
+  const bool ffmpeg = std::system("command -v ffmpeg >/dev/null 2>&1") == 0;
+  if (ffmpeg) {
+    EXPECT_EQ(Animate(request).frames, 3);
+    EXPECT_EQ(testing::Slurp(dir / "arm.mp4").substr(4, 4), "ftyp");  // an MP4's first box
+  } else {
+    try {
+      Animate(request);
+      ADD_FAILURE() << "an .mp4 without ffmpeg was accepted";
+    } catch (const core::FieldError& e) {
+      EXPECT_EQ(e.field(), "out");
+      EXPECT_NE(std::string(e.what()).find("ffmpeg"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(dir / "arm.mp4"));
+  }
   fs::remove_all(run);
   fs::remove_all(dir);
 }
