@@ -30,8 +30,9 @@ if(SMCLAB_BUILD_TESTS)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import nbconvert, ipykernel"
                   RESULT_VARIABLE smclab_nbconvert_missing OUTPUT_QUIET ERROR_QUIET)
   if(smclab_nbconvert_missing EQUAL 0)
-    # quickstart; your own law in Python, tuned and benchmarked; the loop in solve_ivp.
-    foreach(smclab_notebook quickstart own_law closed_loop)
+    # quickstart; your own law in Python, tuned and benchmarked; the loop in solve_ivp; task
+    # space on the Panda with the animation (task_space is committed executed, with its outputs).
+    foreach(smclab_notebook quickstart own_law closed_loop task_space)
       set(smclab_test Python.Notebook.${smclab_notebook})
       if(smclab_notebook STREQUAL "quickstart")
         set(smclab_test Python.Notebook)
