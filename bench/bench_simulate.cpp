@@ -92,10 +92,11 @@ void RunPaper(benchmark::State& state, const std::string& preset,
 
 /// A committed arm's scenario with its tuned gains (data/scenarios/ARM.ini,
 /// data/gains/ARM/LAW.ini), beside its floor (Floors).
-void RunArm(benchmark::State& state, const std::string& arm, const std::string& law) {
+void RunArm(benchmark::State& state, const std::string& arm, const std::string& law,
+            const std::vector<std::string>& sets = {}) {
   const std::string root = SMCLAB_SOURCE_DIR;
   const exp::RunSetup setup = Make(
-      law, {},
+      law, sets,
       {root + "/data/scenarios/" + arm + ".ini", root + "/data/gains/" + arm + "/" + law + ".ini"});
   const sim::SimulationResult last = TimeRuns(state, setup);
   Floors(state, setup, last);
@@ -192,6 +193,26 @@ int main(int argc, char** argv) {
   for (const std::string arm : {"puma560", "panda"}) {
     ms(benchmark::RegisterBenchmark(("BM_Arm/" + arm + "_nnbsmc_tuned").c_str(),
                                     [arm](benchmark::State& st) { RunArm(st, arm, "nnbsmc"); }));
+  }
+
+  // The Newton solve of BDF (solver.linear; docs/speed.md, "The Newton solve"): today's Eigen
+  // blocked LU against SUNDIALS' own dense solver, on the stiff runs: the speed-target case on
+  // BDF, the tuned gains' score-only run (auto, stiff most of the time) and the PUMA on BDF.
+  for (const std::string linear : {"eigen-lu", "dense"}) {
+    const std::string set = "solver.linear=" + linear;
+    ms(benchmark::RegisterBenchmark(
+        ("BM_NewtonSolve/" + linear + "/nnbtsmc_tanh_bdf").c_str(), [set](benchmark::State& st) {
+          RunPaper(st, "nnbtsmc", {"controller.switching=tanh", "solver.method=bdf", set}, true);
+        }));
+    ms(benchmark::RegisterBenchmark(
+        ("BM_NewtonSolve/" + linear + "/nnbsmc_tuned_gains_score_only").c_str(),
+        [set, tuned](benchmark::State& st) {
+          RunPaper(st, "nnbsmc", {set}, false, false, {tuned});
+        }));
+    ms(benchmark::RegisterBenchmark(("BM_NewtonSolve/" + linear + "/puma560_bdf").c_str(),
+                                    [set](benchmark::State& st) {
+                                      RunArm(st, "puma560", "nnbsmc", {"solver.method=bdf", set});
+                                    }));
   }
 
   // The speed-target case and its peers: nnbtsmc, tanh robust term, rtol 1e-6 (atol 1e-8),

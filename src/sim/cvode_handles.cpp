@@ -13,13 +13,16 @@ namespace smclab::sim {
 
 namespace {
 
-/// A direct SUNLinearSolver on CVODE's dense matrix, factored with Eigen's partial-pivoting LU.
-/// Same mathematics as SUNLinSol_Dense (LU with row pivoting), but Eigen's blocked, vectorised
-/// kernels: on the paper scenario (18 states) SUNDIALS' own denseGETRF/GETRS were half of all
-/// instructions of a run (callgrind, docs/speed.md). A zero pivot is reported as
-/// SUNLS_LUFACT_FAIL, a recoverable failure, as the dense solver does.
+/// A direct SUNLinearSolver on CVODE's dense matrix, factored with Eigen's partial-pivoting LU
+/// (solver.linear = eigen-lu, the default). Same mathematics as SUNLinSol_Dense (LU with row
+/// pivoting) in Eigen's blocked kernels. It was chosen when SUNDIALS was Debian's unoptimised
+/// build, whose denseGETRF/GETRS were half of a run's instructions; against the optimised
+/// build (.ci/build-sundials) SUNDIALS' own solver is now the cheaper one, 0.73–0.91× the run
+/// (BM_NewtonSolve, docs/speed.md), and stays an option until the committed results are
+/// regenerated with it. A zero pivot is reported as SUNLS_LUFACT_FAIL, a recoverable failure,
+/// as the dense solver does.
 struct EigenLuContent {
-  Eigen::MatrixXd a;
+  Eigen::Index n;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   sunindextype last_flag{0};
 };
@@ -29,15 +32,15 @@ EigenLuContent* Content(SUNLinearSolver s) { return static_cast<EigenLuContent*>
 SUNLinearSolver NewEigenLuSolver(sunindextype n, SUNContext ctx) {
   SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
   if (s == nullptr) return nullptr;
-  s->content = new EigenLuContent{Eigen::MatrixXd(n, n), Eigen::PartialPivLU<Eigen::MatrixXd>(n)};
+  s->content = new EigenLuContent{n, Eigen::PartialPivLU<Eigen::MatrixXd>(n)};
   s->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
   s->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
   s->ops->initialize = [](SUNLinearSolver) { return static_cast<int>(SUNLS_SUCCESS); };
   s->ops->setup = [](SUNLinearSolver ls, SUNMatrix A) {
     EigenLuContent* c = Content(ls);
     const sunindextype n = SUNDenseMatrix_Rows(A);
-    c->a = Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(A), n, n);  // column-major
-    c->lu.compute(c->a);
+    // Factored from CVODE's column-major matrix as it is (PartialPivLU copies it once).
+    c->lu.compute(Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(A), n, n));
     const Eigen::MatrixXd& f = c->lu.matrixLU();
     for (sunindextype i = 0; i < n; ++i) {
       if (f(i, i) == 0.0) {
@@ -50,7 +53,7 @@ SUNLinearSolver NewEigenLuSolver(sunindextype n, SUNContext ctx) {
   };
   s->ops->solve = [](SUNLinearSolver ls, SUNMatrix, N_Vector x, N_Vector b, realtype) {
     EigenLuContent* c = Content(ls);
-    const Eigen::Index n = c->a.rows();
+    const Eigen::Index n = c->n;
     Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), n) =
         c->lu.solve(Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(b), n));
     return static_cast<int>(SUNLS_SUCCESS);
@@ -118,7 +121,8 @@ CvodeSolver::CvodeSolver(SUNContext ctx, const SolverOptions& o, CVRhsFn rhs, vo
     if (bdf_) {
       A_ = SUNDenseMatrix(n, n, ctx);
       if (A_ == nullptr) throw std::runtime_error("SUNDenseMatrix failed");
-      LS_ = NewEigenLuSolver(n, ctx);
+      LS_ = o.linear == SolverOptions::LinearSolver::kDense ? SUNLinSol_Dense(y0, A_, ctx)
+                                                            : NewEigenLuSolver(n, ctx);
       if (LS_ == nullptr) throw std::runtime_error("SUNLinSolNewEmpty failed");
       CheckCvodeFlag(CVodeSetLinearSolver(mem_, LS_, A_), "CVodeSetLinearSolver");
       // No Jacobian function: CVODE's difference-quotient approximation.

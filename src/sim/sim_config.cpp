@@ -123,6 +123,9 @@ void RegisterSimParams(core::ParamRegistry* r) {
   r->Add({"solver.erk_table", "dormand-prince", "-",
           "explicit table of erk and of auto's explicit side: dormand-prince (5(4)) | "
           "bogacki-shampine (3(2): cheaper for a 1 kHz sampled-data loop)"});
+  r->Add({"solver.linear", "eigen-lu", "-",
+          "BDF's Newton solve: eigen-lu (Eigen's blocked LU) | dense (SUNDIALS' SUNLinSol_Dense, "
+          "unblocked, in place: the cheaper, docs/speed.md)"});
   r->Add({"solver.max_step", "0", "s", "largest internal step (0 = no limit)"});
   r->Add({"solver.max_steps", "5000", "-", "largest number of steps between two outputs"});
   r->Add({"solver.max_order", "0", "-", "largest method order (0 = CVODE default)"});
@@ -155,6 +158,8 @@ SimOptions SimOptionsFromConfig(const core::Config& c) {
   o.solver.fixed_step = c.GetDouble("solver.h", Range::Positive());
   o.solver.erk_table =
       core::ParseName(kErkTableNames, "solver.erk_table", c.GetString("solver.erk_table"));
+  o.solver.linear =
+      core::ParseName(kLinearSolverNames, "solver.linear", c.GetString("solver.linear"));
   o.solver.rtol = c.GetDouble("solver.rtol", Range{kMinRtol, 1.0, false, true});
   o.solver.atol = c.GetDouble("solver.atol", Range::Positive());
   o.solver.max_step = c.GetDouble("solver.max_step", Range::NonNegative());

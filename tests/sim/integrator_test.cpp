@@ -10,6 +10,8 @@
 #include <numbers>
 
 #include "sim_test_util.hpp"
+#include "smclab/core/error.hpp"
+#include "smclab/exp/workprec.hpp"
 #include "smclab/sim/simulate.hpp"
 
 namespace smclab::sim {
@@ -306,6 +308,43 @@ TEST(AutoMethod, StaysExplicitWhereNothingIsStiff) {
   EXPECT_EQ(st.method_switches, 0);
   EXPECT_DOUBLE_EQ(st.t_stiff, 0.0);
   EXPECT_NEAR(z[0], std::cos(50.0), 1e-7);
+}
+
+}  // namespace
+}  // namespace smclab::sim
+
+namespace smclab::sim {
+namespace {
+
+// solver.linear: SUNDIALS' own dense solver and Eigen's blocked LU solve the same Newton
+// systems; on the stiff runs (BDF on the paper's loop and on the PUMA 560) the trajectories
+// differ by round-off carried through the steps, far inside the tolerance's error, and the
+// step counts are nearly the same. A name that is neither is refused naming the key.
+TEST(LinearSolver, SundialsDenseAndEigenLuGiveTheSameRuns) {
+  const std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> cases = {
+      {{}, {"controller.switching=tanh", "solver.method=bdf", "sim.T=5"}},
+      {{"data/scenarios/puma560.ini", "data/gains/puma560/nnbsmc.ini"},
+       {"solver.method=bdf", "sim.T=1"}}};
+  for (const auto& [files, sets] : cases) {
+    SimulationResult runs[2];
+    for (int k = 0; k < 2; ++k) {
+      std::vector<std::string> s = sets;
+      s.push_back(k == 0 ? "solver.linear=eigen-lu" : "solver.linear=dense");
+      const exp::RunSetup setup = exp::BuildRun(exp::ResolveConfig("nnbsmc", files, s));
+      EXPECT_EQ(setup.sim.solver.linear, k == 0 ? SolverOptions::LinearSolver::kEigenLu
+                                                : SolverOptions::LinearSolver::kDense);
+      runs[k] = Simulate(setup.scenario, *setup.controller, setup.sim);
+      ASSERT_TRUE(runs[k].summary.ok) << runs[k].summary.message;
+    }
+    const double dq = exp::MaxJointError(runs[1].trajectory, runs[0].trajectory);
+    EXPECT_LT(dq, 1e-6) << (files.empty() ? "paper" : files[0]);
+    EXPECT_GT(dq, 0.0) << "the same bits: is solver.linear read?";
+    const double steps[2] = {static_cast<double>(runs[0].summary.stats.steps),
+                             static_cast<double>(runs[1].summary.stats.steps)};
+    EXPECT_NEAR(steps[1] / steps[0], 1.0, 0.02);
+  }
+  EXPECT_THROW(exp::BuildRun(exp::ResolveConfig("nnbsmc", {}, {"solver.linear=lapack"})),
+               core::ConfigError);
 }
 
 }  // namespace

@@ -44,6 +44,14 @@ struct SolverOptions {
   /// larger error (3.7e-5 rad against 1.2e-6 at rtol 1e-6).
   enum class ErkTable { kDormandPrince, kBogackiShampine };
   ErkTable erk_table{ErkTable::kDormandPrince};
+  /// The direct solver of BDF's Newton systems (CVODE; auto's stiff side), on CVODE's dense
+  /// matrix of the difference-quotient Jacobian: kEigenLu (Eigen's PartialPivLU, blocked: the
+  /// default, whose bits the committed results are) or kDense (SUNDIALS' own SUNLinSol_Dense,
+  /// unblocked, in place: 0.73–0.91× the run's time, docs/speed.md, "The Newton solve"). Both
+  /// are Gaussian elimination with partial pivoting; they differ in the order of the sums, so in
+  /// the last bits.
+  enum class LinearSolver { kEigenLu, kDense };
+  LinearSolver linear{LinearSolver::kEigenLu};
   bool is_cvode() const { return method == Method::kBdf || method == Method::kAdams; }
   /// False with the reason (field, value, allowed) when a value is out of range; `violation`,
   /// when given, receives the same in parts (the key, the value as it prints, what is allowed).
@@ -113,6 +121,9 @@ inline constexpr core::NameTable<SolverOptions::Method, 7> kMethodNames{
 inline constexpr core::NameTable<SolverOptions::ErkTable, 2> kErkTableNames{
     {{SolverOptions::ErkTable::kDormandPrince, "dormand-prince"},
      {SolverOptions::ErkTable::kBogackiShampine, "bogacki-shampine"}}};
+inline constexpr core::NameTable<SolverOptions::LinearSolver, 2> kLinearSolverNames{
+    {{SolverOptions::LinearSolver::kEigenLu, "eigen-lu"},
+     {SolverOptions::LinearSolver::kDense, "dense"}}};
 inline constexpr core::NameTable<SwitchGuard::Mode, 2> kSwitchModeNames{
     {{SwitchGuard::Mode::kFilippov, "filippov"}, {SwitchGuard::Mode::kHysteresis, "hysteresis"}}};
 inline constexpr core::NameTable<SimOptions::Mode, 2> kSimModeNames{
@@ -120,6 +131,9 @@ inline constexpr core::NameTable<SimOptions::Mode, 2> kSimModeNames{
 
 inline const char* ToString(SolverOptions::Method m) { return core::NameOf(kMethodNames, m); }
 inline const char* ToString(SolverOptions::ErkTable t) { return core::NameOf(kErkTableNames, t); }
+inline const char* ToString(SolverOptions::LinearSolver l) {
+  return core::NameOf(kLinearSolverNames, l);
+}
 inline const char* ToString(SimOptions::Mode m) { return core::NameOf(kSimModeNames, m); }
 inline const char* ToString(SwitchGuard::Mode m) { return core::NameOf(kSwitchModeNames, m); }
 

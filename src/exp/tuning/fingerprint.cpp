@@ -57,7 +57,8 @@ std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
                             "ref.circle_rate",
                             "ref.waypoints",
                             "ref.orientation",
-                            "ref.ik_dt"}) {
+                            "ref.ik_dt",
+                            "solver.linear"}) {
     const core::ParamSpec* p = base_.registry().Find(added);
     if (p != nullptr && config.count(added) && config[added] == p->default_value) {
       config.erase(added);
