@@ -125,6 +125,8 @@ void BM_Metrics(benchmark::State& state) {
   }
 }
 
+void Ms(benchmark::internal::Benchmark* b) { b->Unit(benchmark::kMillisecond); }
+
 /// The largest RK4 step (1 ms halved) whose error on the reference case is at most `target`.
 double Rk4StepFor(double target) {
   for (double h = 1e-3; h > 1e-6; h *= 0.5) {
@@ -136,6 +138,28 @@ double Rk4StepFor(double target) {
     if (r.summary.ok && exp::MaxJointError(r.trajectory, g_reference) <= target) return h;
   }
   return 1e-6;
+}
+
+/// The Newton solve of BDF (solver.linear; docs/speed.md, "The Newton solve"): today's Eigen
+/// blocked LU against SUNDIALS' own dense solver, on the stiff runs: the speed-target case on
+/// BDF, the tuned gains' score-only run (auto, stiff most of the time) and the PUMA on BDF.
+void RegisterNewtonSolve(const std::string& tuned) {
+  for (const std::string linear : {"eigen-lu", "dense"}) {
+    const std::string set = "solver.linear=" + linear;
+    Ms(benchmark::RegisterBenchmark(
+        ("BM_NewtonSolve/" + linear + "/nnbtsmc_tanh_bdf").c_str(), [set](benchmark::State& st) {
+          RunPaper(st, "nnbtsmc", {"controller.switching=tanh", "solver.method=bdf", set}, true);
+        }));
+    Ms(benchmark::RegisterBenchmark(
+        ("BM_NewtonSolve/" + linear + "/nnbsmc_tuned_gains_score_only").c_str(),
+        [set, tuned](benchmark::State& st) {
+          RunPaper(st, "nnbsmc", {set}, false, false, {tuned});
+        }));
+    Ms(benchmark::RegisterBenchmark(("BM_NewtonSolve/" + linear + "/puma560_bdf").c_str(),
+                                    [set](benchmark::State& st) {
+                                      RunArm(st, "puma560", "nnbsmc", {"solver.method=bdf", set});
+                                    }));
+  }
 }
 
 }  // namespace
@@ -195,25 +219,7 @@ int main(int argc, char** argv) {
                                     [arm](benchmark::State& st) { RunArm(st, arm, "nnbsmc"); }));
   }
 
-  // The Newton solve of BDF (solver.linear; docs/speed.md, "The Newton solve"): today's Eigen
-  // blocked LU against SUNDIALS' own dense solver, on the stiff runs: the speed-target case on
-  // BDF, the tuned gains' score-only run (auto, stiff most of the time) and the PUMA on BDF.
-  for (const std::string linear : {"eigen-lu", "dense"}) {
-    const std::string set = "solver.linear=" + linear;
-    ms(benchmark::RegisterBenchmark(
-        ("BM_NewtonSolve/" + linear + "/nnbtsmc_tanh_bdf").c_str(), [set](benchmark::State& st) {
-          RunPaper(st, "nnbtsmc", {"controller.switching=tanh", "solver.method=bdf", set}, true);
-        }));
-    ms(benchmark::RegisterBenchmark(
-        ("BM_NewtonSolve/" + linear + "/nnbsmc_tuned_gains_score_only").c_str(),
-        [set, tuned](benchmark::State& st) {
-          RunPaper(st, "nnbsmc", {set}, false, false, {tuned});
-        }));
-    ms(benchmark::RegisterBenchmark(("BM_NewtonSolve/" + linear + "/puma560_bdf").c_str(),
-                                    [set](benchmark::State& st) {
-                                      RunArm(st, "puma560", "nnbsmc", {"solver.method=bdf", set});
-                                    }));
-  }
+  RegisterNewtonSolve(tuned);
 
   // The speed-target case and its peers: nnbtsmc, tanh robust term, rtol 1e-6 (atol 1e-8),
   // 1 ms output grid; rk4 at the step that reaches BDF's accuracy.

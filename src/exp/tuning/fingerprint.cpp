@@ -14,6 +14,52 @@
 
 namespace smclab::exp {
 
+namespace {
+
+/// Keys added after the fingerprint's format was fixed: they count only when they differ from
+/// their default, so that a tuning which does not use them keeps the fingerprint earlier builds
+/// gave it. A new key that can change a score is appended here.
+constexpr const char* kAddedKeys[] = {
+    "controller.beta",
+    "controller.gamma",
+    "plant.model",
+    "ref.centre",
+    "ref.amp",
+    "ref.omega",
+    "ref.phase",
+    "ref.duration",
+    "payload.profile",
+    "payload.mass",
+    "payload.sin_amp",
+    "payload.sin_freq",
+    "payload.step_times",
+    "payload.step_masses",
+    "payload.table",
+    "payload.com",
+    "ref.table",
+    "controller.model_error",
+    "plant.gravity",
+    "plant.base",
+    "plant.tool",
+    "plant.tip",
+    "plant.lock",
+    "plant.armature",
+    "plant.joint_limits",
+    "metrics.lost_tol",
+    "controller.gain_scale",
+    "ref.path",
+    "ref.to",
+    "ref.circle_centre",
+    "ref.circle_normal",
+    "ref.circle_rate",
+    "ref.waypoints",
+    "ref.orientation",
+    "ref.ik_dt",
+    "solver.linear",
+};
+
+}  // namespace
+
 std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
   nlohmann::ordered_json j;
   j["preset"] = spec_.preset;
@@ -21,44 +67,8 @@ std::string TuningProblem::Fingerprint(const tune::GaOptions& ga) const {
   // before it starts), and leaving them out keeps the fingerprints written before they existed.
   std::map<std::string, std::string> config = base_.values();
   for (const char* limit : {"sim.max_rows", "sim.max_restarts"}) config.erase(limit);
-  // Keys added after the format was fixed count only when they differ from their default, so
-  // that a tuning which does not use them keeps the fingerprint earlier builds gave it.
-  for (const char* added : {"controller.beta",
-                            "controller.gamma",
-                            "plant.model",
-                            "ref.centre",
-                            "ref.amp",
-                            "ref.omega",
-                            "ref.phase",
-                            "ref.duration",
-                            "payload.profile",
-                            "payload.mass",
-                            "payload.sin_amp",
-                            "payload.sin_freq",
-                            "payload.step_times",
-                            "payload.step_masses",
-                            "payload.table",
-                            "payload.com",
-                            "ref.table",
-                            "controller.model_error",
-                            "plant.gravity",
-                            "plant.base",
-                            "plant.tool",
-                            "plant.tip",
-                            "plant.lock",
-                            "plant.armature",
-                            "plant.joint_limits",
-                            "metrics.lost_tol",
-                            "controller.gain_scale",
-                            "ref.path",
-                            "ref.to",
-                            "ref.circle_centre",
-                            "ref.circle_normal",
-                            "ref.circle_rate",
-                            "ref.waypoints",
-                            "ref.orientation",
-                            "ref.ik_dt",
-                            "solver.linear"}) {
+  // Keys added after the format was fixed count only when they differ from their default.
+  for (const char* added : kAddedKeys) {
     const core::ParamSpec* p = base_.registry().Find(added);
     if (p != nullptr && config.count(added) && config[added] == p->default_value) {
       config.erase(added);
