@@ -24,7 +24,7 @@ if(SMCLAB_BUILD_TESTS)
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(Python.Tests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SMCLAB_BINARY=$<TARGET_FILE:smclab_cli>;SMCLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-    TIMEOUT 600)
+    TIMEOUT 600 COST 80)  # started early under ctest -j (tests/CMakeLists.txt, Viewer.Browser)
   # The example notebook, executed so that it cannot rot (Debian python3-nbconvert and
   # python3-ipykernel; skipped when they are missing).
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import nbconvert, ipykernel"
@@ -45,7 +45,7 @@ if(SMCLAB_BUILD_TESTS)
                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
       set_tests_properties(${smclab_test} PROPERTIES
         ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYDEVD_DISABLE_FILE_VALIDATION=1"
-        TIMEOUT 600)
+        TIMEOUT 600 COST 50)
     endforeach()
   else()
     message(STATUS "smclab: examples/quickstart.ipynb not tested (needs python3-nbconvert, "

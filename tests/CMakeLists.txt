@@ -68,7 +68,9 @@ if(SMCLAB_VIEWER AND NOT SMCLAB_SANITIZE)
   add_test(NAME Viewer.Browser
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/run_browser_test.sh
                    $<TARGET_FILE:smclab_cli> ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
-  set_tests_properties(Viewer.Browser PROPERTIES TIMEOUT 180)
+  # COST: the long tests that are not GoogleTest cases start first under ctest -j, beside the
+  # short ones, instead of last (a fresh build has no timings to order them by).
+  set_tests_properties(Viewer.Browser PROPERTIES TIMEOUT 180 COST 90)
 endif()
 
 # The installed library, linked by a CMake project outside the tree (tests/install/). Not in the
@@ -79,7 +81,7 @@ if(NOT SMCLAB_SANITIZE)
            COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
                    -DWORK=${PROJECT_BINARY_DIR}/install_test -DGENERATOR=${CMAKE_GENERATOR}
                    -P ${PROJECT_SOURCE_DIR}/tests/install_test.cmake)
-  set_tests_properties(Install.OutsideProject PROPERTIES TIMEOUT 600)
+  set_tests_properties(Install.OutsideProject PROPERTIES TIMEOUT 600 COST 100)
 endif()
 
 # Modules depend one way; an include that points backwards fails this test.
