@@ -2,8 +2,10 @@
 // the default's files byte for byte must know the exact cost of every GA member that ranks (the
 // history records their best, mean and worst; selection reads them), of every refinement point
 // and of the held-out runs: those runs go to the end whatever prunes or schedules the rest. This
-// program runs the default GA and refinement as `smclab tune` does (no files written), collects
-// those points, simulates each of their runs once more with its solver statistics and reports
+// program runs the default tuning through exp::Tune, as `smclab tune` does (its files to a
+// temporary folder), takes those points as the GA strategy reports them
+// (TuneHooks::on_required), simulates each of their runs once more with its solver statistics
+// and reports
 //   - the runs' own time (thread CPU), and
 //   - their RHS evaluations (Jacobian difference quotients included) × the measured cost of one
 //     RHS evaluation: the floor no exact tuning with today's integrator and model goes under.
@@ -39,57 +41,24 @@ double CpuSeconds(clockid_t clock) {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-/// A point whose exact cost the tuning needs, with the cost it recorded (NaN: not checked).
-struct Required {
-  std::vector<double> u;
-  double cost{0};
-  enum class From { kGa, kRefinement, kHeldOut } from{From::kGa};
-  std::vector<exp::ScenarioSpec> scenarios;
-};
-
-/// The GA and the refinement as the GA strategy runs them (src/exp/tuning/ga_strategy.cpp),
-/// with the points whose cost the result needs collected.
-std::vector<Required> RunAndCollect(const exp::Tuning& tuning, double* cpu, double* wall) {
-  const exp::TuningProblem& problem = tuning.problem();
-  const exp::TunePlan& plan = tuning.plan();
-  const std::vector<exp::ScenarioSpec> train = problem.spec().Training();
-  std::vector<Required> out;
+/// The tuning as `smclab tune` runs it (exp::Tune, its files written to a temporary folder),
+/// with the points whose cost the result needs as the tuning reports them (TuneHooks::on_required:
+/// the GA strategy itself says which runs it needed; nothing here copies its sequence).
+std::vector<exp::RequiredRun> RunAndCollect(const exp::TuneRequest& request, double* cpu,
+                                            double* wall) {
+  std::vector<exp::RequiredRun> out;
+  exp::TuneHooks hooks;
+  hooks.on_required = [&out](const exp::RequiredRun& r) { out.push_back(r); };
   const double c0 = CpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
   const auto t0 = std::chrono::steady_clock::now();
-  tune::GaCallbacks cb;
-  cb.stoppable = [&problem](const std::vector<double>& u, const tune::StopCheck& may_stop) {
-    return problem.Evaluate(u, may_stop);
-  };
-  cb.on_generation = [&](const tune::GaState& s) {
-    // The first `elitism` members of a later generation are copies, looked up, not run.
-    const std::size_t first = s.generation > 0 ? static_cast<std::size_t>(plan.ga.elitism) : 0;
-    for (std::size_t i = first; i < s.population.size(); ++i) {
-      if (std::isfinite(s.cost[i]))
-        out.push_back({s.population[i], s.cost[i], Required::From::kGa, train});
-    }
-  };
-  const auto objective = [&problem](const std::vector<double>& u) { return problem.Evaluate(u); };
-  const tune::GaResult ga = tune::RunGa(objective, static_cast<int>(problem.genes().size()),
-                                        plan.ga, cb, {}, {problem.BaseGenes()});
-  const auto refine_objective = [&](const std::vector<double>& u) {
-    const tune::Evaluation e = problem.EvaluateParallel(u, plan.ga.threads);
-    out.push_back({u, e.cost, Required::From::kRefinement, train});
-    return e;
-  };
-  const tune::RefineResult r = tune::Refine(refine_objective, ga.state.best_x, ga.state.best_cost,
-                                            plan.refine, plan.refine_evals);
-  const std::vector<exp::ScenarioSpec> held_out = problem.spec().HeldOut();
-  const exp::Score h = problem.ScoreHeldOut(r.x, plan.ga.threads);
-  for (const exp::ScenarioSpec& sc : held_out) {
-    out.push_back({r.x, std::nan(""), Required::From::kHeldOut, {sc}});
-  }
+  const exp::TuneReport report = exp::Tune(request, hooks);
   *cpu = CpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - c0;
   *wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf(
-      "tuned: GA best %.9g after %d generations (%ld evaluations), %s -> %.9g; "
+      "tuned: GA best %.9g after %d generations (%ld evaluations), refined %.9g; "
       "held-out %.9g\n",
-      ga.state.best_cost, ga.state.generation + 1, ga.state.evaluations,
-      tune::ToString(plan.refine), r.cost, h.mean);
+      report.state.best_cost, report.state.generation + 1, report.state.evaluations,
+      report.refine.cost, report.holdout.mean);
   return out;
 }
 
@@ -111,10 +80,13 @@ int Main(const std::string& controller, int threads) {
   exp::TuneRequest request;
   request.controller = controller;
   request.threads = threads;
-  request.out = (std::filesystem::temp_directory_path() / "smclab_tune_floor.ini").string();
-  const exp::Tuning tuning(request);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "smclab_tune_floor";
+  std::filesystem::remove_all(dir);
+  request.out = (dir / "g.ini").string();
   double tune_cpu = 0, tune_wall = 0;
-  const std::vector<Required> req = RunAndCollect(tuning, &tune_cpu, &tune_wall);
+  const std::vector<exp::RequiredRun> req = RunAndCollect(request, &tune_cpu, &tune_wall);
+  std::filesystem::remove_all(dir);
+  const exp::Tuning tuning(request);
 
   struct Item {
     std::size_t point, scenario;
@@ -144,7 +116,7 @@ int Main(const std::string& controller, int threads) {
   // The reruns against what the tuning recorded: the mean over a point's scenarios, in order.
   long mismatched = 0, failed_points = 0;
   std::size_t i = 0;
-  for (const Required& p : req) {
+  for (const exp::RequiredRun& p : req) {
     double mean = 0.0;
     bool all_ok = true;
     for (std::size_t k = 0; k < p.scenarios.size(); ++k, ++i) {
@@ -167,13 +139,13 @@ int Main(const std::string& controller, int threads) {
   const double rhs_ns = bench::MeasureRhsNs(
       SetupFor(tuning, req.back().u, tuning.problem().spec().Training().front()));
   long ga = 0, refine = 0;
-  for (const Required& p : req) {
-    ga += p.from == Required::From::kGa;
-    refine += p.from == Required::From::kRefinement;
+  for (const exp::RequiredRun& p : req) {
+    ga += p.from == exp::RequiredRun::From::kGa;
+    refine += p.from == exp::RequiredRun::From::kRefinement;
   }
   const double floor_cpu = total_rhs * rhs_ns * 1e-9;
   std::printf(
-      "this tuning (GA, refinement, held-out; no files): %.1f s wall, %.1f s CPU on %d "
+      "this tuning (smclab tune's, files to a temporary folder): %.1f s wall, %.1f s CPU on %d "
       "threads\n",
       tune_wall, tune_cpu, threads);
   std::printf(

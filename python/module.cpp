@@ -230,7 +230,7 @@ py::dict Tune(const std::string& request_json, const py::object& progress) {
   exp::TuneReport o;
   const bool interrupted = RunInterruptible(
       [&](const std::atomic<bool>* stop, const core::ProgressCallback& cb) {
-        o = tuning.Run({cb, stop});
+        o = tuning.Run(core::StudyHooks{cb, stop});
       },
       progress);
   if (interrupted) {

@@ -3,6 +3,7 @@
 // Python module call) and reproduce's --retune (exp::Retune, from what a gains file records).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -136,6 +137,64 @@ TEST(TuneRequest, EarlyTerminationGivesTheSameFiles) {
     }
     EXPECT_EQ(Body(Slurp(dir / "a.ini")), Body(Slurp(dir / "b.ini")));
   }
+  fs::remove_all(dir);
+}
+
+// The tuning says which runs its result needs (TuneHooks::on_required, what
+// bench/tune_floor.cpp prices): each ranked GA member once (a later generation's elites are
+// copies, not run), each refinement point, each held-out scenario; every reported cost is the
+// problem's own for that point, to the bit, and asking changes no file.
+TEST(TuneRequest, ReportsEveryRunItsResultNeeds) {
+  const fs::path dir = fs::temp_directory_path() / "smclab_required_runs";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  TuneRequest r = Small(dir / "a.ini");
+  std::vector<RequiredRun> runs;
+  TuneHooks hooks;
+  hooks.on_required = [&runs](const RequiredRun& run) { runs.push_back(run); };
+  const TuneReport report = Tune(r, hooks);
+  ASSERT_TRUE(report.written);
+  long ga = 0, refine = 0, held = 0;
+  for (const RequiredRun& run : runs) {
+    ga += run.from == RequiredRun::From::kGa;
+    refine += run.from == RequiredRun::From::kRefinement;
+    held += run.from == RequiredRun::From::kHeldOut;
+  }
+  // The last generation's reports are its ranked members (a finite cost) past the elites'
+  // copies, in order, with their genes and costs.
+  const int elitism = PlanTune(r).ga.elitism;
+  const tune::GaState& last = report.state;
+  std::vector<const RequiredRun*> in_last;
+  for (const RequiredRun& run : runs) {
+    if (run.from == RequiredRun::From::kGa && run.generation == last.generation)
+      in_last.push_back(&run);
+  }
+  std::size_t k = 0;
+  for (std::size_t i = static_cast<std::size_t>(elitism); i < last.population.size(); ++i) {
+    if (!std::isfinite(last.cost[i])) continue;
+    ASSERT_LT(k, in_last.size());
+    EXPECT_EQ(in_last[k]->u, last.population[i]);
+    EXPECT_EQ(in_last[k]->cost, last.cost[i]);
+    ++k;
+  }
+  EXPECT_EQ(k, in_last.size());
+  EXPECT_EQ(last.generation, 1);
+  EXPECT_GE(ga, 2);
+  EXPECT_EQ(refine, report.refine.evaluations);
+  EXPECT_EQ(held, 1);
+  const Tuning tuning(r);
+  for (const RequiredRun& run : runs) {
+    if (run.from == RequiredRun::From::kHeldOut) {
+      EXPECT_EQ(run.u, report.refine.x);
+      continue;
+    }
+    EXPECT_EQ(run.scenarios.size(), tuning.problem().spec().Training().size());
+    EXPECT_EQ(tuning.problem().Evaluate(run.u).cost, run.cost);
+  }
+  r.out = (dir / "b.ini").string();
+  ASSERT_TRUE(Tune(r).written);
+  EXPECT_EQ(Slurp(dir / "a.history.json"), Slurp(dir / "b.history.json"));
+  EXPECT_EQ(Body(Slurp(dir / "a.ini")), Body(Slurp(dir / "b.ini")));
   fs::remove_all(dir);
 }
 

@@ -131,9 +131,27 @@ struct TunePaths {
   explicit TunePaths(const std::string& gains);
 };
 
+/// A point whose exact cost the GA tuning's result needs, reported as the tuning scores it: a GA
+/// member that ranks (the history records its generation's best, mean and worst; selection
+/// reads them), a refinement point, or the result on a held-out scenario. Whatever prunes or
+/// schedules the rest, these runs go to the end: bench/tune_floor.cpp prices them.
+struct RequiredRun {
+  enum class From { kGa, kRefinement, kHeldOut };
+  From from{From::kGa};
+  std::vector<double> u;  ///< The genes, unit space.
+  double cost{0.0};       ///< As the tuning scored it; NaN for a held-out run (scored together).
+  std::vector<ScenarioSpec> scenarios;  ///< The runs the cost is made of.
+  int generation{-1};                   ///< The GA member's generation (−1 otherwise).
+};
+
 /// What a tuning is told while it runs: per generation, the refinement's and held-out scores'
-/// progress; the stop flag stops it after the evaluations in flight (the best so far is written).
-using TuneHooks = core::StudyHooks;
+/// progress; the stop flag stops it after the evaluations in flight (the best so far is written);
+/// `on_required`, when set, receives each RequiredRun of a GA tuning (NSGA-II reports none).
+struct TuneHooks : core::StudyHooks {
+  TuneHooks() = default;
+  TuneHooks(const core::StudyHooks& hooks) : core::StudyHooks(hooks) {}  // NOLINT: a widening
+  std::function<void(const RequiredRun&)> on_required;
+};
 
 /// Whether a tuning's gains hold on the scenarios it did not see (docs/tune.md, "Held out, and
 /// the verdict"): they fail when a held-out run fails, or when the held-out mean exceeds

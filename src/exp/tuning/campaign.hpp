@@ -47,6 +47,10 @@ class Campaign {
   /// set) when *stop was set before all were done.
   bool Map(int n, int width, const std::function<void(int, double*)>& f, std::vector<double>* all,
            const std::atomic<bool>* stop) const;
+  /// Reports a run the result needs (TuneHooks::on_required), when the caller asked.
+  void Required(const RequiredRun& run) const {
+    if (hooks_.on_required) hooks_.on_required(run);
+  }
   /// Rank 0 only; nothing without a progress hook.
   void Progress(const core::ProgressEvent& event) const;
   bool has_progress() const { return static_cast<bool>(hooks_.progress) && root(); }

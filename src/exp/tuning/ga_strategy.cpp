@@ -1,5 +1,6 @@
 // The paper's search as a campaign strategy: the GA (checkpoint after every generation), NLopt's
 // refinement of its best, the held-out score, and the gains file with its history.
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -114,6 +115,9 @@ class GaStrategy final : public Tuning::Strategy {
         c.Progress({"held-out", static_cast<double>(done), total, ""});
       });
       o->verdict = JudgeScore(o->refine.cost, o->holdout, c.plan().verdict_factor);
+      for (const ScenarioSpec& sc : held_out) {
+        c.Required({RequiredRun::From::kHeldOut, o->refine.x, std::nan(""), {sc}});
+      }
     }
     if (c.root()) {
       WriteGaFiles(c, o);
@@ -148,7 +152,14 @@ class GaStrategy final : public Tuning::Strategy {
         return true;
       };
     }
+    const std::vector<ScenarioSpec> train = problem.spec().Training();
     cb.on_generation = [&](const tune::GaState& s) {
+      // The members that rank: the first `elitism` of a later generation are copies, looked up.
+      const std::size_t first = s.generation > 0 ? static_cast<std::size_t>(plan.ga.elitism) : 0;
+      for (std::size_t i = first; i < s.population.size(); ++i) {
+        if (std::isfinite(s.cost[i]))
+          c.Required({RequiredRun::From::kGa, s.population[i], s.cost[i], train, s.generation});
+      }
       c.WriteCheckpoint(CheckpointJson(s, c.fingerprint()));
       if (!c.has_progress()) return;
       const double el = c.Elapsed();
@@ -183,6 +194,7 @@ class GaStrategy final : public Tuning::Strategy {
       double best = o->state.best_cost;
       const auto refine_objective = [&](const std::vector<double>& u) {
         const tune::Evaluation e = problem.EvaluateParallel(u, plan.ga.threads);
+        c.Required({RequiredRun::From::kRefinement, u, e.cost, train});
         best = std::min(best, e.cost);
         c.Progress({"refine", static_cast<double>(++done), total,
                     "best " + core::FormatNumber("%.6g", best)});
