@@ -79,6 +79,8 @@ try {
   await page.click('#play');
   const clock = await page.textContent('#clock');
   check(/^t = [0-9.]+ s of [0-9.]+ s$/.test(clock), `the clock reads '${clock}'`);
+  const toolError = await page.textContent('#tool-error');
+  check(/^tool \|p − p_d\| = [0-9.]+ mm$/.test(toolError), `the tool's error reads '${toolError}'`);
   const rows = await page.$$eval('#joints tr', (r) => r.length);
   check(rows > 0, 'the joint table is empty');
   if (screenshot) await page.screenshot({ path: screenshot });

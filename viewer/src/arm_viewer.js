@@ -113,6 +113,7 @@ const toolPath = pathLine(data.tool_path, 0xc0392b, false);
 const slider = document.getElementById('time');
 const play = document.getElementById('play');
 const clock = document.getElementById('clock');
+const toolError = document.getElementById('tool-error');
 const speed = document.getElementById('speed');
 slider.max = String(frames - 1);
 const rows = [];
@@ -139,6 +140,10 @@ function show(k) {
   toolPath.geometry.setDrawRange(0, Math.max(shown, 1));
   slider.value = String(frame);
   clock.textContent = `t = ${t.toFixed(3)} s of ${duration.toFixed(3)} s`;
+  const last = 3 * (data.points_per_frame - 1);  // the tool's point, at q and at q_d
+  a.fromArray(data.points[frame], last);
+  b.fromArray(data.ref_points[frame], last);
+  toolError.textContent = `tool |p − p_d| = ${(1000 * a.distanceTo(b)).toFixed(3)} mm`;
   for (let j = 0; j < n; ++j) {
     const q = data.q[frame][j];
     const qd = data.q_ref[frame][j];
