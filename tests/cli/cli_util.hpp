@@ -32,6 +32,15 @@ inline std::string Slurp(const fs::path& p) {
 inline Outcome RunSmclab(const std::string& args, const std::string& prefix = "") {
   static int counter = 0;
   const fs::path dir = fs::temp_directory_path() / ("smclab_cli_" + std::to_string(::getpid()));
+  // The captured output's folder goes when the test process ends (ctest runs each case in its
+  // own process), not left in the temporary folder by every case.
+  static const struct Removed {
+    fs::path path;
+    ~Removed() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  } removed{dir};
   fs::create_directories(dir);
   const fs::path o = dir / ("o" + std::to_string(counter)),
                  e = dir / ("e" + std::to_string(counter));
