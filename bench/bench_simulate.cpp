@@ -125,6 +125,7 @@ void BM_Metrics(benchmark::State& state) {
   }
 }
 
+/// A benchmark reported in milliseconds.
 void Ms(benchmark::internal::Benchmark* b) { b->Unit(benchmark::kMillisecond); }
 
 /// The largest RK4 step (1 ms halved) whose error on the reference case is at most `target`.
@@ -180,7 +181,6 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "BDF rtol 1e-6 error %.3g rad; RK4 step for that accuracy: %.4g s\n",
                bdf_err, h);
 
-  auto ms = [](benchmark::internal::Benchmark* b) { b->Unit(benchmark::kMillisecond); };
   benchmark::RegisterBenchmark("BM_ClosedLoopRhs", BM_ClosedLoopRhs);
   // The fast-closed-loop targets (docs/speed.md), each with its floor_ms counter: the default
   // paper run, the score-only run a tuning evaluation makes, the exact sign as Filippov sliding
@@ -208,14 +208,14 @@ int main(int argc, char** argv) {
        true,
        {}}};
   for (const Target& tg : targets) {
-    ms(benchmark::RegisterBenchmark(("BM_Target/" + tg.name).c_str(), [tg](benchmark::State& st) {
+    Ms(benchmark::RegisterBenchmark(("BM_Target/" + tg.name).c_str(), [tg](benchmark::State& st) {
       RunPaper(st, tg.preset, tg.sets, false, tg.record, tg.files);
     }));
   }
   benchmark::RegisterBenchmark("BM_Metrics", BM_Metrics)->Unit(benchmark::kMillisecond);
   // Arms from model files: the committed scenarios with their tuned gains (docs/robots.md).
   for (const std::string arm : {"puma560", "panda"}) {
-    ms(benchmark::RegisterBenchmark(("BM_Arm/" + arm + "_nnbsmc_tuned").c_str(),
+    Ms(benchmark::RegisterBenchmark(("BM_Arm/" + arm + "_nnbsmc_tuned").c_str(),
                                     [arm](benchmark::State& st) { RunArm(st, arm, "nnbsmc"); }));
   }
 
@@ -233,7 +233,7 @@ int main(int argc, char** argv) {
   for (const auto& [name, sets] : peers) {
     std::vector<std::string> s = sets;
     s.insert(s.begin(), "controller.switching=tanh");
-    ms(benchmark::RegisterBenchmark(
+    Ms(benchmark::RegisterBenchmark(
         ("BM_Peer_nnbtsmc_tanh/" + name).c_str(),
         [s](benchmark::State& st) { RunPaper(st, "nnbtsmc", s, true); }));
   }
@@ -241,7 +241,7 @@ int main(int argc, char** argv) {
   for (const auto& [name, sets] : peers) {
     std::vector<std::string> s = sets;
     s.insert(s.begin(), "controller.switching=sign");
-    ms(benchmark::RegisterBenchmark(
+    Ms(benchmark::RegisterBenchmark(
         ("BM_Peer_nnbtsmc_sign/" + name).c_str(),
         [s](benchmark::State& st) { RunPaper(st, "nnbtsmc", s, false); }));
   }
@@ -253,7 +253,7 @@ int main(int argc, char** argv) {
        {"controller.switching=tanh", "plant.coulomb=tanh", "noise.kind=off"}},
       {"sign_band_1e-2", {"switch.hysteresis=1e-2"}}};
   for (const auto& [name, s] : probes) {
-    ms(benchmark::RegisterBenchmark(
+    Ms(benchmark::RegisterBenchmark(
         ("BM_Probe_nnbtsmc_" + name).c_str(),
         [s](benchmark::State& st) { RunPaper(st, "nnbtsmc", s, false); }));
   }
@@ -275,7 +275,7 @@ int main(int argc, char** argv) {
         std::vector<std::string> s = sw_sets;
         s.push_back("solver.method=" + method);
         const std::string name = "BM_Matrix/" + preset + "/" + sw + "/" + method;
-        ms(benchmark::RegisterBenchmark(
+        Ms(benchmark::RegisterBenchmark(
             name.c_str(), [preset, s](benchmark::State& st) { RunPaper(st, preset, s, false); }));
       }
     }

@@ -221,7 +221,7 @@ ordered_json Frames(const RunFiles& r, const plant::Manipulator& arm, double fps
   reach = std::max(reach, 0.1);
   j["reach"] = Rounded(reach, 4);
   j["centre"] = {Rounded(base.x(), 4), Rounded(base.y(), 4), Rounded(base.z() + 0.35 * reach, 4)};
-  j["points_per_frame"] = 2 * n + 2;
+  j["points_per_frame"] = Skeleton(arm, pose(0, cq)).points.size();
   ordered_json joint_point = ordered_json::array();
   for (int i = 0; i < n; ++i) joint_point.push_back(ArmSkeleton::JointPoint(i));
   j["joint_point"] = joint_point;

@@ -161,16 +161,26 @@ TEST(Animation, ThePageHoldsTheRunsFrames) {
   fs::remove_all(out.parent_path());
 }
 
+/// A 0.5 s run of the paper's arm, and the request to film it at 4 fps into `file` in a folder
+/// of its own.
+struct Film {
+  fs::path run, dir;
+  AnimateRequest request;
+};
+Film PaperFilm(const std::string& name, const std::string& file) {
+  Film f;
+  f.run = SimulateInto("paper_" + name, "nnbsmc", {}, {"sim.T=0.5", "metrics.window_start=0.1"});
+  f.dir = Fresh("paper_" + name + "_out");
+  f.request.run = f.run.string();
+  f.request.out = (f.dir / file).string();
+  f.request.fps = 4;
+  return f;
+}
+
 // A film through matplotlib: a GIF with a frame per 1/fps, drawn on the staged copy, nothing
 // left beside it.
 TEST(Animation, AGifIsDrawnByMatplotlib) {
-  const fs::path run =
-      SimulateInto("paper", "nnbsmc", {}, {"sim.T=0.5", "metrics.window_start=0.1"});
-  const fs::path dir = Fresh("paper_gif");
-  AnimateRequest request;
-  request.run = run.string();
-  request.out = (dir / "arm.gif").string();
-  request.fps = 4;
+  const auto [run, dir, request] = PaperFilm("gif", "arm.gif");
   EXPECT_EQ(Animate(request).frames, 3);  // t = 0, 0.25, 0.5
   const std::string gif = testing::Slurp(dir / "arm.gif");
   EXPECT_EQ(gif.substr(0, 6), "GIF89a");
@@ -184,13 +194,7 @@ TEST(Animation, AGifIsDrawnByMatplotlib) {
 // An MP4 through ffmpeg where it is on the PATH; where it is not, refused before any work
 // naming --out (CI has no ffmpeg: the refusal is what runs there).
 TEST(Animation, AnMp4NeedsFfmpegAndSaysSo) {
-  const fs::path run =
-      SimulateInto("paper_mp4", "nnbsmc", {}, {"sim.T=0.5", "metrics.window_start=0.1"});
-  const fs::path dir = Fresh("paper_mp4_out");
-  AnimateRequest request;
-  request.run = run.string();
-  request.out = (dir / "arm.mp4").string();
-  request.fps = 4;
+  const auto [run, dir, request] = PaperFilm("mp4", "arm.mp4");
   const bool ffmpeg = std::system("command -v ffmpeg >/dev/null 2>&1") == 0;
   if (ffmpeg) {
     EXPECT_EQ(Animate(request).frames, 3);
